@@ -1,0 +1,394 @@
+"""LIGGGHTS peer: a granular bed on a kinematically vibrating trough.
+
+Runs bench/peers/liggghts/bed.in with the Debian `liggghts` binary (serial, one
+core) and reports the bed's transport velocity and the cost of the vibrating part,
+for side-by-side comparison with vibro. See bench/peers/README.md for the case.
+
+    python bench/peers/liggghts_peer.py --cases sliding hopping \
+        --out bench/results/liggghts_cases.json [--convergence] [--check-drive]
+
+Library use:
+
+    sys.path.insert(0, "bench/peers"); import liggghts_peer   # bench is not a package
+    if liggghts_peer.available():
+        res = liggghts_peer.run_case(n=1000, case="hopping")
+        res["transport_velocity_mm_s"]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+DECK = HERE / "liggghts" / "bed.in"
+FREEFLIGHT_DECK = HERE / "liggghts" / "freeflight.in"
+EXECUTABLE = "liggghts"
+G = 9.81
+
+# throw number Gamma = A w^2 sin(beta) / (g cos(alpha)) of the two named cases
+CASES = {"sliding": 0.8, "hopping": 2.0}
+
+
+# --------------------------------------------------------------------------- tools
+def executable() -> str | None:
+    return shutil.which(EXECUTABLE)
+
+
+def available() -> bool:
+    """True when the liggghts binary and the deck are present and the binary runs."""
+    return executable() is not None and DECK.exists() and version() is not None
+
+
+_VERSION: list = []
+
+
+def version() -> str | None:
+    """First line of `liggghts -h`, e.g. 'LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, ...)'."""
+    if _VERSION:
+        return _VERSION[0]
+    exe = executable()
+    if exe is None:
+        return None
+    try:  # in a scratch folder with no log: `liggghts -h` would write ./log.liggghts
+        with tempfile.TemporaryDirectory(prefix="liggghts_v_") as wd:
+            proc = subprocess.run([exe, "-log", "none", "-h"], cwd=wd, stdin=subprocess.DEVNULL,
+                                  capture_output=True, text=True, timeout=30, env=_env(), check=False)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    for line in proc.stdout.splitlines():
+        if line.startswith("LIGGGHTS"):
+            _VERSION.append(line.strip())
+            return _VERSION[0]
+    return None
+
+
+def _env() -> dict:
+    env = dict(os.environ)
+    env["OMP_NUM_THREADS"] = "1"  # serial run on one core, no mpirun
+    return env
+
+
+def rayleigh_time(radius: float, youngs_modulus: float, poisson: float = 0.3,
+                  density: float = 2500.0) -> float:
+    """Rayleigh time pi r sqrt(rho/G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu))."""
+    shear = youngs_modulus / (2.0 * (1.0 + poisson))
+    return math.pi * radius * math.sqrt(density / shear) / (0.1631 * poisson + 0.8766)
+
+
+def choose_timestep(radius_min: float, youngs_modulus: float, frequency: float,
+                    poisson: float = 0.3, density: float = 2500.0,
+                    fraction: float = 0.12, nevery: int = 10) -> tuple[float, int]:
+    """Timestep near `fraction` of the Rayleigh time (never above it) that divides the
+    drive period into a whole number of steps, itself a multiple of `nevery`.
+    Returns (dt, steps per period)."""
+    period = 1.0 / frequency
+    target = fraction * rayleigh_time(radius_min, youngs_modulus, poisson, density)
+    steps = math.ceil(period / target / nevery) * nevery
+    return period / steps, steps
+
+
+def amplitude_from_gamma(gamma: float, frequency: float, beta_deg: float,
+                         alpha_deg: float = 0.0) -> float:
+    """A such that Gamma = A w^2 sin(beta) / (g cos(alpha))."""
+    w = 2.0 * math.pi * frequency
+    return gamma * G * math.cos(math.radians(alpha_deg)) / (w * w * math.sin(math.radians(beta_deg)))
+
+
+def _is_prime(k: int) -> bool:
+    if k < 2:
+        return False
+    i = 2
+    while i * i <= k:
+        if k % i == 0:
+            return False
+        i += 1
+    return True
+
+
+def prime_seeds(seed: int, count: int = 7) -> list[int]:
+    """`count` distinct primes > 10000 derived from an integer seed (LIGGGHTS wants
+    prime seeds)."""
+    out, k = [], 10000 + 1000 * int(seed)
+    while len(out) < count:
+        k += 1
+        if _is_prime(k):
+            out.append(k)
+    return out
+
+
+LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def _parse_kv(line: str) -> dict:
+    words = line.split()[1:]
+    return {words[i]: float(words[i + 1]) for i in range(0, len(words) - 1, 2)}
+
+
+# --------------------------------------------------------------------------- case
+def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
+             duration_s: float = 1.0, average_s: float = 0.5,
+             youngs_modulus: float = 1e7, timestep_s: float | None = None, seed: int = 1,
+             workdir: str | os.PathLike | None = None, *, frequency_hz: float = 50.0,
+             beta_deg: float = 30.0, alpha_deg: float = 0.0, length_m: float | None = None,
+             width_m: float = 0.05, radius_m: float = 0.002, radius_spread: float = 0.0,
+             density: float = 2500.0, poisson: float = 0.3, restitution: float = 0.5,
+             friction: float = 0.5, rolling_friction: str | None = None,
+             rolling_coefficient: float = 0.0, settle_s: float = 0.3,
+             rayleigh_fraction: float = 0.12, nevery: int = 10, block_periods: int = 5,
+             timeout_s: float = 3600.0, keep_files: bool = False) -> dict:
+    """Run one bed case in LIGGGHTS and return its transport velocity and cost.
+
+    case: "sliding" (Gamma 0.8) or "hopping" (Gamma 2.0); `gamma` overrides it.
+    The bed vibrates `duration_s` (rounded to whole periods); the mean x velocity
+    (trough frame) is averaged over the last `average_s` (whole periods), and its
+    spread is the std of the means of `block_periods`-period blocks in that window.
+    timestep_s=None: about `rayleigh_fraction` of the Rayleigh time of the smallest
+    sphere, rounded so a period is a whole number of steps (multiple of nevery).
+    length_m=None: 0.10 m, scaled with n above 1000 (0.5 m for 5000) so the bed
+    depth stays the same.
+    """
+    exe = executable()
+    if exe is None:
+        raise RuntimeError("liggghts not found (apt-get install -y liggghts)")
+    if gamma is None:
+        if case not in CASES:
+            raise ValueError(f"unknown case {case!r}; give gamma or one of {sorted(CASES)}")
+        gamma = CASES[case]
+    if rolling_friction not in (None, "off", "epsd2", "cdt"):
+        raise ValueError("rolling_friction: None, 'epsd2' or 'cdt'")
+    rf = rolling_friction or "off"
+    if length_m is None:
+        length_m = 0.10 * max(1.0, n / 1000.0)
+
+    period = 1.0 / frequency_hz
+    r_min = radius_m * (1.0 - 0.8 * radius_spread)  # smallest of the 5 radius bins
+    t_rayleigh = rayleigh_time(r_min, youngs_modulus, poisson, density)
+    if timestep_s is None:
+        dt, steps_per_period = choose_timestep(r_min, youngs_modulus, frequency_hz, poisson,
+                                               density, rayleigh_fraction, nevery)
+    else:
+        steps_per_period = round(period / timestep_s)
+        if abs(steps_per_period * timestep_s - period) > 1e-9 * period or steps_per_period % nevery:
+            raise ValueError("timestep_s must divide the period into a multiple of nevery steps")
+        dt = timestep_s
+    n_periods = max(1, round(duration_s * frequency_hz))
+    n_avg = min(n_periods, max(1, round(average_s * frequency_hz)))
+    amplitude = amplitude_from_gamma(gamma, frequency_hz, beta_deg, alpha_deg)
+    seeds = prime_seeds(seed)
+
+    variables = {
+        "N": n, "L": length_m, "W": width_m, "r": radius_m, "spread": radius_spread,
+        "rho": density, "E": youngs_modulus, "nu": poisson, "e": restitution, "mu": friction,
+        "rf": rf, "murf": rolling_coefficient, "alpha": alpha_deg, "beta": beta_deg,
+        "f": frequency_hz, "A": amplitude, "dt": dt, "settle": settle_s,
+        "vib": n_periods * period, "nevery": nevery, "out": "vx.dat",
+        "thermoN": steps_per_period * 5,
+    }
+    variables.update({f"s{i + 1}": s for i, s in enumerate(seeds)})
+
+    own_tmp = workdir is None
+    wd = Path(tempfile.mkdtemp(prefix="liggghts_bed_") if own_tmp else workdir)
+    wd.mkdir(parents=True, exist_ok=True)
+    cmd = [exe, "-in", str(DECK), "-echo", "none", "-log", "log.liggghts", "-nocite"]
+    for k, v in variables.items():
+        cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
+    start = time.perf_counter()
+    with open(wd / "screen.txt", "w") as screen:
+        proc = subprocess.run(cmd, cwd=wd, stdin=subprocess.DEVNULL, stdout=screen,
+                              stderr=subprocess.STDOUT, env=_env(), timeout=timeout_s, check=False)
+    process_wall = time.perf_counter() - start
+    log = (wd / "log.liggghts").read_text(errors="replace") if (wd / "log.liggghts").exists() else ""
+    screen_text = (wd / "screen.txt").read_text(errors="replace")
+    if proc.returncode != 0 or "PEER_DONE" not in log:
+        tail = "\n".join((log or screen_text).splitlines()[-30:])
+        raise RuntimeError(f"liggghts failed (rc {proc.returncode}) in {wd}:\n{tail}")
+
+    loops = [m.groups() for m in LOOP_RE.finditer(log)]
+    settle_loop, vib_loop = loops[0], loops[-1]
+    settled = _parse_kv(next(l for l in log.splitlines() if l.startswith("PEER_SETTLED")))
+    drive = _parse_kv(next(l for l in log.splitlines() if l.startswith("PEER_DRIVE_START")))
+    done = _parse_kv(next(l for l in log.splitlines() if l.startswith("PEER_DONE")))
+    steps = int(vib_loop[2])
+    wall = float(vib_loop[0])
+    if int(settled["atoms"]) != n:
+        raise RuntimeError(f"only {int(settled['atoms'])} of {n} spheres were inserted")
+
+    data = np.loadtxt(wd / "vx.dat", comments="#", ndmin=2)
+    step0 = int(drive["step"])
+    data = data[data[:, 0] > step0]
+    per = steps_per_period // nevery  # samples per period
+    if len(data) != n_periods * per:
+        raise RuntimeError(f"expected {n_periods * per} samples, got {len(data)}")
+    period_vx = data[:, 1].reshape(n_periods, per).mean(axis=1)  # m/s, one per period
+    period_vz = data[:, 2].reshape(n_periods, per).mean(axis=1)
+    period_z = data[:, 3].reshape(n_periods, per).mean(axis=1)
+    window = period_vx[-n_avg:]
+    nblocks = n_avg // block_periods
+    blocks = window[len(window) - nblocks * block_periods:].reshape(nblocks, block_periods).mean(axis=1) \
+        if nblocks else np.array([window.mean()])
+    first = period_vx[: n_periods - n_avg]
+
+    simulated = steps * dt
+    mass = density * 4.0 / 3.0 * math.pi * radius_m ** 3
+    result = {
+        "peer": "liggghts",
+        "liggghts_version": version(),
+        "case": case if gamma == CASES.get(case) else f"gamma={gamma:g}",
+        "n": n,
+        "transport_velocity_mm_s": 1e3 * float(window.mean()),
+        "velocity_block_spread_mm_s": 1e3 * float(blocks.std(ddof=1)) if len(blocks) > 1 else float("nan"),
+        "velocity_block_means_mm_s": [1e3 * float(b) for b in blocks],
+        "block_periods": block_periods,
+        "velocity_before_window_mm_s": 1e3 * float(first.mean()) if len(first) else None,
+        "velocity_per_period_mm_s": [round(1e3 * float(v), 3) for v in period_vx],
+        "mean_vz_window_mm_s": 1e3 * float(period_vz[-n_avg:].mean()),
+        "mean_height_settled_mm": 1e3 * settled["z_mean"],
+        "mean_height_window_mm": 1e3 * float(period_z[-n_avg:].mean()),
+        "settled_ke_per_particle_J": settled["ke_per_particle"],
+        "settled_rms_speed_mm_s": 1e3 * math.sqrt(2.0 * max(settled["ke_per_particle"], 0.0) / mass),
+        "final_ke_per_particle_J": done["ke_per_particle"],
+        "timestep_s": dt,
+        "timestep_over_rayleigh": dt / t_rayleigh,
+        "rayleigh_time_s": t_rayleigh,
+        "steps_per_period": steps_per_period,
+        "steps": steps,
+        "simulated_s": simulated,
+        "average_s": n_avg * period,
+        "settle_s": math.ceil(settle_s / dt / nevery - 1e-6) * nevery * dt,  # as the deck rounds it
+        "settle_wall_s": float(settle_loop[0]),
+        "wall_s": wall,
+        "process_wall_s": process_wall,
+        "sim_s_per_wall_s": simulated / wall,
+        "particle_steps_per_s": n * steps / wall,
+        "params": {
+            "gamma": gamma, "amplitude_m": amplitude, "frequency_hz": frequency_hz,
+            "beta_deg": beta_deg, "alpha_deg": alpha_deg, "length_m": length_m,
+            "width_m": width_m, "radius_m": radius_m, "radius_spread": radius_spread,
+            "density": density, "youngs_modulus": youngs_modulus, "poisson": poisson,
+            "restitution": restitution, "friction": friction,
+            "rolling_friction": rf, "rolling_coefficient": rolling_coefficient,
+            "seed": seed, "liggghts_seeds": seeds, "duration_s": n_periods * period,
+            "nevery": nevery,
+        },
+    }
+    if own_tmp and not keep_files:
+        shutil.rmtree(wd, ignore_errors=True)
+    else:
+        result["workdir"] = str(wd)
+    return result
+
+
+# --------------------------------------------------------------------------- check
+def check_drive(amplitude: float = 3.976e-4, frequency_hz: float = 50.0, beta_deg: float = 30.0,
+                alpha_deg: float = 0.0, timestep_s: float = 2e-5, t0: float = 0.01,
+                t_end: float = 0.09) -> dict:
+    """Free flight of two spheres (different masses) under the deck's gravity and drive
+    fixes, against the analytic velocity. Returns max errors (m/s) and the scale."""
+    exe = executable()
+    if exe is None:
+        raise RuntimeError("liggghts not found")
+    with tempfile.TemporaryDirectory(prefix="liggghts_ff_") as wd:
+        cmd = [exe, "-in", str(FREEFLIGHT_DECK), "-echo", "none", "-log", "log.ff", "-nocite",
+               "-screen", "none"]
+        for k, v in {"A": amplitude, "f": frequency_hz, "beta": beta_deg, "alpha": alpha_deg,
+                     "dt": timestep_s, "t0": t0, "tend": t_end, "out": "ff.txt"}.items():
+            cmd += ["-var", k, repr(float(v)) if k != "out" else v]
+        subprocess.run(cmd, cwd=wd, stdin=subprocess.DEVNULL, env=_env(), check=True, timeout=300)
+        d = np.loadtxt(Path(wd) / "ff.txt", comments="#", ndmin=2)
+    t = d[:, 0]
+    w = 2.0 * math.pi * frequency_hz
+    a, b = math.radians(alpha_deg), math.radians(beta_deg)
+    drive = amplitude * w * (1.0 - np.cos(w * (t - t0)))
+    vx = G * math.sin(a) * t + drive * math.cos(b)
+    vz = -G * math.cos(a) * t + drive * math.sin(b)
+    err_x = max(np.abs(d[:, 1] - vx).max(), np.abs(d[:, 3] - vx).max())
+    err_z = max(np.abs(d[:, 2] - vz).max(), np.abs(d[:, 4] - vz).max())
+    return {"max_err_vx_m_s": float(err_x), "max_err_vz_m_s": float(err_z),
+            "drive_velocity_amplitude_m_s": amplitude * w, "samples": len(t),
+            "timestep_s": timestep_s, "passed": bool(max(err_x, err_z) < 1e-3 * amplitude * w)}
+
+
+# --------------------------------------------------------------------------- main
+def machine_info() -> dict:
+    cpu = None
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"platform": platform.platform(), "processor": platform.machine(), "cpu_model": cpu,
+            "cpu_count": os.cpu_count(), "python": platform.python_version(),
+            "numpy": np.__version__, "cores_used": 1}
+
+
+def _summary(r: dict) -> str:
+    return (f"{r['case']:>8} n={r['n']} E={r['params']['youngs_modulus']:.0e} dt={r['timestep_s']:.3e}: "
+            f"v = {r['transport_velocity_mm_s']:.2f} +- {r['velocity_block_spread_mm_s']:.2f} mm/s, "
+            f"wall {r['wall_s']:.1f} s for {r['steps']} steps, {r['sim_s_per_wall_s']:.3f} sim s/s, "
+            f"{r['particle_steps_per_s']:.3g} particle-steps/s")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--cases", nargs="+", default=["sliding", "hopping"], choices=sorted(CASES))
+    p.add_argument("--n", type=int, default=1000)
+    p.add_argument("--youngs-modulus", type=float, default=1e7)
+    p.add_argument("--duration", type=float, default=1.0, help="vibration time [s]")
+    p.add_argument("--average", type=float, default=0.5, help="averaging window at the end [s]")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--convergence", action="store_true",
+                   help="also run hopping with the timestep halved and with E = 5e7")
+    p.add_argument("--check-drive", action="store_true", help="run the free-flight drive check first")
+    p.add_argument("--out", default=None, help="JSON file to write")
+    args = p.parse_args(argv)
+    if not available():
+        print("liggghts is not available (apt-get install -y liggghts)", file=sys.stderr)
+        return 2
+
+    out: dict = {"benchmark": "liggghts_peer",
+                 "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%S%z"),
+                 "machine": machine_info(), "liggghts_version": version(), "cases": []}
+    if args.check_drive:
+        out["drive_check"] = check_drive()
+        print("drive check:", out["drive_check"], flush=True)
+    common = {"n": args.n, "duration_s": args.duration, "average_s": args.average, "seed": args.seed}
+    for case in args.cases:
+        r = run_case(case=case, youngs_modulus=args.youngs_modulus, **common)
+        out["cases"].append(r)
+        print(_summary(r), flush=True)
+    if args.convergence:
+        base = next((c for c in out["cases"] if c["case"] == "hopping"), None)
+        if base is None:
+            base = run_case(case="hopping", youngs_modulus=args.youngs_modulus, **common)
+            out["cases"].append(base)
+        half = run_case(case="hopping", youngs_modulus=args.youngs_modulus,
+                        timestep_s=base["timestep_s"] / 2, **common)
+        print("dt/2:", _summary(half), flush=True)
+        stiff = run_case(case="hopping", youngs_modulus=5e7, **common)
+        print("E=5e7:", _summary(stiff), flush=True)
+        out["convergence"] = {"hopping_timestep_half": half, "hopping_E_5e7": stiff}
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(json.dumps(out, indent=2) + "\n")
+        print("wrote", args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

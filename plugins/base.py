@@ -11,8 +11,11 @@ subclass of :class:`ForceModel` registered by name. The step loop owns time:
    Write the model's actuator ``ctrl`` (visible in ``actuator_force``) or *add*
    into ``qfrc_applied``/``xfrc_applied``: a model that does sets
    ``ADDS_APPLIED_FORCES = True`` and the loop then clears those arrays each step.
-5. ``sample()`` -- the current values of ``SIGNALS``, a tuple in that order.
-6. ``summary()`` -- figures of the whole run (e.g. impacts) for the JSON summary.
+   Contact forces of this step are not solved yet (``efc_force`` is stale here).
+5. ``observe(data)`` -- optional, after ``mj_step2``: contacts and their solved forces
+   (``efc_force``) belong together. A model that defines it sets ``OBSERVES = True``.
+6. ``sample()`` -- the current values of ``SIGNALS``, a tuple in that order.
+7. ``summary()`` -- figures of the whole run (e.g. impacts) for the JSON summary.
 """
 
 from __future__ import annotations
@@ -32,6 +35,11 @@ class ForceModel:
     #: True for elements whose force depends on the state only (springs, bushings): such a model
     #: provides ``generalized_force(model, data) -> (nv,)`` and enters ``vibro modes``.
     PASSIVE = False
+    #: True for models that place bodies and set the initial state (a bulk load): they are
+    #: configured after the others and reset before them.
+    SETS_INITIAL_STATE = False
+    #: True if the model defines :meth:`observe` (called after each ``mj_step2``).
+    OBSERVES = False
     #: (name, unit) of each value returned by :meth:`sample`.
     SIGNALS: tuple[tuple[str, str], ...] = ()
 
@@ -51,6 +59,9 @@ class ForceModel:
 
     def apply(self, data: mujoco.MjData) -> None:
         raise NotImplementedError
+
+    def observe(self, data: mujoco.MjData) -> None:
+        """Read the step's contacts and solved constraint forces (models with ``OBSERVES``)."""
 
     def sample(self) -> tuple[float, ...]:
         return ()

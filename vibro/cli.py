@@ -269,11 +269,40 @@ def format_summary(s: dict) -> str:
             f"{fmt('work_direction_angle_deg', ' deg', '.1f')}, transverse {fmt('transverse_double_amplitude_mm', ' mm')}, "
             f"rocking {fmt('rocking_amplitude_rad', ' rad', '.2e')}",
         ]
+    if "load" in s:
+        lines += _format_load(s["load"])
     if "synchronizing_torque_nm" in s:
         lines.append(f"  synchronizing torque {fmt('synchronizing_torque_nm', ' N m')} at {fmt('speed_hz', ' Hz')}"
                      + (f"; synchronism lost for a mismatch between {s['mismatch_limit_nm']['holds_nm']:.3f} and "
                         f"{s['mismatch_limit_nm']['loses_nm']:.3f} N m" if "mismatch_limit_nm" in s else ""))
     return "\n".join(lines)
+
+
+def _format_load(load: dict) -> list[str]:
+    """Lines of the bulk-load part of the summary."""
+    if "error" in load:
+        return [f"  load: {load['error']}"]
+
+    def fmt(key, unit="", spec=".4g"):
+        value = load.get(key)
+        return "n/a" if value is None else f"{value:{spec}}{unit}"
+
+    window = load.get("transport_window_s", [0.0, 0.0])
+    lines = [
+        f"  load {load.get('load_count')} {load.get('load_shape')} particles, {fmt('load_mass_kg', ' kg')}, "
+        f"feed {load.get('load_feed')}, bed height {fmt('bed_height_mm', ' mm', '.3g')}",
+        f"  transport velocity {fmt('transport_velocity_mm_s', ' mm/s')} mean, {fmt('transport_velocity_median_mm_s', ' mm/s')}"
+        f" median (block spread {fmt('transport_velocity_block_spread_mm_s', ' mm/s', '.2g')}) over "
+        f"{window[0]:.2f}-{window[1]:.2f} s; mass flow {fmt('mass_flow_kg_h', ' kg/h')}",
+        f"  throw number {fmt('throw_number', '', '.3f')}, airborne {fmt('airborne_fraction', '', '.2f')}, "
+        f"normal force on the bottom {fmt('normal_force_n', ' N')} (load weight x cos(tilt) {fmt('load_weight_normal_n', ' N')})",
+    ]
+    profile = load.get("velocity_profile")
+    if profile:
+        lines.append("  profile over bed height: " + ", ".join(
+            f"{layer['height_mm']:.1f} mm: {layer['velocity_mm_s']:.3g} mm/s" for layer in profile
+            if layer["velocity_mm_s"] is not None))
+    return lines
 
 
 def _check_output(path: str | None, suffix: str, flag: str) -> None:

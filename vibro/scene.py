@@ -19,6 +19,9 @@ if TYPE_CHECKING:
 SIM_PARAMS = (
     Param("timestep_s", "s", "integration time step (default: the scene's <option timestep>)", 0.0, minimum=0.0),
     Param("duration_s", "s", "simulated time when --duration is not given", 2.0, minimum=0.0, exclusive=True),
+    Param("solver", "-", "constraint solver (default: the scene's <option solver>)", "scene",
+          choices=("scene", "Newton", "CG", "PGS")),
+    Param("iterations", "-", "most solver iterations per step; 0: the scene's <option iterations>", 0.0, minimum=0.0),
 )
 #: Which bodies and exciter the feeder summary talks about (``vibro.machine.*``).
 MACHINE_PARAMS = (
@@ -117,7 +120,7 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
     machine = params.resolve(spec, "machine", MACHINE_PARAMS, str(path))
     forces = [cls(name, params.resolve(spec, name, cls.PARAMS, str(path)), str(path))
               for name, cls in classes.items()]
-    for force in forces:
+    for force in sorted(forces, key=lambda f: f.SETS_INITIAL_STATE):  # a bulk load sees the finished machine
         try:
             force.configure(spec)
         except SceneError:
@@ -130,4 +133,8 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
         raise SceneError(f"{path}: MuJoCo cannot compile the scene: {exc}") from None
     if sim["timestep_s"] > 0:
         model.opt.timestep = sim["timestep_s"]
+    if sim["solver"] != "scene":
+        model.opt.solver = getattr(mujoco.mjtSolver, f"mjSOL_{sim['solver'].upper()}")
+    if sim["iterations"] > 0:
+        model.opt.iterations = int(sim["iterations"])
     return Scene(path, spec, model, forces, sim, machine, applied)

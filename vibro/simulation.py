@@ -66,6 +66,8 @@ class Simulation:
             force.bind(self.model, self.data)
         self.bodies = [b for b in (scene.machine["trough"], scene.machine["reactive_mass"])
                        if mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) >= 0]
+        # 3D frames hold the machine's bodies; a bulk load records its particles itself
+        self.frame_bodies = min([f.first_body for f in scene.forces if hasattr(f, "first_body")] or [self.model.nbody])
         self.reset()
 
     def reset(self) -> None:
@@ -73,7 +75,7 @@ class Simulation:
         if self.model.nkey > 0:
             mujoco.mj_resetDataKeyframe(self.model, self.data, 0)
         mujoco.mj_forward(self.model, self.data)
-        for force in self.scene.forces:
+        for force in sorted(self.scene.forces, key=lambda f: not f.SETS_INITIAL_STATE):
             force.reset(self.data)
 
     def channels(self) -> tuple[list[str], list[str]]:
@@ -107,14 +109,16 @@ class Simulation:
         every = self.frame_every
         nframes = (n + every - 1) // every if every else 0
         nwrap = int(d.ten_wrapnum.sum()) if m.ntendon else 0
-        body_pos = np.empty((nframes, m.nbody, 3))
-        body_quat = np.empty((nframes, m.nbody, 4))
+        nbody = self.frame_bodies
+        body_pos = np.empty((nframes, nbody, 3))
+        body_quat = np.empty((nframes, nbody, 4))
         wrap_pos = np.empty((nframes, nwrap, 3))
         xpos, xquat, wrap = d.xpos, d.xquat, d.wrap_xpos.reshape(-1, 3)[:nwrap]
         sample = _sampler(forces)
         bar = _progress_bar(n, self.dt) if progress else None
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         clear = any(f.ADDS_APPLIED_FORCES for f in forces)
+        observers = [f for f in forces if f.OBSERVES]
         start = wallclock.perf_counter()
         frame, done, i = 0, n, 0
         try:
@@ -130,11 +134,13 @@ class Simulation:
                 orientations[i] = xquat[lo:hi]
                 times[i] = d.time
                 if every and i % every == 0:
-                    body_pos[frame] = xpos
-                    body_quat[frame] = xquat
+                    body_pos[frame] = xpos[:nbody]
+                    body_quat[frame] = xquat[:nbody]
                     wrap_pos[frame] = wrap
                     frame += 1
                 step2(m, d)
+                for force in observers:
+                    force.observe(d)
                 if i % CHECK_EVERY == CHECK_EVERY - 1:
                     self._check(times[i - CHECK_EVERY + 1: i + 1], signals[i])
                     if bar is not None:

@@ -13,7 +13,7 @@ import platform
 import mujoco
 import numpy as np
 
-from vibro import periodic
+from vibro import periodic, transport
 from vibro.scene import Scene
 from vibro.simulation import Record, Simulation
 from vibro.vibrators import summarize_vibrators
@@ -69,6 +69,37 @@ def summarize(scene: Scene, rec: Record, axis: np.ndarray | None) -> dict:
 
 
 def _summarize(scene: Scene, rec: Record, axis: np.ndarray | None) -> dict:
+    out = _summarize_machine(scene, rec, axis)
+    load = bulk_load(scene)
+    if load is not None:
+        out["load"] = summarize_load(scene, load, rec)
+        out["load"].update(load.summary())
+    return out
+
+
+def bulk_load(scene: Scene):
+    """The scene's bulk load model, or None."""
+    return next((f for f in scene.forces if getattr(type(f), "TYPE", "") == "bulk_load"), None)
+
+
+def summarize_load(scene: Scene, load, rec: Record) -> dict:
+    """Transport figures of the bulk load; the drive frequency is the exciter's."""
+    dt = float(scene.model.opt.timestep)
+    exciter = scene.force(scene.machine["exciter"])
+    frequency = exciter.p.get("frequency_hz") if exciter is not None else None
+    if not frequency:
+        return {"error": f"no exciter frequency (machine.exciter = {scene.machine['exciter']!r})"}
+    origin, axes = load.initial_frame
+    tilt = math.atan2(-axes[2, 0], axes[0, 0])  # +x running downhill: alpha > 0
+    if rec.has(f"{exciter.name}.displacement_normal_m"):
+        normal = rec[f"{exciter.name}.displacement_normal_m"]
+    else:
+        trough = trough_positions(scene, rec)
+        normal = trough @ axes[:, 2] if trough is not None else None
+    return transport.summarize_transport(load, rec, dt, frequency, tilt, normal)
+
+
+def _summarize_machine(scene: Scene, rec: Record, axis: np.ndarray | None) -> dict:
     dt = float(scene.model.opt.timestep)
     out: dict = {
         "scene": str(scene.path),

@@ -1,0 +1,56 @@
+<!--
+  Transport study on a kinematically driven trough (no machine): a straight open trough
+  300 x 50 mm with 50 mm walls, moved harmonically by vibro (kinematic_drive) with
+  amplitude A = 0.4 mm at f = 50 Hz along the vibration angle beta = 30 deg to the bottom,
+  tilt alpha = 0: throw number Gamma = A w^2 sin(beta) / (g cos(alpha)) = 2.0 (hopping).
+
+  Load: 1000 glass-like spheres, r = 2 mm +-10 %, 2500 kg/m^3, mu = 0.5, e = 0.5,
+  poured over the first 100 mm of the bottom (bed about 3 diameters deep) and
+  recirculated: what leaves the discharge end re-enters at the inlet.
+
+  The particles and the trough's geoms are written by vibro when the scene is loaded
+  (plugins bulk_load and open_trough); the trough body here carries the default geometry.
+-->
+<mujoco model="trough_kinematic">
+  <compiler angle="degree" autolimits="true"/>
+  <option timestep="0.0002" integrator="implicitfast" solver="CG" iterations="10" tolerance="1e-6" gravity="0 0 -9.81" cone="elliptic"/>
+  <include file="../mjcf/feeder_defaults.xml"/>
+
+  <custom>
+    <text name="vibro.trough.plugin" data="open_trough"/>
+    <numeric name="vibro.trough.length_m" data="0.3"/>
+    <numeric name="vibro.trough.width_m" data="0.05"/>
+    <numeric name="vibro.trough.wall_height_m" data="0.05"/>
+
+    <text name="vibro.drive.plugin" data="kinematic_drive"/>
+    <numeric name="vibro.drive.amplitude_m" data="0.0004"/>
+    <numeric name="vibro.drive.frequency_hz" data="50"/>
+    <numeric name="vibro.drive.angle_deg" data="30"/>
+    <numeric name="vibro.drive.tilt_deg" data="0"/>
+
+    <text name="vibro.load.plugin" data="bulk_load"/>
+    <numeric name="vibro.load.count" data="1000"/>
+    <numeric name="vibro.load.radius_m" data="0.002"/>
+    <numeric name="vibro.load.radius_spread" data="0.1"/>
+    <numeric name="vibro.load.density_kg_m3" data="2500"/>
+    <numeric name="vibro.load.friction" data="0.5"/>
+    <numeric name="vibro.load.wall_friction" data="0.5"/>
+    <numeric name="vibro.load.restitution" data="0.5"/>
+    <numeric name="vibro.load.wall_restitution" data="0.5"/>
+    <numeric name="vibro.load.fill_length_m" data="0.1"/>
+    <text name="vibro.load.feed" data="recirculate"/>
+
+    <text name="vibro.machine.exciter" data="drive"/>
+    <numeric name="vibro.sim.duration_s" data="1"/>
+  </custom>
+
+  <worldbody>
+    <light pos="0.15 -0.5 0.8" dir="0 0.5 -1"/>
+    <body name="trough" pos="0 0 0.1">
+      <geom name="trough_bottom" class="surface" type="box" size="0.15 0.025 0.0025" pos="0.15 0 -0.0025"/>
+      <geom name="trough_wall_left" class="surface" type="box" size="0.15 0.0025 0.025" pos="0.15 0.0275 0.025"/>
+      <geom name="trough_wall_right" class="surface" type="box" size="0.15 0.0025 0.025" pos="0.15 -0.0275 0.025"/>
+      <geom name="trough_back_wall" class="surface" type="box" size="0.0025 0.025 0.025" pos="-0.0025 0 0.025"/>
+    </body>
+  </worldbody>
+</mujoco>

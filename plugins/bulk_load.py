@@ -16,7 +16,8 @@ at the inlet end. Every probe is in this frame, velocities relative to the troug
   top of the bed within ``hopper_length_m`` of the inlet; ``periodic`` -- it re-enters at
   the inlet with its y, height (raised if that spot is taken) and velocity; ``batch`` --
   it is parked far away, out of the simulation.
-- Probes, each step: mean velocity along the trough, share of particles out of contact,
+- Probes, each step: mean velocity along the trough, particle-steps spent in flight (a gap
+  in contact longer than ``TOUCH_STEPS`` steps, counted on landing),
   normal force of the load on the bottom, mass passed through the section ``section_m``
   upstream of the discharge end; snapshots of every particle's along-trough travel and
   height at ``snapshot_hz`` for the median and the profile over bed height.
@@ -44,7 +45,8 @@ GRAIN_SHAPES = 8          # distinct convex grains in a load of shape "grain"
 LATTICE_FILL = 0.6        # share of the pour lattice's sites that hold a particle
 SETTLED_SPEED = 0.01      # [m/s] settling ends when no particle moves faster
 PARK_DISTANCE = 100.0     # [m] where batch-mode particles go when they leave
-TOUCH_STEPS = 3           # out of contact for more steps than this: airborne (a soft contact chatters)
+TOUCH_STEPS = 10          # a flight: a gap in contact longer than this many steps ...
+FLIGHT_RISE = 0.01        # ... in which the particle rose more than this many radii (a soft contact chatters)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
 
 
@@ -76,7 +78,7 @@ class BulkLoad(ForceModel):
         Param("layers", "-", "layers of the velocity profile over bed height", 4.0, minimum=1.0),
         Param("bottom", "-", "box geom whose top face is the trough bottom", "trough_bottom", text=True),
     )
-    SIGNALS = (("velocity_m_s", "m/s"), ("airborne_fraction", "-"), ("normal_force_n", "N"),
+    SIGNALS = (("velocity_m_s", "m/s"), ("flight_particle_steps", "-"), ("normal_force_n", "N"),
                ("passed_mass_kg", "kg"), ("reentered", "-"))
     SETS_INITIAL_STATE = True
     OBSERVES = True
@@ -238,10 +240,14 @@ class BulkLoad(ForceModel):
         self.parked = np.zeros(self.n, dtype=bool)
         self.steps = 0
         self.last_contact = np.zeros(self.n, dtype=np.int64)
+        self.flight_steps = 0
         self.snap_time, self.snap_x, self.snap_z = [], [], []
         self.frames: list[tuple[float, np.ndarray, np.ndarray]] = []
         x, _, frame = self._relative(data)
         self.previous_x = x[:, 0].copy()
+        self.height = x[:, 2].copy()
+        self.rise = np.zeros(self.n)
+        self.contact_height = x[:, 2].copy()
         self.initial_frame = (frame[0].copy(), frame[1].copy())
         self.values = (0.0, 0.0, 0.0, 0.0, 0.0)
         self.velocity = 0.0
@@ -307,6 +313,8 @@ class BulkLoad(ForceModel):
             x, v, frame = self._relative(data)
             along = x[:, 0]
         self.previous_x = along.copy()
+        self.height = x[:, 2]
+        np.maximum(self.rise, self.height - self.contact_height, out=self.rise)
         self.velocity = float(v[live, 0].mean()) if live.any() else 0.0
         if self.steps % self.snapshot_every == 0:
             self.snap_time.append(data.time)
@@ -321,14 +329,17 @@ class BulkLoad(ForceModel):
         if ncon:
             pairs = data.contact.geom
             owner = self.geom_particle[pairs]
-            self.last_contact[owner[owner >= 0]] = self.steps
+            touching = np.unique(owner[owner >= 0])
+            gap = self.steps - self.last_contact[touching] - 1
+            flew = (gap > TOUCH_STEPS) & (self.rise[touching] > FLIGHT_RISE * self.top[touching])
+            self.flight_steps += int(gap[flew].sum())   # whole flights, counted on landing
+            self.last_contact[touching] = self.steps
+            self.rise[touching] = 0.0
+            self.contact_height[touching] = self.height[touching]
             on_bottom = (pairs == self.bottom).any(axis=1) & (data.contact.efc_address >= 0)
             if on_bottom.any():
                 normal = self._normal_force(data, np.flatnonzero(on_bottom))
-        live = ~self.parked
-        flying = self.steps - self.last_contact > TOUCH_STEPS
-        airborne = float(np.sum(flying & live)) / max(int(live.sum()), 1)
-        self.values = (self.velocity, airborne, normal, self.passed, float(self.reentered))
+        self.values = (self.velocity, float(self.flight_steps), normal, self.passed, float(self.reentered))
 
     def _normal_force(self, data, rows: np.ndarray) -> float:
         """Sum of the normal forces of the given contacts (pyramidal: sum of the edge forces)."""

@@ -13,7 +13,10 @@ dampratio (MuJoCo documentation, "Solver parameters").
   so MuJoCo rebounds faster than that formula says (e = 0.5 asked, 0.57 obtained at 10 steps
   per collision). The damping ratio is therefore found by bisection on MuJoCo itself: one
   sphere hitting a plane at ``CALIBRATION_SPEED`` with the run's time step must rebound with
-  e. tests/test_contact_map.py checks other impact speeds and sphere-sphere collisions.
+  e, averaged over where in a step the collision begins. tests/test_contact_map.py checks other impact speeds, sphere-sphere collisions and a
+  ball bouncing under gravity. This holds for elliptic friction cones (the particle
+  scenes' setting): with pyramidal cones the normal force runs through the pyramid's
+  edges, whose damping differs, and e = 0.5 comes out as 0.39.
 
 Friction: ``condim=3`` (sliding only) and mu as the first friction value; with a rolling
 resistance coefficient mu_r > 0, ``condim=6`` and MuJoCo's rolling friction (a length:
@@ -46,33 +49,42 @@ def linear_damping_ratio(restitution: float) -> float:
 
 
 def rebound(zeta: float, contact_time_s: float, timestep_s: float, speed: float = CALIBRATION_SPEED,
-            pair: str = "wall") -> float:
+            pair: str = "wall", phases: int = 4) -> float:
     """Coefficient of restitution MuJoCo gives: a 2 mm sphere hits a plane (``pair="wall"``)
-    or an equal free sphere at rest (``"sphere"``) at ``speed``, no gravity, no friction."""
-    model, data = _collision_model(pair, contact_time_s, zeta, timestep_s)
-    data.qvel[2] = -speed
-    touched = False
-    for _ in range(int(50 * contact_time_s / timestep_s) + 100):
-        mujoco.mj_step(model, data)
-        if data.ncon:
-            touched = True
-        elif touched:
-            break
-    if pair == "wall":
-        return float(data.qvel[2] / speed)
-    return float((data.qvel[2] - data.qvel[8]) / speed)  # separation / approach speed
+    or an equal free sphere (``"sphere"``) at ``speed``, under gravity, no friction.
+
+    A collision starts at some point inside a time step; the result is the mean over
+    ``phases`` starting gaps spread over one step's travel.
+    """
+    total = 0.0
+    for k in range(phases):
+        model, data = _collision_model(pair, contact_time_s, zeta, timestep_s, speed * timestep_s * (k + 0.5) / phases)
+        data.qvel[2] = -speed
+        touched = False
+        for _ in range(int(50 * contact_time_s / timestep_s) + 100):
+            mujoco.mj_step(model, data)
+            if data.ncon:
+                touched = True
+            elif touched:
+                break
+        if pair == "wall":
+            total += data.qvel[2] / speed
+        else:
+            total += (data.qvel[2] - data.qvel[8]) / speed  # separation / approach speed
+    return float(total / phases)
 
 
-def _collision_model(pair: str, contact_time_s: float, zeta: float, timestep_s: float):
+def _collision_model(pair: str, contact_time_s: float, zeta: float, timestep_s: float, gap: float):
     radius = 0.002
     omega = math.pi / contact_time_s
     contact = {"solref": [1.0 / (omega * zeta), zeta], "solimp": [IMPEDANCE, IMPEDANCE, 0.001, 0.5, 2.0],
                "friction": [0.0, 0.0, 0.0], "condim": 1}
     spec = mujoco.MjSpec()
     spec.option.timestep = timestep_s
-    spec.option.gravity = [0.0, 0.0, 0.0]
+    spec.option.gravity = [0.0, 0.0, -9.81]  # as in the scenes: it acts during the collision too
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    mover = spec.worldbody.add_body(pos=[0.0, 0.0, 3 * radius + 1e-7])
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    mover = spec.worldbody.add_body(pos=[0.0, 0.0, 3 * radius + gap])
     mover.add_freejoint()
     mover.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0], density=2500, **contact)
     if pair == "wall":

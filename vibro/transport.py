@@ -54,7 +54,7 @@ def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_
         "transport_window_s": [float(t0), float(t1)],
         "transport_velocity_mm_s": float(np.mean(velocity[window]) * 1e3),
         "transport_velocity_block_spread_mm_s": float(np.std(means[first:]) * 1e3) if len(means) > first + 1 else None,
-        "airborne_fraction": float(np.mean(rec[f"{name}.airborne_fraction"][window])),
+        "airborne_fraction": _airborne(rec[f"{name}.flight_particle_steps"][window], load.n),
         "normal_force_n": float(np.mean(rec[f"{name}.normal_force_n"][window])),
         "load_weight_normal_n": load.total_mass * G * math.cos(tilt_rad),
     }
@@ -64,6 +64,12 @@ def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_
     if trough_normal is not None:
         out.update(throw_number(trough_normal[window], dt, frequency_hz, tilt_rad))
     return out
+
+
+def _airborne(flight_steps: np.ndarray, count: int) -> float:
+    """Share of particle-time in flight over the window, from the running count of flight steps."""
+    steps = len(flight_steps) - 1
+    return float((flight_steps[-1] - flight_steps[0]) / (count * steps)) if steps > 0 else 0.0
 
 
 def throw_number(normal: np.ndarray, dt: float, frequency_hz: float, tilt_rad: float) -> dict:

@@ -1,0 +1,133 @@
+"""Speed of a particle bed on a kinematic trough: vibro against LIGGGHTS in the same run.
+
+The case of bench/peers/README.md: spheres r = 2 mm +-10 %, 2500 kg/m^3, mu = 0.5, e = 0.5,
+trough 50 mm wide, periodic along x over L = 0.1 m per 1000 particles (same bed depth for
+every N), f = 50 Hz, beta = 30 deg, throw number 2 (hopping). For N = 100, 1 000, 5 000:
+simulated seconds per wall second and particle-steps per second on one core, the step's
+profile from mjData.timer, and the transport velocity measured. The settled bed is cached
+and not timed (neither is LIGGGHTS's settling). The same N = 1 000 bed with MuJoCo's default
+solver settings (Newton, pyramidal cones, default impedance) gives the "before" profile.
+
+    python bench/transport_speed.py [--seconds 0.3] [--counts 100 1000 5000] [--no-peer]
+
+Writes bench/results/transport_speed.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import mujoco
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench" / "peers"))
+
+from vibro.scene import load  # noqa: E402
+from vibro.simulation import Simulation  # noqa: E402
+from vibro.summary import bulk_load, summarize_load, versions  # noqa: E402
+
+SCENE = ROOT / "scenes" / "trough_kinematic.xml"
+GAMMA = 2.0
+TIMERS = ("POS_COLLISION", "POS_MAKE", "CONSTRAINT", "VELOCITY", "ADVANCE", "POS_KINEMATICS")
+
+
+def bed(count: int, extra: list[str] | None = None) -> list[str]:
+    length = 0.1 * max(1.0, count / 1000.0)
+    amplitude = GAMMA * 9.81 / (0.5 * (2 * 3.141592653589793 * 50.0) ** 2)
+    return [f"load.count={count}", "load.feed=periodic", "trough.back_wall=0", f"trough.length_m={length}",
+            "load.fill_length_m=0", f"drive.amplitude_m={amplitude}", "load.restitution=0.5",
+            "load.wall_restitution=0.5"] + (extra or [])
+
+
+def run_vibro(count: int, seconds: float, naive: bool = False) -> dict:
+    """Time ``seconds`` of the vibrating bed (after a short transient) and read the profile."""
+    scene = load(SCENE, bed(count))
+    model = scene.model
+    if naive:  # MuJoCo's defaults: Newton, 100 iterations, tolerance 1e-8, pyramidal cones, solimp
+        model.geom_solimp[:] = [0.9, 0.95, 0.001, 0.5, 2.0]
+        model.opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
+        model.opt.iterations, model.opt.tolerance = 100, 1e-8
+        model.opt.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
+    sim = Simulation(scene, frame_rate_hz=0)
+    sim.run(0.02 if naive else 0.1)   # transient after the settled state
+    data = sim.data
+    for timer in data.timer:
+        timer.duration, timer.number = 0.0, 0
+    start = time.perf_counter()
+    record = sim.run(seconds)
+    wall = time.perf_counter() - start
+    steps = len(record.time)
+    profile = {name.lower(): data.timer[getattr(mujoco.mjtTimer, f"mjTIMER_{name}")].duration / steps * 1e3
+               for name in TIMERS}
+    profile["step"] = data.timer[mujoco.mjtTimer.mjTIMER_STEP].duration / steps * 1e3
+    profile["python_and_probes"] = wall / steps * 1e3 - profile["step"]
+    load_figures = summarize_load(scene, bulk_load(scene), record) if not naive else {}
+    return {"n": count, "settings": "mujoco defaults" if naive else "scene (CG, 10 iterations, elliptic)",
+            "timestep_s": model.opt.timestep, "steps": steps, "simulated_s": steps * model.opt.timestep,
+            "wall_s": wall, "sim_s_per_wall_s": steps * model.opt.timestep / wall,
+            "particle_steps_per_s": count * steps / wall, "contacts_at_end": int(data.ncon),
+            "profile_ms_per_step": profile,
+            "transport_velocity_mm_s": load_figures.get("transport_velocity_mm_s")}
+
+
+def run_peer(count: int, seconds: float) -> dict | None:
+    try:
+        import liggghts_peer
+    except ImportError:
+        return None
+    if not liggghts_peer.available():
+        print("LIGGGHTS not installed (apt-get install liggghts): peer skipped", file=sys.stderr)
+        return None
+    out = liggghts_peer.run_case(n=count, case="hopping", duration_s=seconds, average_s=seconds / 2,
+                                 radius_spread=0.1)
+    return {key: out.get(key) for key in ("n", "timestep_s", "steps", "simulated_s", "wall_s", "sim_s_per_wall_s",
+                                          "particle_steps_per_s", "transport_velocity_mm_s", "liggghts_version")}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=0.3, help="simulated seconds timed per case")
+    parser.add_argument("--counts", type=int, nargs="+", default=[100, 1000, 5000])
+    parser.add_argument("--no-peer", action="store_true", help="skip LIGGGHTS")
+    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "transport_speed.json"))
+    args = parser.parse_args(argv)
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    results = {"machine": {"platform": platform.platform(), "processor": platform.processor(),
+                           "cpus": os.cpu_count(), "python": platform.python_version()},
+               "versions": versions(), "case": {"gamma": GAMMA, "frequency_hz": 50.0, "beta_deg": 30.0,
+                                                "radius_m": 0.002, "radius_spread": 0.1, "seconds": args.seconds},
+               "vibro": [], "liggghts": [], "before": None}
+    for count in args.counts:
+        print(f"vibro N={count} ...", flush=True)
+        results["vibro"].append(run_vibro(count, args.seconds))
+        if not args.no_peer:
+            print(f"LIGGGHTS N={count} ...", flush=True)
+            peer = run_peer(count, max(args.seconds, 0.2))
+            if peer is not None:
+                results["liggghts"].append(peer)
+    if 1000 in args.counts:
+        print("vibro N=1000 with MuJoCo's default solver settings ...", flush=True)
+        results["before"] = run_vibro(1000, 0.004, naive=True)
+    for ours in results["vibro"]:
+        peer = next((p for p in results["liggghts"] if p["n"] == ours["n"]), None)
+        if peer:
+            ours["speed_ratio_vs_liggghts"] = ours["sim_s_per_wall_s"] / peer["sim_s_per_wall_s"]
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
+    for ours in results["vibro"]:
+        print(f"N={ours['n']:5d}: {ours['sim_s_per_wall_s']:.4f} sim s / wall s, "
+              f"{ours['particle_steps_per_s']:.3g} particle-steps/s, v = {ours['transport_velocity_mm_s']}"
+              + (f", x{ours['speed_ratio_vs_liggghts']:.2f} LIGGGHTS" if "speed_ratio_vs_liggghts" in ours else ""))
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,111 @@
+"""Transport of a bulk load on a vibrating trough against the material-point theory,
+conservation of mass, and the load's reaction on the trough bottom.
+
+References: vibro.point_theory (Blekhman / Goncharevich material-point theory, an independent
+event-driven integration that does not use MuJoCo), mass conservation in a recirculating
+loop, and the mean of the normal force over whole periods (= weight x cos(tilt), since the
+trough's mean acceleration is zero).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from vibro import point_theory
+from vibro.scene import load
+from vibro.summary import simulate
+
+from conftest import ROOT
+
+KINEMATIC = ROOT / "scenes" / "trough_kinematic.xml"
+BETA = math.radians(30.0)
+MU = 0.5
+
+
+def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seconds: float = 1.0) -> dict:
+    amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, BETA)
+    scene = load(KINEMATIC, [
+        "load.count=1", f"load.shape={shape}", "load.radius_spread=0", f"load.rolling_friction={rolling}",
+        "load.restitution=0.1", "load.wall_restitution=0.1", "load.fill_start_m=0.02", "load.fill_length_m=0.02",
+        "load.feed=periodic", "load.settle_s=0.1", f"drive.amplitude_m={amplitude}"])
+    summary, _ = simulate(scene, seconds)
+    return summary["load"]
+
+
+@pytest.mark.parametrize("gamma, tolerance", [(0.5, 0.10), (0.8, 0.10), (1.2, 0.10), (2.0, 0.10)])
+def test_single_block_follows_the_material_point_theory(gamma, tolerance):
+    # Reference: point_theory.simulate_point (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz,
+    # plastic impact); MuJoCo's cube (cannot roll), e = 0.1. Tolerance 10 % from sliding
+    # (Gamma 0.5, 0.8) through lift-off (1.2) to hopping (2.0).
+    ours = single_particle(gamma)
+    theory = point_theory.simulate_point(point_theory.amplitude_for_throw_number(gamma, 50.0, BETA), 50.0, BETA, 0.0, MU)
+    assert ours["throw_number"] == pytest.approx(gamma, rel=1e-3)  # from the simulated trough motion
+    assert ours["transport_velocity_mm_s"] == pytest.approx(theory.mean_velocity * 1e3, rel=tolerance)
+
+
+def test_no_flight_below_and_flight_above_lift_off():
+    # Reference: lift-off at Gamma = 1 (point theory); airborne share per the theory 0 at 0.5,
+    # 0.74 at Gamma = 2 (point_theory table), here within 0.1.
+    assert single_particle(0.5)["airborne_fraction"] < 0.02
+    theory = point_theory.simulate_point(point_theory.amplitude_for_throw_number(2.0, 50.0, BETA), 50.0, BETA, 0.0, MU)
+    assert single_particle(2.0)["airborne_fraction"] == pytest.approx(theory.flight_fraction, abs=0.1)
+
+
+def test_a_free_sphere_is_not_a_material_point():
+    # A free sphere on a plate vibrating in the sliding regime rolls: friction spins it
+    # instead of only dragging it, and the point theory does not describe it (docs/validation.md
+    # gives the numbers). Reference: the block, which follows the theory; the difference
+    # must be well outside that test's 10 %.
+    block = single_particle(0.8)["transport_velocity_mm_s"]
+    sphere = single_particle(0.8, shape="sphere")["transport_velocity_mm_s"]
+    assert abs(sphere - block) > 0.25 * abs(block)
+
+
+@pytest.fixture(scope="module")
+def bed():
+    scene = load(KINEMATIC, ["load.count=150", "load.fill_length_m=0.05", "trough.length_m=0.12",
+                             "load.hopper_length_m=0.03"])
+    summary, record = simulate(scene, 0.8)
+    return scene, summary["load"], record
+
+
+def test_bed_moves_forward_in_the_hopping_regime(bed):
+    _, figures, _ = bed
+    # Reference: the point theory's hopping velocity at Gamma = 2 (83.9 mm/s) and the LIGGGHTS
+    # bed (82 mm/s, bench/peers/README.md): a thin bed moves forward at that order; 40 % band.
+    assert figures["transport_velocity_mm_s"] == pytest.approx(84.0, rel=0.4)
+    # the scene's drive: A = 0.4 mm, 50 Hz, beta = 30 deg: Gamma = A w^2 sin(beta) / g = 2.012
+    assert figures["throw_number"] == pytest.approx(0.0004 * (2 * math.pi * 50) ** 2 * 0.5 / 9.81, rel=1e-3)
+    assert 0.3 < figures["airborne_fraction"] < 1.0
+    assert figures["bed_height_mm"] > 4.0  # at least one particle diameter
+
+
+def test_bed_presses_on_the_bottom_with_its_weight(bed):
+    _, figures, _ = bed
+    # Reference: mean normal force over whole periods = weight x cos(alpha); the side walls
+    # carry a little of it through friction: within 10 %.
+    assert figures["normal_force_n"] == pytest.approx(figures["load_weight_normal_n"], rel=0.10)
+
+
+def test_recirculating_flow_conserves_mass(bed):
+    scene, figures, record = bed
+    # Reference: mass conservation in the loop: the flow through the section equals
+    # M v / (length travelled per lap); a lap is the trough length less the re-entry point
+    # (0..hopper), so that length lies between L - hopper and L.
+    lap = (0.12 - 0.03, 0.12)
+    mass, v = figures["load_mass_kg"], figures["transport_velocity_mm_s"] * 1e-3
+    flow = figures["mass_flow_kg_h"] / 3600.0
+    assert mass * v / lap[1] * 0.8 < flow < mass * v / lap[0] * 1.2
+    assert figures["particles_reentered"] > 0
+    assert np.isfinite(record["load.passed_mass_kg"]).all()
+
+
+def test_profile_and_median_are_reported(bed):
+    _, figures, _ = bed
+    layers = [layer for layer in figures["velocity_profile"] if layer["velocity_mm_s"] is not None]
+    assert sum(layer["particles"] for layer in figures["velocity_profile"]) > 100
+    assert len(layers) >= 2
+    assert figures["transport_velocity_median_mm_s"] == pytest.approx(figures["transport_velocity_mm_s"], rel=0.5)

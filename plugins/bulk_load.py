@@ -47,6 +47,8 @@ SETTLED_SPEED = 0.01      # [m/s] settling ends when no particle moves faster
 PARK_DISTANCE = 100.0     # [m] where batch-mode particles go when they leave
 TOUCH_STEPS = 10          # a flight: a gap in contact longer than this many steps ...
 FLIGHT_RISE = 0.01        # ... in which the particle rose more than this many radii (a soft contact chatters)
+ARENA_BASE = 16 << 20        # [bytes] mjData arena: base ...
+ARENA_PER_PARTICLE = 16 << 10  # ... plus this per particle (contacts and constraint rows of a dense bed)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
 
 
@@ -115,6 +117,8 @@ class BulkLoad(ForceModel):
         world = origin + local @ frame.T
         self._add_particles(spec, world, frame, particle)
         self._extend_keyframes(spec, world, frame)
+        if spec.memory < 0:   # MuJoCo's guess of the arena grows as nbody^2: size it by contacts instead
+            spec.memory = ARENA_BASE + ARENA_PER_PARTICLE * self.n
         self.cache_key = hashlib.sha1((spec.to_xml() + mujoco.__version__).encode()).hexdigest()
 
     def _radii(self) -> np.ndarray:
@@ -243,6 +247,7 @@ class BulkLoad(ForceModel):
         self.flight_steps = 0
         self.snap_time, self.snap_x, self.snap_z = [], [], []
         self.frames: list[tuple[float, np.ndarray, np.ndarray]] = []
+        self.keep_frames = getattr(self, "keep_frames", True)
         x, _, frame = self._relative(data)
         self.previous_x = x[:, 0].copy()
         self.height = x[:, 2].copy()
@@ -253,17 +258,31 @@ class BulkLoad(ForceModel):
         self.velocity = 0.0
 
     def _settle(self, data: mujoco.MjData) -> None:
-        """Drop the poured bed with no excitation until it rests (cached on disk)."""
+        """Drop the poured bed with no excitation until it rests (cached on disk). The run
+        starts from the settled positions at rest, with MuJoCo's other state reset, so a
+        cached and a fresh start are the same run."""
         model = self.model
         path = _cache_dir() / f"settled-{self.cache_key}-{model.opt.timestep:.3e}-{self.p['settle_s']:g}.npz"
+        keep = data.qpos.copy()      # the machine's initial state
+        qpos = None
         if path.is_file():
             saved = np.load(path)
             if saved["qpos"].shape == data.qpos.shape:
-                data.qpos[:] = saved["qpos"]
-                data.qvel[:] = saved["qvel"]
-                data.time = 0.0
-                mujoco.mj_forward(model, data)
-                return
+                qpos = saved["qpos"]
+        if qpos is None:
+            qpos = self._settled_positions(data)
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                np.savez(path, qpos=qpos)
+            except OSError:
+                pass  # no cache is no error
+        mujoco.mj_resetData(model, data)
+        data.qpos[:] = keep
+        data.qpos[self.qadr[0]:self.qadr[0] + 7 * self.n] = qpos[self.qadr[0]:self.qadr[0] + 7 * self.n]
+        mujoco.mj_forward(model, data)
+
+    def _settled_positions(self, data: mujoco.MjData) -> np.ndarray:
+        model = self.model
         steps = int(self.p["settle_s"] / model.opt.timestep)
         check = max(1, int(0.01 / model.opt.timestep))
         for i in range(steps):
@@ -271,14 +290,7 @@ class BulkLoad(ForceModel):
             if i % check == check - 1 and i * model.opt.timestep > 0.1:
                 if np.abs(self.qvel[:, :3]).max() < SETTLED_SPEED:
                     break
-        data.time = 0.0
-        data.qvel[:] = 0.0 if not self.moving_trough else data.qvel
-        mujoco.mj_forward(model, data)
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            np.savez(path, qpos=data.qpos, qvel=data.qvel)
-        except OSError:
-            pass  # no cache is no error
+        return data.qpos.copy()
 
     def _frame(self, data) -> tuple[np.ndarray, np.ndarray]:
         """Origin and axes (columns) of the trough frame in the world, now."""
@@ -306,7 +318,8 @@ class BulkLoad(ForceModel):
         if crossed.any():
             forward = np.sign(along - self.previous_x)
             self.passed += float(np.sum((self.mass * forward)[crossed & live]))
-        out = live & ((along > self.length + self.top) | (x[:, 2] < -FELL_OFF)
+        behind = self.p["feed"] == "periodic"   # periodic: also wrap what leaves the inlet end backwards
+        out = live & ((along > self.length + self.top) | (behind & (along < -self.top)) | (x[:, 2] < -FELL_OFF)
                       | (np.abs(x[:, 1]) > self.width / 2 + FELL_OFF))
         if out.any():
             self._reenter(np.flatnonzero(out), x, frame, data)
@@ -320,6 +333,8 @@ class BulkLoad(ForceModel):
             self.snap_time.append(data.time)
             self.snap_x.append((along + self.offset).astype(np.float32))
             self.snap_z.append(np.where(live, x[:, 2], np.nan).astype(np.float32))
+            if self.keep_frames:   # world positions and velocity along the trough, for rerun
+                self.frames.append((data.time, self.qpos[:, :3].astype(np.float32), v[:, 0].astype(np.float32)))
         self.steps += 1
 
     def observe(self, data: mujoco.MjData) -> None:
@@ -366,7 +381,8 @@ class BulkLoad(ForceModel):
                 self.model.body_gravcomp[self.bodies[i]] = 1.0
                 continue
             if feed == "periodic":
-                target = np.array([x[i, 0] - self.length, x[i, 1], max(x[i, 2], self.top[i])])
+                shift = -self.length if x[i, 0] > 0 else self.length
+                target = np.array([x[i, 0] + shift, x[i, 1], max(x[i, 2], self.top[i])])
                 target[0] = min(max(target[0], self.top[i]), self.length)
                 keep_velocity = True
             else:
@@ -377,6 +393,7 @@ class BulkLoad(ForceModel):
                 keep_velocity = False
             target[2] = self._free_height(i, target, x)
             travel = x[i, 0] - target[0]
+            x[i] = target                       # later placements in this step see this one
             self.offset[i] += travel
             self.qpos[i, :3] = origin + axes @ target
             if not keep_velocity:

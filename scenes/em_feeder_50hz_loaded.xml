@@ -1,6 +1,6 @@
 <!--
   The 50 Hz electromagnetic feeder of em_feeder_50hz.xml carrying a bulk load:
-  400 spheres r = 5 mm +-10 % (2500 kg/m^3, 0.53 kg in all), mu = 0.5, e = 0.3, poured
+  400 spheres r = 5 mm +-10 % (2500 kg/m^3, 0.53 kg in all), time step 0.2 ms, mu = 0.5, e = 0.3, poured
   over the first 200 mm of the 800 x 200 mm trough and recirculated (what leaves the
   discharge end re-enters at the inlet). The load acts back on the trough through its
   contacts, so its mass detunes the machine (docs/validation.md, "Loaded feeder").
@@ -8,6 +8,11 @@
 <mujoco model="em_feeder_50hz_loaded">
   <include file="em_feeder_50hz.xml"/>
   <custom>
+    <!-- particle contacts: elliptic cones (the contact mapping's), CG capped at 10 iterations -->
+    <text name="vibro.sim.cone" data="elliptic"/>
+    <text name="vibro.sim.solver" data="CG"/>
+    <numeric name="vibro.sim.iterations" data="10"/>
+    <numeric name="vibro.sim.timestep_s" data="0.0002"/>
     <text name="vibro.load.plugin" data="bulk_load"/>
     <numeric name="vibro.load.count" data="400"/>
     <numeric name="vibro.load.radius_m" data="0.005"/>

@@ -128,6 +128,12 @@ def _measure(args, summary: dict) -> dict:
     return out
 
 
+def bulk_load(scene: Scene):
+    from vibro.summary import bulk_load as find
+
+    return find(scene)
+
+
 def _record(args, scene: Scene, record, axis) -> None:
     """Write the rerun recording; a viewer that cannot be reached is a clear error, not a traceback."""
     from vibro import rerun_log
@@ -142,11 +148,27 @@ def _record(args, scene: Scene, record, axis) -> None:
         rerun_log.log_model(stream, scene.model)
         rerun_log.log_record(stream, scene.model, record, axis=axis, exaggerate=args.exaggerate, extra=extra)
         rerun_log.log_trajectories(stream, paths, exaggerate=args.exaggerate)
+        load = bulk_load(scene)
+        if load is not None:
+            rerun_log.log_load(stream, load, record, shift=_drive_shift(scene, record), model=scene.model,
+                               trough=scene.machine["trough"])
         rerun_log.close(stream)
     except (RuntimeError, OSError) as exc:
         target = f"--save {args.save}" if args.save and not args.spawn else "--spawn"
         raise VibroError(f"{target}: rerun could not take the recording ({exc}); "
                          "the summary above and any --json/--csv output were written") from None
+
+
+def _drive_shift(scene: Scene, record):
+    """For a kinematic drive: t -> the trough's world displacement (its particles are simulated
+    in the trough's frame; the recording shows them in the lab frame). None otherwise."""
+    drive = scene.force(scene.machine["exciter"])
+    if drive is None or not record.has(f"{drive.name}.displacement_normal_m"):
+        return None
+    load = bulk_load(scene)
+    axes = load.initial_frame[1]
+    along, normal = record[f"{drive.name}.displacement_along_m"], record[f"{drive.name}.displacement_normal_m"]
+    return lambda t: (np.interp(t, record.time, along) * axes[:, 0] + np.interp(t, record.time, normal) * axes[:, 2])
 
 
 def cmd_modes(args) -> int:

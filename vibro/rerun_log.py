@@ -54,6 +54,8 @@ TITLES = {
     "rotor_speed_hz": "rotor speed [Hz]",
     "rotor_torque_nm": "motor torque [N m]",
     "phase_difference_deg": "rotor phase difference [deg]",
+    "transport": "transport velocity, mean over a period [mm/s]",
+    "mass_flow": "mass flow, mean over a period [kg/h]",
 }
 
 
@@ -128,7 +130,7 @@ def log_model(rec: rr.RecordingStream, model: mujoco.MjModel) -> None:
     """World geometry: every geom of group < 3 as a mesh under its body, plus the bodies' rest pose."""
     rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     for g in range(model.ngeom):
-        if model.geom_group[g] >= VISIBLE_GROUPS:
+        if model.geom_group[g] >= VISIBLE_GROUPS or is_particle(model, int(model.geom_bodyid[g])):
             continue
         mesh = geom_mesh(model, g)
         rgba = geom_rgba(model, g)
@@ -151,6 +153,8 @@ def _log_rest_pose(rec: rr.RecordingStream, model: mujoco.MjModel) -> None:
     mujoco.mj_kinematics(model, data)
     t0 = [_time_column(np.zeros(1))]
     for b in range(1, model.nbody):
+        if is_particle(model, b):
+            continue
         rec.send_columns(body_path(model, b), indexes=t0,
                          columns=rr.Transform3D.columns(translation=data.xpos[b][None],
                                                         quaternion=_xyzw(data.xquat[b])[None]))
@@ -241,9 +245,72 @@ def log_bodies(rec: rr.RecordingStream, model: mujoco.MjModel, record: Record, e
     pos = exaggerated(record.body_pos, exaggerate)
     quat = exaggerated_rotation(record.body_quat, exaggerate)
     times = [_time_column(record.frame_time)]
-    for b in range(1, model.nbody):
+    for b in range(1, min(model.nbody, pos.shape[1])):
         rec.send_columns(body_path(model, b), indexes=times,
                          columns=rr.Transform3D.columns(translation=pos[:, b], quaternion=_xyzw(quat[:, b])))
+
+
+def is_particle(model: mujoco.MjModel, b: int) -> bool:
+    """Bodies of a bulk load (``load/...``) are drawn as points by :func:`log_load`, not as meshes."""
+    return (model.body(b).name or "").startswith("load/")
+
+
+def log_load(rec: rr.RecordingStream, load, record: Record, shift=None, model: mujoco.MjModel | None = None,
+             trough: str = "trough") -> None:
+    """The bulk load: particles as points coloured by their velocity along the trough (blue
+    backwards, grey still, red forwards, full colour at 2x the mean), and the transport
+    velocity and mass flow as series (means over one vibration period).
+
+    shift: optional callable t -> (3,) world displacement added to the points (the lab-frame
+    motion of a kinematically driven trough, whose particles are simulated in its frame);
+    with ``model`` the body ``trough`` is moved by it too.
+    """
+    if load.frames:
+        times = np.array([f[0] for f in load.frames])
+        speed = np.stack([f[2] for f in load.frames])
+        points = np.stack([f[1] for f in load.frames])
+        if shift is not None:
+            points = points + np.stack([shift(t) for t in times])[:, None, :].astype(np.float32)
+        scale = max(float(np.abs(np.mean(speed))) * 2.0, 1e-3)
+        colours = _speed_colours(speed.ravel() / scale)
+        path = f"{WORLD}/load"
+        rec.log(path, rr.Points3D.from_fields(radii=np.asarray(load.top, dtype=np.float32)), static=True)
+        rec.send_columns(path, indexes=[_time_column(times)],
+                         columns=rr.Points3D.columns(positions=points.reshape(-1, 3), colors=colours)
+                         .partition([points.shape[1]] * len(times)))
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, trough) if model is not None else -1
+        if shift is not None and body > 0:
+            data = mujoco.MjData(model)
+            mujoco.mj_kinematics(model, data)
+            moved = data.xpos[body] + np.stack([shift(t) for t in times])
+            rec.send_columns(body_path(model, body), indexes=[_time_column(times)],
+                             columns=rr.Transform3D.columns(translation=moved,
+                                                            quaternion=np.tile(_xyzw(data.xquat[body]), (len(times), 1))))
+    if len(record.time) == 0:
+        return
+    name = load.name
+    dt = float(record.time[1] - record.time[0]) if len(record.time) > 1 else 1.0
+    period = max(1, int(round(getattr(load, "period_s", 0.02) / dt)))
+    kernel = np.ones(period) / period
+    velocity = np.convolve(record[f"{name}.velocity_m_s"], kernel, mode="valid") * 1e3
+    passed = record[f"{name}.passed_mass_kg"]
+    flow = (passed[period:] - passed[:-period]) / (period * dt) * 3600.0
+    step = max(1, period // 4)
+    t = record.time[period - 1::step][:len(velocity[::step])]
+    _series(rec, "/signals/transport/velocity_mm_s", "transport velocity [mm/s]", t, velocity[::step])
+    t = record.time[period::step][:len(flow[::step])]
+    _series(rec, "/signals/mass_flow/kg_h", "mass flow [kg/h]", t, flow[::step])
+    rec.send_blueprint(blueprint(record.channels, extra=("transport", "mass_flow")))
+    rec.flush()
+
+
+def _speed_colours(relative: np.ndarray) -> np.ndarray:
+    """RGB: grey at 0, towards red for +1 and blue for -1 (clipped)."""
+    r = np.clip(relative, -1.0, 1.0)[:, None]
+    grey = np.array([150, 150, 150], dtype=float)
+    red, blue = np.array([220, 40, 30], dtype=float), np.array([40, 80, 220], dtype=float)
+    colours = np.where(r >= 0, grey + r * (red - grey), grey - r * (blue - grey))
+    return np.round(colours).astype(np.uint8)
 
 
 def log_trajectories(rec: rr.RecordingStream, paths: dict[str, np.ndarray], exaggerate: float = 1.0) -> None:

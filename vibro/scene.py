@@ -22,6 +22,8 @@ SIM_PARAMS = (
     Param("solver", "-", "constraint solver (default: the scene's <option solver>)", "scene",
           choices=("scene", "Newton", "CG", "PGS")),
     Param("iterations", "-", "most solver iterations per step; 0: the scene's <option iterations>", 0.0, minimum=0.0),
+    Param("cone", "-", "friction cone (default: the scene's <option cone>)", "scene",
+          choices=("scene", "pyramidal", "elliptic")),
 )
 #: Which bodies and exciter the feeder summary talks about (``vibro.machine.*``).
 MACHINE_PARAMS = (
@@ -135,6 +137,8 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
         model.opt.timestep = sim["timestep_s"]
     if sim["solver"] != "scene":
         model.opt.solver = getattr(mujoco.mjtSolver, f"mjSOL_{sim['solver'].upper()}")
+    if sim["cone"] != "scene":
+        model.opt.cone = getattr(mujoco.mjtCone, f"mjCONE_{sim['cone'].upper()}")
     if sim["iterations"] > 0:
         model.opt.iterations = int(sim["iterations"])
     return Scene(path, spec, model, forces, sim, machine, applied)

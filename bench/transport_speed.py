@@ -106,7 +106,10 @@ def main(argv: list[str] | None = None) -> int:
                "vibro": [], "liggghts": [], "before": None}
     for count in args.counts:
         print(f"vibro N={count} ...", flush=True)
-        results["vibro"].append(run_vibro(count, args.seconds))
+        try:
+            results["vibro"].append(run_vibro(count, args.seconds))
+        except Exception as exc:  # keep the other sizes' figures
+            results["vibro"].append({"n": count, "error": str(exc)})
         if not args.no_peer:
             print(f"LIGGGHTS N={count} ...", flush=True)
             peer = run_peer(count, max(args.seconds, 0.2))
@@ -117,11 +120,11 @@ def main(argv: list[str] | None = None) -> int:
         results["before"] = run_vibro(1000, 0.004, naive=True)
     for ours in results["vibro"]:
         peer = next((p for p in results["liggghts"] if p["n"] == ours["n"]), None)
-        if peer:
+        if peer and "error" not in ours:
             ours["speed_ratio_vs_liggghts"] = ours["sim_s_per_wall_s"] / peer["sim_s_per_wall_s"]
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
-    for ours in results["vibro"]:
+    for ours in (r for r in results["vibro"] if "error" not in r):
         print(f"N={ours['n']:5d}: {ours['sim_s_per_wall_s']:.4f} sim s / wall s, "
               f"{ours['particle_steps_per_s']:.3g} particle-steps/s, v = {ours['transport_velocity_mm_s']}"
               + (f", x{ours['speed_ratio_vs_liggghts']:.2f} LIGGGHTS" if "speed_ratio_vs_liggghts" in ours else ""))

@@ -117,8 +117,8 @@ class BulkLoad(ForceModel):
         world = origin + local @ frame.T
         self._add_particles(spec, world, frame, particle)
         self._extend_keyframes(spec, world, frame)
-        if spec.memory < 0:   # MuJoCo's guess of the arena grows as nbody^2: size it by contacts instead
-            spec.memory = ARENA_BASE + ARENA_PER_PARTICLE * self.n
+        if spec.memory < 0:   # contacts and constraint rows, plus the broadphase's ngeom^2 scratch
+            spec.memory = ARENA_BASE + ARENA_PER_PARTICLE * self.n + 4 * (self.n + 64) ** 2
         self.cache_key = hashlib.sha1((spec.to_xml() + mujoco.__version__).encode()).hexdigest()
 
     def _radii(self) -> np.ndarray:
@@ -434,21 +434,24 @@ def _elongation(aspect: float) -> float:
 
 
 def _clump(r: float, aspect: float) -> tuple[float, float]:
-    """Two equal spheres, length/width = aspect, of (nearly) the volume of a sphere of radius r:
-    sphere radius and the offset of each centre from the middle."""
-    sphere = r / (aspect ** (1.0 / 3.0))
+    """Two equal spheres, length/width = aspect, whose union has the volume of a sphere of
+    radius r: the spheres' radius and the offset of each centre from the middle."""
+    sphere = r * (4.0 / 3.0 * math.pi / _union_volume(aspect)) ** (1.0 / 3.0)
     return sphere, (aspect - 1.0) * sphere
 
 
+def _union_volume(aspect: float) -> float:
+    """Volume of two unit spheres with centres 2 (aspect - 1) apart: 2 V - lens, where
+    lens = pi (4 + d)(2 - d)^2 / 12 for centre distance d < 2."""
+    d = 2.0 * (aspect - 1.0)
+    lens = math.pi * (4.0 + d) * (2.0 - d) ** 2 / 12.0 if d < 2.0 else 0.0
+    return 2.0 * 4.0 / 3.0 * math.pi - lens
+
+
 def _clump_density_factor(aspect: float) -> float:
-    """Geom density factor so that two overlapping spheres (MuJoCo counts the lens twice)
-    weigh as much as their union: V_union / (2 V_sphere), lens = pi (4r + d)(2r - d)^2 / 12."""
-    d = 2.0 * (aspect - 1.0)           # centre distance for sphere radius 1
-    if d >= 2.0:
-        return 1.0
-    lens = math.pi * (4.0 + d) * (2.0 - d) ** 2 / 12.0
-    sphere = 4.0 / 3.0 * math.pi
-    return (2 * sphere - lens) / (2 * sphere)
+    """Geom density factor so that the two overlapping spheres (MuJoCo counts the lens twice)
+    weigh as much as their union: V_union / (2 V_sphere)."""
+    return _union_volume(aspect) / (2.0 * 4.0 / 3.0 * math.pi)
 
 
 def _add_grain_meshes(spec, aspect: float, radii: np.ndarray, rng) -> list[str]:

@@ -245,6 +245,7 @@ class BulkLoad(ForceModel):
         self.steps = 0
         self.last_contact = np.zeros(self.n, dtype=np.int64)
         self.flight_steps = 0
+        self._touch = np.zeros(self.n, dtype=bool)
         self.snap_time, self.snap_x, self.snap_z = [], [], []
         self.frames: list[tuple[float, np.ndarray, np.ndarray]] = []
         self.keep_frames = getattr(self, "keep_frames", True)
@@ -344,7 +345,9 @@ class BulkLoad(ForceModel):
         if ncon:
             pairs = data.contact.geom
             owner = self.geom_particle[pairs]
-            touching = np.unique(owner[owner >= 0])
+            self._touch[:] = False
+            self._touch[owner[owner >= 0]] = True
+            touching = np.flatnonzero(self._touch)
             gap = self.steps - self.last_contact[touching] - 1
             flew = (gap > TOUCH_STEPS) & (self.rise[touching] > FLIGHT_RISE * self.top[touching])
             self.flight_steps += int(gap[flew].sum())   # whole flights, counted on landing

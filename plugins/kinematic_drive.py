@@ -47,8 +47,13 @@ class KinematicDrive(ForceModel):
             raise SceneError(f"{self.source}: {self.name!r}: body {self.p['trough']!r} must be fixed "
                              "(no joints) for a kinematic drive")
         free = np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)
-        self.dofs = model.jnt_dofadr[free][:, None] + np.arange(3)          # translational dofs
+        first = int(model.jnt_dofadr[free[0]]) if free.size else 0
         self.masses = model.body_mass[model.jnt_bodyid[free]][:, None]
+        if free.size and np.all(np.diff(model.jnt_dofadr[free]) == 6):  # one block of free bodies: a view
+            self.translations = data.qfrc_applied[first:first + 6 * free.size].reshape(free.size, 6)[:, :3]
+        else:
+            self.translations = None
+            self.dofs = model.jnt_dofadr[free][:, None] + np.arange(3)      # translational dofs
         self.omega = 2.0 * math.pi * self.p["frequency_hz"]
         beta = math.radians(self.p["angle_deg"])
         self.cos_beta, self.sin_beta = math.cos(beta), math.sin(beta)
@@ -68,7 +73,10 @@ class KinematicDrive(ForceModel):
     def apply(self, data: mujoco.MjData) -> None:
         self.s = self.p["amplitude_m"] * math.sin(self.omega * data.time)
         inertial = -self.acceleration(data.time) * self.direction           # -a(t) per unit mass
-        self._qfrc[self.dofs] += self.masses * inertial
+        if self.translations is not None:
+            self.translations += self.masses * inertial
+        else:
+            self._qfrc[self.dofs] += self.masses * inertial
 
     def sample(self) -> tuple[float, ...]:
         return (self.s * self.cos_beta, self.s * self.sin_beta)

@@ -58,7 +58,13 @@ def _value(scene: Scene, namespace: str, param) -> object:
 def format_text(info: dict) -> str:
     """The inventory as a few aligned lines for a terminal."""
     lines = [f"scene {info['scene']}  (timestep {info['timestep_s']:g} s, {info['integrator']})", "bodies:"]
-    lines += [f"  {b['name']:<20} {b['mass_kg']:9.3f} kg  in {b['parent']}, {b['joints']} joints" for b in info["bodies"]]
+    machine = [b for b in info["bodies"] if not b["name"].startswith("load/")]
+    particles = [b for b in info["bodies"] if b["name"].startswith("load/")]
+    lines += [f"  {b['name']:<20} {b['mass_kg']:9.3f} kg  in {b['parent']}, {b['joints']} joints" for b in machine]
+    if particles:
+        masses = [b["mass_kg"] for b in particles]
+        lines.append(f"  load/*: {len(particles)} particles, {sum(masses):.4g} kg in all "
+                     f"({min(masses) * 1e3:.3g}-{max(masses) * 1e3:.3g} g each)")
     lines.append("elastic elements:")
     lines += [f"  tendon {t['name']:<16} k = {t['stiffness_n_m']:.6g} N/m, c = {t['damping_n_s_m']:.4g} N s/m, "
               f"rest length {t['rest_length_m'][0]:.4g} m" for t in info["tendon_springs"]]

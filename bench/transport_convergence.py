@@ -32,9 +32,10 @@ from vibro.summary import bulk_load, summarize_load, versions  # noqa: E402
 CASES = {"hopping": 2.0, "sliding": 0.8}
 
 
-def run(gamma: float, seconds: float, timestep: float = 2e-4, seed: int = 1) -> dict:
+def run(gamma: float, seconds: float, timestep: float = 2e-4, seed: int = 1, contact_time: float = 0.0) -> dict:
     amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, np.radians(30.0))
-    scene = load(SCENE, bed(1000, [f"drive.amplitude_m={amplitude}", f"sim.timestep_s={timestep}", f"load.seed={seed}"]))
+    scene = load(SCENE, bed(1000, [f"drive.amplitude_m={amplitude}", f"sim.timestep_s={timestep}", f"load.seed={seed}",
+                                   f"load.contact_time_s={contact_time}"]))
     sim = Simulation(scene, frame_rate_hz=0)
     start = time.perf_counter()
     record = sim.run(seconds)
@@ -46,6 +47,7 @@ def run(gamma: float, seconds: float, timestep: float = 2e-4, seed: int = 1) -> 
     half = velocity[n // 2 // per_period * per_period:n]
     quarter = velocity[3 * n // 4 // per_period * per_period:n]
     return {"gamma": gamma, "timestep_s": timestep, "seed": seed, "seconds": seconds, "wall_s": wall,
+            "contact_time_s": contact_time or 10 * timestep,
             "transport_velocity_mm_s": figures["transport_velocity_mm_s"],
             "last_half_mm_s": float(half.mean() * 1e3), "last_quarter_mm_s": float(quarter.mean() * 1e3),
             "block_spread_mm_s": figures["transport_velocity_block_spread_mm_s"],
@@ -57,17 +59,22 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
+    parser.add_argument("--contact-time", type=float, default=0.0,
+                        help="collision duration held fixed while the step changes [s]; 0: 10 steps (changes with it)")
+    parser.add_argument("--timesteps", type=float, nargs="+", default=[2e-4, 1e-4, 4e-4])
+    parser.add_argument("--seeds", type=int, nargs="*", default=[2, 3], help="further pour seeds at the first time step")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "transport_convergence.json"))
     args = parser.parse_args(argv)
     runs = []
     for case in args.cases:
         gamma = CASES[case]
-        for timestep in (2e-4, 1e-4, 4e-4):
+        for timestep in args.timesteps:
             print(f"{case}: dt = {timestep:g} s", flush=True)
-            runs.append(dict(run(gamma, args.seconds, timestep), case=case))
-        for seed in (2, 3):
+            runs.append(dict(run(gamma, args.seconds, timestep, contact_time=args.contact_time), case=case))
+        for seed in args.seeds:
             print(f"{case}: seed {seed}", flush=True)
-            runs.append(dict(run(gamma, args.seconds, seed=seed), case=case))
+            runs.append(dict(run(gamma, args.seconds, args.timesteps[0], seed=seed, contact_time=args.contact_time),
+                             case=case))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps({"versions": versions(), "runs": runs}, indent=2) + "\n")
     for r in runs:

@@ -91,12 +91,36 @@ def summarize_load(scene: Scene, load, rec: Record) -> dict:
         return {"error": f"no exciter frequency (machine.exciter = {scene.machine['exciter']!r})"}
     origin, axes = load.initial_frame
     tilt = math.atan2(-axes[2, 0], axes[0, 0])  # +x running downhill: alpha > 0
+    local = None
     if rec.has(f"{exciter.name}.displacement_normal_m"):
         normal = rec[f"{exciter.name}.displacement_normal_m"]
     else:
-        trough = trough_positions(scene, rec)
-        normal = trough @ axes[:, 2] if trough is not None else None
-    return transport.summarize_transport(load, rec, dt, frequency, tilt, normal)
+        local = bottom_point_motion(scene, load, rec, origin, axes)
+        normal = local[:, 2] if local is not None else None
+    out = transport.summarize_transport(load, rec, dt, frequency, tilt, normal)
+    if local is not None:
+        out.update(transport.local_vibration(local[:, [0, 2]], dt, frequency))
+    return out
+
+
+def bottom_point_motion(scene: Scene, load, rec: Record, origin: np.ndarray, axes: np.ndarray) -> np.ndarray | None:
+    """Displacement (trough axes, per step) of the bottom point under the middle of the bed at the
+    start: the motion the material feels, rocking of the trough included."""
+    body = scene.machine["trough"]
+    if not rec.has(f"{body}.quat_w"):
+        return None
+    pos = trough_positions(scene, rec)
+    quat = np.column_stack([rec[f"{body}.quat_{c}"] for c in "wxyz"])
+    middle = origin + axes @ np.array([float(np.nanmedian(load.snap_x[0])) if load.snap_x else 0.0, 0.0, 0.0])
+    rot0 = np.empty(9)
+    mujoco.mju_quat2Mat(rot0, quat[0])
+    arm = rot0.reshape(3, 3).T @ (middle - pos[0])           # the point in the trough body's frame
+    points = np.empty_like(pos)
+    rot = np.empty(9)
+    for i, q in enumerate(quat):
+        mujoco.mju_quat2Mat(rot, q)
+        points[i] = pos[i] + rot.reshape(3, 3) @ arm
+    return (points - points[0]) @ axes
 
 
 def _summarize_machine(scene: Scene, rec: Record, axis: np.ndarray | None) -> dict:

@@ -84,6 +84,20 @@ def throw_number(normal: np.ndarray, dt: float, frequency_hz: float, tilt_rad: f
             "throw_number": amplitude * omega**2 / (G * math.cos(tilt_rad))}
 
 
+def local_vibration(motion: np.ndarray, dt: float, frequency_hz: float) -> dict:
+    """Amplitude and vibration angle (to the bottom) of a trough point's motion in the trough's
+    x-z plane (n, 2), from the fundamental's harmonic fit: the major axis of its ellipse."""
+    t = np.arange(len(motion)) * dt
+    omega = 2.0 * math.pi * frequency_hz
+    basis = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)])
+    coef, *_ = np.linalg.lstsq(basis, motion, rcond=None)
+    _, singular, vt = np.linalg.svd(coef[:2])             # rows: sin and cos parts of (x, z)
+    direction = vt[0] if vt[0][0] >= 0 else -vt[0]
+    return {"bed_point_amplitude_mm": float(singular[0] * 1e3),     # semi-major axis of the ellipse
+            "bed_point_vibration_angle_deg": math.degrees(math.atan2(direction[1], direction[0])),
+            "bed_point_ellipse_ratio": float(singular[1] / singular[0]) if singular[0] > 0 else 0.0}
+
+
 def _particle_figures(load, t0: float, t1: float, period: float) -> dict:
     """Median velocity, profile over bed height and bed height from the load's snapshots."""
     times = np.asarray(load.snap_time)

@@ -407,16 +407,20 @@ class BulkLoad(ForceModel):
         mujoco.mj_kinematics(self.model, data)
 
     def _free_height(self, i: int, target: np.ndarray, x: np.ndarray) -> float:
-        """Lowest height at ``target``'s (x, y) where particle i overlaps no other particle."""
-        reach = self.top + self.top[i]
-        near = np.hypot(x[:, 0] - target[0], x[:, 1] - target[1]) < reach
+        """Lowest height from ``target``'s up, at its (x, y), where particle i overlaps no other
+        particle: the target height itself, or resting on one of the particles around it."""
+        reach = (self.top + self.top[i]) * 1.02
+        lateral = np.hypot(x[:, 0] - target[0], x[:, 1] - target[1])
+        near = (lateral < reach) & ~self.parked
         near[i] = False
-        near &= ~self.parked
         if not near.any():
             return float(target[2])
-        lateral = np.hypot(x[near, 0] - target[0], x[near, 1] - target[1])
-        clear = x[near, 2] + np.sqrt(np.maximum(reach[near] ** 2 - lateral**2, 0.0)) * 1.02
-        return float(max(target[2], clear.max()))
+        zs, rs, ls = x[near, 2], reach[near], lateral[near]
+        candidates = np.concatenate([[target[2]], zs + np.sqrt(np.maximum(rs**2 - ls**2, 0.0))])
+        for z in np.sort(candidates[candidates >= target[2]]):
+            if np.all(ls**2 + (zs - z) ** 2 >= rs**2 * 0.999):
+                return float(z)
+        return float(candidates.max())
 
     def sample(self) -> tuple[float, ...]:
         return self.values

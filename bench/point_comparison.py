@@ -16,11 +16,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
 
-from test_transport import single_particle  # noqa: E402
 from vibro import point_theory  # noqa: E402
 from vibro.summary import versions  # noqa: E402
+from vibro.validation import single_particle  # noqa: E402
 
 GAMMAS = (0.5, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0)
 BETA = math.radians(30.0)

@@ -115,8 +115,8 @@ class BulkLoad(ForceModel):
         self.length, self.width = length, width
         local = self._pour(length, width)
         world = origin + local @ frame.T
-        self._add_particles(spec, world, frame, particle)
-        self._extend_keyframes(spec, world, frame)
+        self._add_particles(spec, world, particle)
+        self._extend_keyframes(spec, world)
         if spec.memory < 0:   # contacts and constraint rows, plus the broadphase's ngeom^2 scratch
             spec.memory = ARENA_BASE + ARENA_PER_PARTICLE * self.n + 4 * (self.n + 64) ** 2
         self.cache_key = hashlib.sha1((spec.to_xml() + mujoco.__version__).encode()).hexdigest()
@@ -157,7 +157,7 @@ class BulkLoad(ForceModel):
         chosen += rng.uniform(-0.05, 0.05, chosen.shape) * bound  # gaps stay >= 0.02 r
         return chosen
 
-    def _add_particles(self, spec, world: np.ndarray, frame: np.ndarray, law) -> None:
+    def _add_particles(self, spec, world: np.ndarray, law) -> None:
         p = self.p
         rng = np.random.default_rng(int(p["seed"]) + 104729)
         kwargs = law.geom_kwargs()
@@ -191,7 +191,7 @@ class BulkLoad(ForceModel):
                     setattr(geom, key, value)
                 geom.priority = 1
 
-    def _extend_keyframes(self, spec, world: np.ndarray, frame: np.ndarray) -> None:
+    def _extend_keyframes(self, spec, world: np.ndarray) -> None:
         """Keyframes of the machine get the particles' poured positions appended."""
         if not spec.keys:
             return

@@ -37,7 +37,7 @@ def drop_apexes(restitution: float, height: float = 0.02, bounces: int = 2) -> l
     ball.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.002, 0, 0], density=2500, **law.geom_kwargs())
     model = spec.compile()
     data = mujoco.MjData(model)
-    apexes, rising, last = [], False, data.qpos[2]
+    apexes, rising = [], False
     for _ in range(int(2.0 / DT)):
         mujoco.mj_step(model, data)
         if data.qvel[2] > 0:

@@ -17,22 +17,13 @@ import pytest
 from vibro import point_theory
 from vibro.scene import load
 from vibro.summary import simulate
+from vibro.validation import single_particle
 
 from conftest import ROOT
 
 KINEMATIC = ROOT / "scenes" / "trough_kinematic.xml"
 BETA = math.radians(30.0)
 MU = 0.5
-
-
-def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seconds: float = 1.0) -> dict:
-    amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, BETA)
-    scene = load(KINEMATIC, [
-        "load.count=1", f"load.shape={shape}", "load.radius_spread=0", f"load.rolling_friction={rolling}",
-        "load.restitution=0.1", "load.wall_restitution=0.1", "load.fill_start_m=0.02", "load.fill_length_m=0.02",
-        "load.feed=periodic", "load.settle_s=0.1", f"drive.amplitude_m={amplitude}"])
-    summary, _ = simulate(scene, seconds)
-    return summary["load"]
 
 
 @pytest.mark.parametrize("gamma, tolerance", [(0.5, 0.10), (0.8, 0.10), (1.2, 0.10), (2.0, 0.10)])

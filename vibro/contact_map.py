@@ -42,12 +42,6 @@ CALIBRATION_SPEED = 0.3
 MIN_RESTITUTION = 0.01
 
 
-def linear_damping_ratio(restitution: float) -> float:
-    """zeta of a linear spring-dashpot with the coefficient of restitution e (0 < e < 1)."""
-    log_e = math.log(restitution)
-    return -log_e / math.sqrt(math.pi**2 + log_e**2)
-
-
 def rebound(zeta: float, contact_time_s: float, timestep_s: float, speed: float = CALIBRATION_SPEED,
             pair: str = "wall", phases: int = 4) -> float:
     """Coefficient of restitution MuJoCo gives: a 2 mm sphere hits a plane (``pair="wall"``)

@@ -24,6 +24,7 @@ from vibro.summary import simulate
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 BETA = math.radians(20.0)
 AXIS = np.array([math.cos(BETA), 0.0, math.sin(BETA)])
+POINT_BETA = math.radians(30.0)  # vibration angle of the material-point checks
 
 
 def row(check: str, quantity: str, ours: float, reference: float, tolerance: float, source: str,
@@ -238,6 +239,39 @@ def table2_sync_torque() -> list[dict]:
     return rows
 
 
+def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seconds: float = 1.0,
+                    extra: list[str] | None = None) -> dict:
+    """Load figures of one particle (e = 0.1) on the kinematic trough at throw number gamma
+    (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz)."""
+    from vibro import point_theory
+
+    amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA)
+    scene = load(SCENES / "trough_kinematic.xml", [
+        "load.count=1", f"load.shape={shape}", "load.radius_spread=0", f"load.rolling_friction={rolling}",
+        "load.restitution=0.1", "load.wall_restitution=0.1", "load.fill_start_m=0.02", "load.fill_length_m=0.02",
+        "load.feed=periodic", "load.settle_s=0.1", f"drive.amplitude_m={amplitude}"] + (extra or []))
+    summary, _ = run(scene, seconds)
+    return summary["load"]
+
+
+def material_point() -> list[dict]:
+    """A cube on the kinematically vibrating trough against the material-point theory."""
+    from vibro import point_theory
+
+    rows = []
+    source = "material-point theory (Blekhman; Goncharevich), vibro.point_theory"
+    for gamma in (0.8, 2.0):
+        theory = point_theory.simulate_point(point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA),
+                                             50.0, POINT_BETA, 0.0, 0.5)
+        ours = single_particle(gamma)
+        rows.append(row(f"cube on the trough, Gamma {gamma:g}", "transport velocity [mm/s]",
+                        ours["transport_velocity_mm_s"], theory.mean_velocity * 1e3, 0.10, source))
+        if gamma > 1:
+            rows.append(row(f"cube on the trough, Gamma {gamma:g}", "airborne share [-]",
+                            ours["airborne_fraction"], theory.flight_fraction, 0.10, source, absolute=True))
+    return rows
+
+
 #: cases that take minutes, run only when named (``vibro validate --case NAME``)
 SLOW_CASES = {"table2_sync_torque": table2_sync_torque}
 
@@ -251,6 +285,7 @@ CASES = {
     "feeder_tuning": feeder_tuning,
     "inertial_conveyor": inertial_conveyor,
     "suspension_decay": suspension_decay,
+    "material_point": material_point,
 }
 
 

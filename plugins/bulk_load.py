@@ -109,8 +109,7 @@ class BulkLoad(ForceModel):
                                           p["rolling_friction"], float(np.mean(self.radii)))
         wall = contact_map.ContactLaw(p["wall_restitution"], p["wall_friction"], contact_time, timestep,
                                       p["rolling_friction"], float(np.mean(self.radii)))
-        self.trough_body = _trough_body_of(spec, bottom)
-        self._dress_trough(spec, self.trough_body, wall)
+        self._dress_trough(spec, _trough_body_of(spec, bottom), wall)
         origin, frame, length, width = _bottom_frame(spec, bottom)
         self.length, self.width = length, width
         local = self._pour(length, width)
@@ -233,10 +232,10 @@ class BulkLoad(ForceModel):
         self.model, self.data = model, data
         self.elliptic = model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
         self._vel6 = np.zeros(6)
-        self.moving_trough = bool(model.body_dofnum[model.body_rootid[model.geom_bodyid[self.bottom]]]) \
-            or model.body_weldid[model.geom_bodyid[self.bottom]] != 0
+        self.moving_trough = model.body_weldid[model.geom_bodyid[self.bottom]] != 0  # not welded to the world
 
     def reset(self, data: mujoco.MjData) -> None:
+        self.model.body_gravcomp[self.bodies] = 0.0   # a batch run parks the particles that left
         self._settle(data)
         self.offset = np.zeros(self.n)            # along-trough travel added by re-entries [m]
         self.passed = 0.0
@@ -248,7 +247,6 @@ class BulkLoad(ForceModel):
         self._touch = np.zeros(self.n, dtype=bool)
         self.snap_time, self.snap_x, self.snap_z = [], [], []
         self.frames: list[tuple[float, np.ndarray, np.ndarray]] = []
-        self.keep_frames = getattr(self, "keep_frames", True)
         x, _, frame = self._relative(data)
         self.previous_x = x[:, 0].copy()
         self.height = x[:, 2].copy()
@@ -334,8 +332,8 @@ class BulkLoad(ForceModel):
             self.snap_time.append(data.time)
             self.snap_x.append((along + self.offset).astype(np.float32))
             self.snap_z.append(np.where(live, x[:, 2], np.nan).astype(np.float32))
-            if self.keep_frames:   # world positions and velocity along the trough, for rerun
-                self.frames.append((data.time, self.qpos[:, :3].astype(np.float32), v[:, 0].astype(np.float32)))
+            # world positions and velocity along the trough, for rerun
+            self.frames.append((data.time, self.qpos[:, :3].astype(np.float32), v[:, 0].astype(np.float32)))
         self.steps += 1
 
     def observe(self, data: mujoco.MjData) -> None:
@@ -504,7 +502,7 @@ def _trough_body_of(spec: mujoco.MjSpec, geom) -> mujoco.MjsBody:
 def _bottom_frame(spec: mujoco.MjSpec, bottom) -> tuple[np.ndarray, np.ndarray, float, float]:
     """World origin (inlet end of the top face) and axes of the trough frame at the initial pose,
     and the bottom's length and width, from a compiled copy of the scene."""
-    model = spec.copy().compile() if hasattr(spec, "copy") else spec.compile()
+    model = spec.copy().compile()
     data = mujoco.MjData(model)
     if model.nkey:
         mujoco.mj_resetDataKeyframe(model, data, 0)

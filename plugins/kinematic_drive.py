@@ -43,7 +43,7 @@ class KinematicDrive(ForceModel):
 
     def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         tid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, self.p["trough"])
-        if model.body_dofnum[tid] or model.body_weldid[tid] != 0:
+        if model.body_weldid[tid] != 0:  # moves with some joint
             raise SceneError(f"{self.source}: {self.name!r}: body {self.p['trough']!r} must be fixed "
                              "(no joints) for a kinematic drive")
         free = np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)

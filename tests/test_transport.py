@@ -70,8 +70,9 @@ def test_bed_moves_forward_in_the_hopping_regime(bed):
     assert figures["transport_velocity_mm_s"] == pytest.approx(84.0, rel=0.4)
     # the scene's drive: A = 0.4 mm, 50 Hz, beta = 30 deg: Gamma = A w^2 sin(beta) / g = 2.012
     assert figures["throw_number"] == pytest.approx(0.0004 * (2 * math.pi * 50) ** 2 * 0.5 / 9.81, rel=1e-3)
+    # a bed flies less than the point (flight share 0.74 at Gamma 2, point_theory) but flies
     assert 0.3 < figures["airborne_fraction"] < 1.0
-    assert figures["bed_height_mm"] > 4.0  # at least one particle diameter
+    assert figures["bed_height_mm"] > 4.0  # 150 spheres of 4 mm over 50 x 50 mm: at least one diameter
 
 
 def test_bed_presses_on_the_bottom_with_its_weight(bed):

@@ -128,15 +128,10 @@ def _measure(args, summary: dict) -> dict:
     return out
 
 
-def bulk_load(scene: Scene):
-    from vibro.summary import bulk_load as find
-
-    return find(scene)
-
-
 def _record(args, scene: Scene, record, axis) -> None:
     """Write the rerun recording; a viewer that cannot be reached is a clear error, not a traceback."""
     from vibro import rerun_log
+    from vibro.summary import bulk_load
     from vibro.vibrators import fastening_points, phase_difference, point_positions
 
     phase = phase_difference(scene, record)
@@ -165,8 +160,9 @@ def _drive_shift(scene: Scene, record):
     drive = scene.force(scene.machine["exciter"])
     if drive is None or not record.has(f"{drive.name}.displacement_normal_m"):
         return None
-    load = bulk_load(scene)
-    axes = load.initial_frame[1]
+    from vibro.summary import bulk_load
+
+    axes = bulk_load(scene).initial_frame[1]
     along, normal = record[f"{drive.name}.displacement_along_m"], record[f"{drive.name}.displacement_normal_m"]
     return lambda t: (np.interp(t, record.time, along) * axes[:, 0] + np.interp(t, record.time, normal) * axes[:, 2])
 

@@ -131,3 +131,10 @@ def free_decay(x: np.ndarray, dt: float, cycles: int = 10, floor: float = 0.05) 
             "psi": 2.0 * delta,
             "frequency_hz": n / ((used[-1] - used[0]) * dt),
             "cycles": n}
+
+
+def fit_harmonic(alphas_deg, values) -> np.ndarray:
+    """(a, b, c) of values ~ a + b cos(alpha) + c sin(alpha) by least squares."""
+    alpha = np.radians(np.asarray(alphas_deg, dtype=float))
+    basis = np.column_stack([np.ones_like(alpha), np.cos(alpha), np.sin(alpha)])
+    return np.linalg.lstsq(basis, np.asarray(values, dtype=float), rcond=None)[0]

@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 
 from vibro import params
+from vibro.periodic import fit_harmonic
 from vibro.errors import VibroError
 from vibro.scene import from_spec, read_spec
 from vibro.simulation import Simulation
@@ -74,13 +75,6 @@ def servo_torques(path, assignments: list[str], speed_hz: float, alphas_deg, set
 
 def _name(source) -> str:
     return source.modelname if isinstance(source, mujoco.MjSpec) else str(source)
-
-
-def fit_harmonic(alphas_deg, values) -> np.ndarray:
-    """(a, b, c) of values ~ a + b cos(alpha) + c sin(alpha) by least squares."""
-    alpha = np.radians(np.asarray(alphas_deg, dtype=float))
-    basis = np.column_stack([np.ones_like(alpha), np.cos(alpha), np.sin(alpha)])
-    return np.linalg.lstsq(basis, np.asarray(values, dtype=float), rcond=None)[0]
 
 
 def synchronizing_torque(path, assignments: list[str], speed_hz: float, count: int = 8, **kwargs) -> dict:

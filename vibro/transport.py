@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from vibro import periodic
 from vibro.simulation import Record
 
 G = 9.81               # standard gravity in the throw number [m/s^2]
@@ -75,11 +76,9 @@ def _airborne(flight_steps: np.ndarray, count: int) -> float:
 def throw_number(normal: np.ndarray, dt: float, frequency_hz: float, tilt_rad: float) -> dict:
     """Gamma = A_n w^2 / (g cos alpha) from the trough's simulated motion normal to its bottom
     (A_n = A sin beta, the fundamental's amplitude by a least-squares harmonic fit)."""
-    t = np.arange(len(normal)) * dt
     omega = 2.0 * math.pi * frequency_hz
-    basis = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)])
-    coef, *_ = np.linalg.lstsq(basis, normal, rcond=None)
-    amplitude = float(math.hypot(coef[0], coef[1]))
+    _, cos, sin = periodic.fit_harmonic(np.degrees(omega * np.arange(len(normal)) * dt), normal)
+    amplitude = float(math.hypot(cos, sin))
     return {"trough_normal_amplitude_mm": amplitude * 1e3,
             "throw_number": amplitude * omega**2 / (G * math.cos(tilt_rad))}
 
@@ -87,11 +86,9 @@ def throw_number(normal: np.ndarray, dt: float, frequency_hz: float, tilt_rad: f
 def local_vibration(motion: np.ndarray, dt: float, frequency_hz: float) -> dict:
     """Amplitude and vibration angle (to the bottom) of a trough point's motion in the trough's
     x-z plane (n, 2), from the fundamental's harmonic fit: the major axis of its ellipse."""
-    t = np.arange(len(motion)) * dt
     omega = 2.0 * math.pi * frequency_hz
-    basis = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)])
-    coef, *_ = np.linalg.lstsq(basis, motion, rcond=None)
-    _, singular, vt = np.linalg.svd(coef[:2])             # rows: sin and cos parts of (x, z)
+    coef = periodic.fit_harmonic(np.degrees(omega * np.arange(len(motion)) * dt), motion)
+    _, singular, vt = np.linalg.svd(coef[1:])             # rows: cos and sin parts of (x, z)
     direction = vt[0] if vt[0][0] >= 0 else -vt[0]
     return {"bed_point_amplitude_mm": float(singular[0] * 1e3),     # semi-major axis of the ellipse
             "bed_point_vibration_angle_deg": math.degrees(math.atan2(direction[1], direction[0])),

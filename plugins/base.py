@@ -16,6 +16,9 @@ subclass of :class:`ForceModel` registered by name. The step loop owns time:
    (``efc_force``) belong together. A model that defines it sets ``OBSERVES = True``.
 6. ``sample()`` -- the current values of ``SIGNALS``, a tuple in that order.
 7. ``summary()`` -- figures of the whole run (e.g. impacts) for the JSON summary.
+8. ``report(rec, seg, dt, frequency_hz, frame_normal)`` -- optional: figures of the part's own
+   motion from the record (steps ``seg``, at the exciter's frequency; ``frame_normal`` the
+   kinematic frame's normal displacement or None), entered in the summary under the model's name.
 """
 
 from __future__ import annotations

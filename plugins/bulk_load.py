@@ -186,9 +186,10 @@ class BulkLoad(ForceModel):
                 body.quat = _random_quat(rng)
 
     def _dress_trough(self, spec, body, wall) -> None:
-        """Wall friction and restitution on the trough's contact geoms; priority over particles."""
+        """Wall friction and restitution on the trough's contact geoms, those of the parts moving on
+        it (an elastic bottom's tiles, hinged plates) included; priority over particles."""
         kwargs = wall.geom_kwargs()
-        for geom in body.geoms:
+        for geom in body.find_all(mujoco.mjtObj.mjOBJ_GEOM):
             if geom.conaffinity or geom.contype:
                 for key, value in kwargs.items():
                     setattr(geom, key, value)

@@ -337,6 +337,11 @@ def format_summary(s: dict) -> str:
         ]
     if "load" in s:
         lines += _format_load(s["load"])
+    for name, part in s.items():
+        if isinstance(part, dict) and "edge_total_amplitude_mm" in part:
+            lines.append(f"  {name}: rotation {part['rotation_amplitude_rad']:.3g} rad at {part['plate_frequency_hz']:.4g} Hz "
+                         f"tuning; upstream edge {part['edge_total_amplitude_mm']:.4g} mm normal amplitude against the "
+                         f"frame's {part['frame_normal_amplitude_mm']:.4g} mm (phase {part['edge_phase_to_frame_deg']:.0f} deg)")
     if "rms" in s:
         lines += _format_exposure(s)
     if "synchronizing_torque_nm" in s:

@@ -77,8 +77,25 @@ def _summarize(scene: Scene, rec: Record, axis: np.ndarray | None) -> dict:
         rotors = out.get("rotor_speed_hz")   # a machine driven by unbalanced vibrators
         out["load"] = summarize_load(scene, load, rec, float(np.mean(rotors)) if rotors else None)
         out["load"].update(load.summary())
+    out.update(summarize_parts(scene, rec, out))
     out.update(summarize_exposure(scene, rec))
     return out
+
+
+def summarize_parts(scene: Scene, rec: Record, out: dict) -> dict:
+    """Figures of the parts that report on their own motion (force models with ``report``), at
+    the exciter's frequency over the load's transport window, or the second half of the run."""
+    exciter = scene.force(scene.machine["exciter"])
+    frequency = exciter.p.get("frequency_hz") if exciter is not None else None
+    parts = [f for f in scene.forces if hasattr(f, "report")]
+    if not parts or not frequency or len(rec.time) < 4:
+        return {}
+    span = out.get("load", {}).get("transport_window_s")
+    seg = _window(rec, span) if span else slice(len(rec.time) // 2, len(rec.time))
+    channel = f"{exciter.name}.displacement_normal_m"
+    normal = rec[channel] if rec.has(channel) else None
+    dt = float(scene.model.opt.timestep)
+    return {f.name: f.report(rec, seg, dt, frequency, normal) for f in parts}
 
 
 def bulk_load(scene: Scene):

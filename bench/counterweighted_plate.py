@@ -4,14 +4,15 @@ scenes/counterweighted_plate.xml (kinematic frame A = 0.2 mm, 50 Hz, beta = 30 d
 1.0; ten plates hinged at their downstream edges) with the plates' tuning varied: stiff
 (n = 0.1, plate at 500 Hz: a rigid bottom), the book's multiples n = 1, 2, 3 of eq. I.65
 (plate at 50, 25, 16.7 Hz) with the 2 kg counterweights, and a plain elastic plate (no
-counterweight) at n = 2. For each, the bed of 400 spheres and a single cube (mu 0.5, e 0.1):
+counterweight) at n = 2. For each, three loads: the bed of 400 spheres, the same bed of cubes
+(which cannot roll), and a single cube (mu 0.5, e 0.1):
 the plate's rotation, the normal amplitude of its free edge (relative and in space) and its
 phase against the frame, transport velocity and airborne share; for the cube also the
 material-point theory over the plate's local motion (harmonic mean along the plate).
 
     python bench/counterweighted_plate.py [--seconds 3]
 
-Writes bench/results/counterweighted_plate.json (about 35 s per case, 5 cases).
+Writes bench/results/counterweighted_plate.json (about 70 s per case, 5 cases, 6 min).
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ def point_velocity(scene, relative_edge_mm: float, phase_deg: float, points: int
 
 def case(settings: list[str], seconds: float) -> dict:
     row = {}
-    for kind, extra in (("bed", []), ("cube", CUBE)):
+    for kind, extra in (("bed", []), ("box_bed", ["load.shape=box"]), ("cube", CUBE)):
         scene = load(SCENE, settings + extra)
         summary, _ = simulate(scene, seconds)
         plates, bed = summary["plates"], summary["load"]
@@ -89,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:24s} plate {p['plate_frequency_hz']:6.1f} Hz, rotation {p['rotation_amplitude_rad']:.2e} rad, edge "
               f"{p['edge_total_amplitude_mm']:.3f} mm ({p['edge_phase_to_frame_deg']:+.0f} deg) vs frame "
               f"{p['frame_normal_amplitude_mm']:.3f} mm; bed {r['bed']['transport_velocity_mm_s']:6.1f} mm/s "
-              f"(airborne {r['bed']['airborne_fraction']:.2f}), cube {r['cube']['transport_velocity_mm_s']:6.1f} mm/s "
+              f"(airborne {r['bed']['airborne_fraction']:.2f}), box bed {r['box_bed']['transport_velocity_mm_s']:6.1f} mm/s, cube {r['cube']['transport_velocity_mm_s']:6.1f} mm/s "
               f"(point theory {r['cube']['point_theory_mm_s']:.1f})", flush=True)
     payload = {"bench": "counterweighted_plate", "scene": str(SCENE.relative_to(ROOT)), "seconds": args.seconds,
                "cases": rows, **versions()}

@@ -98,14 +98,16 @@ def theory_velocity(relative_edge_m: float, points: int = 10) -> float:
 
 def test_the_counterweighted_plate_speeds_up_transport_as_the_point_theory_says():
     # Reference: the material-point theory (vibro.point_theory, Blekhman / Goncharevich) applied
-    # to the local motion of the plate (the frame's plus the plate's rotation, which is 2 um per
-    # mm of plate here), averaged over the plate as a grain samples it (harmonic mean). One cube
-    # (mu 0.5, e 0.1) on the plates (n = 2) within 15 % (seen -7 %), on stiff plates (n = 0.1,
-    # 500 Hz: a rigid bottom) within 10 % (seen +5 %). The book's claim (§2.5): the counterweighted
-    # plate "will allow to significantly increase the productivity": seen +33 %, theory +50 %.
-    _, stiff = run(tuple(CUBE + ["plates.multiple=0.1"]), 1.5)
-    _, tuned = run(tuple(CUBE + ["plates.multiple=2"]), 1.5)
+    # to the local motion of the plate (the frame's plus the plate's rotation), averaged over the
+    # plate as a grain samples it (harmonic mean). One 4 mm cube (mu 0.5, e 0.1) on 40 plates
+    # 24.5 mm long, so that the 1.5 s it is measured over cross whole plates: on the tuned plates
+    # (n = 2) within 10 % (seen +3 %), on stiff ones (n = 0.1, 500 Hz: a rigid bottom) within 10 %
+    # (seen +5 %). The book's claim (§2.5): the counterweighted plate "will allow to significantly
+    # increase the productivity": seen +30 % (theory +32 %).
+    fine = CUBE + ["plates.count=40", "load.radius_m=0.002"]
+    _, stiff = run(tuple(fine + ["plates.multiple=0.1"]), 3.0)
+    _, tuned = run(tuple(fine + ["plates.multiple=2"]), 3.0)
     edge = tuned["plates"]["edge_relative_amplitude_mm"] * 1e-3
     assert stiff["load"]["transport_velocity_mm_s"] == pytest.approx(theory_velocity(0.0) * 1e3, rel=0.10)
-    assert tuned["load"]["transport_velocity_mm_s"] == pytest.approx(theory_velocity(edge) * 1e3, rel=0.15)
+    assert tuned["load"]["transport_velocity_mm_s"] == pytest.approx(theory_velocity(edge) * 1e3, rel=0.10)
     assert tuned["load"]["transport_velocity_mm_s"] > 1.2 * stiff["load"]["transport_velocity_mm_s"]

@@ -33,12 +33,13 @@ import mujoco
 import numpy as np
 
 from plugins.base import ForceModel
+from plugins.elastic_bottom import bottom_part, take_over_bottom
 from plugins.registry import register
 from vibro.errors import SceneError
 from vibro.params import Param
 from vibro.periodic import harmonic
 
-BOX, SPHERE = mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE
+SPHERE = mujoco.mjtGeom.mjGEOM_SPHERE
 
 
 def plate_hinge_inertia(length: float, width: float, thickness: float, density: float, hinge: float,
@@ -78,14 +79,9 @@ class CounterweightedPlates(ForceModel):
     def configure(self, spec: mujoco.MjSpec) -> None:
         p = self.p
         where = f"{self.source}: {self.name!r}"
-        trough = spec.body(p["body"])
-        if trough is None:
-            raise SceneError(f"{where}: no <body name=\"{p['body']}\"> for the trough")
-        old = spec.geom("trough_bottom")
-        if old is None or old.type != BOX:
-            raise SceneError(f"{where}: the trough needs a box <geom name=\"trough_bottom\"> to replace")
         if not 0.0 <= p["hinge_fraction"] <= 1.0:
             raise SceneError(f"{where}: hinge_fraction = {p['hinge_fraction']:g} must be in [0, 1]")
+        trough, old = take_over_bottom(spec, where, p["body"])
         half = np.array(old.size, dtype=float)
         count = int(round(p["count"]))
         length = (2 * half[0] - (count - 1) * p["gap_m"]) / count
@@ -105,30 +101,24 @@ class CounterweightedPlates(ForceModel):
             raise SceneError(f"{where}: multiple = {p['multiple']:g} asks for {self.plate_hz:g} Hz, below the "
                              "counterweight's own pendulum frequency")
         self.stiffness_nm_rad = stiffness
-        surface = old.classname.name if old.classname is not None else "main"
         machine = spec.find_default("machine") or spec.default
-        old.contype, old.conaffinity, old.group = 0, 0, 5
         top = np.array(old.pos, dtype=float) + np.array([-half[0], 0.0, half[2]])   # upstream end, top face
         hinge = p["hinge_fraction"] * length
         self.joints = []
         for i in range(count):
             upstream = i * (length + p["gap_m"])
-            body = trough.add_body(name=f"{self.name}_{i}", pos=top + np.array([upstream + hinge, 0.0, -t / 2]))
+            body, geom = bottom_part(spec, trough, old, f"{self.name}_{i}", top + np.array([upstream + hinge, 0.0, -t / 2]))
+            geom.name, geom.pos, geom.size = f"trough_bottom_tile_{i}", [length / 2 - hinge, 0.0, 0.0], [length / 2, half[1], t / 2]
             body.mass, body.explicitinertial = self.mass_kg, True
             body.ipos = [self.x_c, 0.0, self.z_c]
             body.fullinertia = self._inertia_about_centre(t, p)
             joint = body.add_joint(name=f"{self.name}_hinge_{i}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0])
             joint.stiffness = [stiffness, 0.0, 0.0]
             joint.damping = [2.0 * p["damping_ratio"] * self.inertia_kgm2 * omega, 0.0, 0.0]
-            geom = body.add_geom(name=f"trough_bottom_tile_{i}", type=BOX, pos=[length / 2 - hinge, 0.0, 0.0],
-                                 size=[length / 2, half[1], t / 2], default=spec.find_default(surface))
-            geom.friction = list(old.friction)
             if p["counterweight_kg"] > 0:
                 body.add_geom(name=f"{self.name}_counterweight_{i}", type=SPHERE, size=[0.01, 0, 0],
                               pos=[p["counterweight_arm_m"], 0.0, -p["counterweight_drop_m"]], default=machine,
                               rgba=[0.3, 0.3, 0.32, 1])
-            exclude = spec.add_exclude()      # a trough welded to the world is not filtered as a parent
-            exclude.bodyname1, exclude.bodyname2 = trough.name, body.name
             self.joints.append(joint.name)
         self.hinge_to_upstream_m = hinge
 

@@ -40,6 +40,32 @@ def plate_frequencies_hz(a: float, b: float, t: float, e: float, nu: float, rho:
     return math.pi / 2.0 * ((i / a) ** 2 + (j / b) ** 2) * math.sqrt(rigidity / (rho * t))
 
 
+def take_over_bottom(spec: mujoco.MjSpec, where: str, body: str):
+    """(trough body, its ``trough_bottom`` box) for a plugin that replaces the bottom by parts of
+    its own: the box stays as the trough's reference frame (the bulk load pours onto it and
+    measures along it) but no longer collides or shows."""
+    trough = spec.body(body)
+    if trough is None:
+        raise SceneError(f"{where}: no <body name=\"{body}\"> for the trough")
+    old = spec.geom("trough_bottom")
+    if old is None or old.type != BOX:
+        raise SceneError(f"{where}: the trough needs a box <geom name=\"trough_bottom\"> to replace")
+    old.contype, old.conaffinity, old.group = 0, 0, 5
+    return trough, old
+
+
+def bottom_part(spec: mujoco.MjSpec, trough, old, name: str, pos) -> tuple:
+    """A body ``name`` on the trough carrying a contact geom like the bottom box's (its class and
+    friction), named ``<box>_tile_...`` so the bulk load counts it as the bottom: (body, geom)."""
+    part = trough.add_body(name=name, pos=pos)
+    surface = old.classname.name if old.classname is not None else "main"
+    geom = part.add_geom(type=BOX, default=spec.find_default(surface))
+    geom.friction = list(old.friction)
+    exclude = spec.add_exclude()      # a trough welded to the world is not filtered as a parent
+    exclude.bodyname1, exclude.bodyname2 = trough.name, part.name
+    return part, geom
+
+
 @register("elastic_bottom")
 class ElasticBottom(ForceModel):
     PARAMS = (
@@ -59,14 +85,9 @@ class ElasticBottom(ForceModel):
     def configure(self, spec: mujoco.MjSpec) -> None:
         p = self.p
         where = f"{self.source}: {self.name!r}"
-        trough = spec.body(p["body"])
-        if trough is None:
-            raise SceneError(f"{where}: no <body name=\"{p['body']}\"> for the trough")
         if not 0.0 <= p["poisson_ratio"] < 0.5:
             raise SceneError(f"{where}: poisson_ratio = {p['poisson_ratio']:g} must be in [0, 0.5)")
-        old = spec.geom("trough_bottom")
-        if old is None:
-            raise SceneError(f"{where}: the trough needs a <geom name=\"trough_bottom\"> (box) to replace")
+        trough, old = take_over_bottom(spec, where, p["body"])
         half = np.array(old.size, dtype=float)
         centre = np.array(old.pos, dtype=float)
         a, b, t = p["length_m"], p["width_m"], p["thickness_m"]
@@ -76,26 +97,17 @@ class ElasticBottom(ForceModel):
         nx, ny = int(round(p["tiles_x"])), int(round(p["tiles_y"]))
         dx, dy = a / nx, b / ny
         tile_mass = p["density_kg_m3"] * t * dx * dy
-        surface = old.classname.name if old.classname is not None else "main"
-        friction = list(old.friction)
-        # the box stays as the trough's reference frame (the bulk load pours onto it and measures
-        # along it) but no longer collides or shows; the tiles, named "<box>_tile_i_j", take over
-        old.contype, old.conaffinity, old.group = 0, 0, 5
         x = (np.arange(nx) + 0.5) * dx                 # tile centres from the plate's corner
         y = (np.arange(ny) + 0.5) * dy
         corner = centre - np.array([a / 2, b / 2, 0.0])
         self.joints = []
         for i in range(nx):
             for j in range(ny):
-                tile = trough.add_body(name=f"{self.name}_tile_{i}_{j}",
-                                       pos=corner + np.array([x[i], y[j], 0.0]))
+                tile, geom = bottom_part(spec, trough, old, f"{self.name}_tile_{i}_{j}",
+                                         corner + np.array([x[i], y[j], 0.0]))
+                geom.name, geom.size = f"{old.name}_tile_{i}_{j}", [dx / 2, dy / 2, float(half[2])]
                 tile.mass, tile.inertia, tile.explicitinertial = tile_mass, [1e-6] * 3, True
                 joint = tile.add_joint(name=f"{self.name}_w_{i}_{j}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
-                geom = tile.add_geom(name=f"{old.name}_tile_{i}_{j}", type=BOX, size=[dx / 2, dy / 2, float(half[2])],
-                                     default=spec.find_default(surface))
-                geom.friction = friction
-                exclude = spec.add_exclude()      # a trough welded to the world is not filtered as a parent
-                exclude.bodyname1, exclude.bodyname2 = trough.name, tile.name
                 self.joints.append(joint.name)
         freqs = plate_frequencies_hz(a, b, t, p["youngs_modulus_pa"], p["poisson_ratio"], p["density_kg_m3"], nx, ny)
         self.capped = int(np.sum(freqs > p["max_mode_hz"]))

@@ -111,3 +111,15 @@ def test_the_counterweighted_plate_speeds_up_transport_as_the_point_theory_says(
     assert stiff["load"]["transport_velocity_mm_s"] == pytest.approx(theory_velocity(0.0) * 1e3, rel=0.10)
     assert tuned["load"]["transport_velocity_mm_s"] == pytest.approx(theory_velocity(edge) * 1e3, rel=0.10)
     assert tuned["load"]["transport_velocity_mm_s"] > 1.2 * stiff["load"]["transport_velocity_mm_s"]
+
+
+@pytest.mark.parametrize("setting, message", [
+    ("plates.hinge_fraction=1.5", "hinge_fraction = 1.5 must be in [0, 1]"),
+    ("plates.gap_m=0.2", "10 plates with gap_m = 0.2 do not fit the 1 m bottom"),
+])
+def test_bad_plate_design_names_the_file_and_the_value(setting, message):
+    # Reference: the project's rule for bad input: the error names the file, the element and the value.
+    from vibro.errors import SceneError
+    with pytest.raises(SceneError) as error:
+        load(SCENE, ONE_GRAIN + [setting])
+    assert "counterweighted_plate.xml" in str(error.value) and message in str(error.value)

@@ -38,10 +38,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.load_trajectory import load_trajectory  # noqa: E402
+from bench.design_error_transport import load_figures  # noqa: E402
 from vibro.parasitic_harmonics import parasitic_harmonics  # noqa: E402
 from vibro.scene import load  # noqa: E402
-from vibro.summary import bulk_load, simulate, versions  # noqa: E402
+from vibro.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 SECONDS = 1.5
@@ -54,8 +54,6 @@ STUDIES = {
            "tunings": {"tuned": [f"{K_Y}=190000"], "detuned": []}},
 }
 ERRORS = (("phi0_rad", (0.05, 0.10, 0.15)), ("ey_m", (0.005, 0.010, 0.015)))
-LOAD = ("transport_velocity_mm_s", "transport_velocity_block_spread_mm_s", "throw_number",
-        "bed_point_amplitude_mm", "bed_point_vibration_angle_deg")
 
 
 def measure(settings: list[str], seconds: float = SECONDS) -> dict:
@@ -66,9 +64,7 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     figures = {k: summary[k] for k in ("trough_double_amplitude_mm", "transverse_double_amplitude_mm",
                                        "torsion_amplitude_rad", "yaw_amplitude_rad")}
     figures.update(parasitic_harmonics(scene, record, window, FREQUENCIES_HZ))
-    figures.update({f"load_{k}": summary["load"][k] for k in LOAD})
-    figures.update({f"load_{k}": v for k, v in load_trajectory(
-        bulk_load(scene), record, scene.machine["trough"], window, 50.0).items()})
+    figures.update(load_figures(scene, record, summary["load"], window, 50.0))
     return figures
 
 

@@ -48,9 +48,15 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     scene = load(SCENE, settings)
     summary, record = simulate(scene, seconds)
     figures = {k: summary[k] for k in TROUGH}
-    figures.update({f"load_{k}": summary["load"][k] for k in LOAD})
+    figures.update(load_figures(scene, record, summary["load"], summary["load"]["transport_window_s"], 50.0))
+    return figures
+
+
+def load_figures(scene, record, loaded: dict, window: list[float], frequency_hz: float) -> dict:
+    """The block's transport figures and its trajectory over ``window``, keys prefixed ``load_``."""
+    figures = {f"load_{k}": loaded[k] for k in LOAD}
     figures.update({f"load_{k}": v for k, v in load_trajectory(
-        bulk_load(scene), record, scene.machine["trough"], summary["load"]["transport_window_s"], 50.0).items()})
+        bulk_load(scene), record, scene.machine["trough"], window, frequency_hz).items()})
     return figures
 
 

@@ -42,7 +42,7 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-from vibro.load_trajectory import load_trajectory  # noqa: E402
+from bench.design_error_transport import load_figures  # noqa: E402
 from vibro.parasitic_harmonics import parasitic_harmonics  # noqa: E402
 from vibro.scene import load  # noqa: E402
 from vibro.summary import bulk_load, simulate, summarize_load, versions  # noqa: E402
@@ -63,8 +63,6 @@ MACHINES = {
            "frequencies_hz": (25.0, 50.0)},
 }
 ERRORS = (("phi0_rad", (0.05, 0.10, 0.15)), ("ey_m", (0.005, 0.010, 0.015)))
-LOAD = ("transport_velocity_mm_s", "transport_velocity_block_spread_mm_s", "throw_number",
-        "bed_point_amplitude_mm", "bed_point_vibration_angle_deg")
 
 
 def measure(machine: dict, settings: list[str], seconds: float = SECONDS) -> dict:
@@ -87,9 +85,7 @@ def measure(machine: dict, settings: list[str], seconds: float = SECONDS) -> dic
     figures["frequency_ratio"] = summary["frequency_ratio"]
     figures["load_transport_window_s"] = window
     figures.update(parasitic_harmonics(scene, record, window, machine["frequencies_hz"]))
-    figures.update({f"load_{k}": loaded[k] for k in LOAD})
-    figures.update({f"load_{k}": v for k, v in load_trajectory(
-        bulk_load(scene), record, scene.machine["trough"], window, f).items()})
+    figures.update(load_figures(scene, record, loaded, window, f))
     return figures
 
 

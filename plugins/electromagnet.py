@@ -15,6 +15,16 @@ stator, is ``poles * Phi^2 / (2 mu0 S)`` (III.1 per pole face), equal and
 opposite on stator and armature through an actuator with a site/refsite
 transmission, so it appears in ``actuator_force`` (negative = attraction).
 
+Iron (``iron``): ``linear`` is the reluctance above. ``saturating`` and ``hysteretic`` take
+the field in the iron from ``plugins.iron`` (skeleton H_md, elliptic loop H_n, III.10-III.11)
+and Ampere's law of III.17 with a bias winding's constant ampere-turns I2 W2 (III.16):
+
+    i W + I2 W2 = (l - k_l (gap_m - g)) H(Phi) + poles g Phi / (mu0 S)     (k_l = 2 in III.17)
+
+so the coil equation is implicit in Phi; each trapezoidal step is solved by Newton on the
+scalar flux. The branch of the loop follows the sign of dPhi/dt; where neither branch gives a
+flux change of its own sign (the voltage is inside the loop's current jump) the flux holds.
+
 Diode (``halfwave``, ``fullwave``): the current cannot reverse. While it
 conducts the coil equation holds (the inductive current goes on after the
 supply voltage turns negative, II.95-II.96); when the current reaches zero the
@@ -30,6 +40,7 @@ import math
 import mujoco
 import numpy as np
 
+from plugins import iron as core
 from plugins.base import ForceModel
 from plugins.registry import register
 from vibro.errors import SceneError
@@ -73,6 +84,20 @@ class Electromagnet(ForceModel):
         Param("poles", "-", "pole faces in series in the magnetic circuit (U/E core: 2)", 2.0, minimum=1.0),
         Param("iron_path_m", "m", "mean length of the flux path in iron (0 = ideal iron)", 0.0, minimum=0.0),
         Param("iron_permeability", "-", "relative permeability mu_r of the iron", 1000.0, minimum=0.0, exclusive=True),
+        Param("iron", "-", "iron model: linear (mu_r) | saturating (skeleton H_md, III.10) | hysteretic "
+              "(H_md +- H_n, III.11)", "linear", choices=core.IRON_MODELS),
+        Param("skeleton_a_a_m", "A/m", "constant a of the skeleton H_md = a Phi/(c - |Phi|) (III.10)", 480.0,
+              minimum=0.0, exclusive=True),
+        Param("skeleton_c_wb", "Wb", "constant c of the skeleton: the saturation flux (III.10)", 0.034,
+              minimum=0.0, exclusive=True),
+        Param("loop_h_max_a_m", "A/m", "H_max of the elliptic loop H_n (III.10): its half-width at Phi = 0", 60.0,
+              minimum=0.0),
+        Param("loop_flux_max_wb", "Wb", "Phi_max of the elliptic loop H_n (III.10): its tip", 0.0038,
+              minimum=0.0, exclusive=True),
+        Param("iron_path_change", "-", "k_l: the iron path is l - k_l x with the armature's travel x "
+              "(III.17: 2); nonlinear iron only", 2.0),
+        Param("bias_ampere_turns", "A", "constant magnetising force I2 W2 of a DC (bias) winding "
+              "(III.16-III.17, Part III section 8)", 0.0),
         Param("actuator", "-", "actuator (site=armature, refsite=stator, gear along the stator's z)", "magnet", text=True),
         Param("switch_off_s", "s", "time the coil is disconnected (flux and current drop to zero; free "
               "decay follows)", 1e9),
@@ -143,6 +168,69 @@ class Electromagnet(ForceModel):
         self._turns = float(p["turns"])
         self._iron = reluctance(0.0, p["poles"], p["pole_area_m2"], p["iron_path_m"], p["iron_permeability"])
         self._gap_coeff = reluctance(1.0, p["poles"], p["pole_area_m2"], 0.0, 1.0)
+        self._bind_core()
+
+    def _bind_core(self) -> None:
+        """Constants of the nonlinear iron and the bias winding (III.10-III.17)."""
+        p = self.p
+        self._bias = float(p["bias_ampere_turns"])
+        self._nonlinear = p["iron"] != "linear"
+        self._simple = not self._nonlinear and self._bias == 0.0  # the original linear step
+        self._loop = p["iron"] == "hysteretic"
+        self._a, self._c = float(p["skeleton_a_a_m"]), float(p["skeleton_c_wb"])
+        self._hmax = float(p["loop_h_max_a_m"]) if self._loop else 0.0
+        self._phimax = float(p["loop_flux_max_wb"])
+        self._l_fe, self._k_l = float(p["iron_path_m"]), float(p["iron_path_change"])
+        self._cap = self._c * (1.0 - 1e-9)
+        if not self._nonlinear:
+            return
+        where = f"{self.source}: electromagnet {self.name!r}"
+        if self._l_fe <= 0.0:
+            raise SceneError(f"{where}: iron={p['iron']} needs iron_path_m > 0 (the l of III.17), got "
+                             f"{self._l_fe:g} m")
+        shortest = min(self._l_fe - self._k_l * p["gap_m"], self._l_fe)
+        if shortest <= 0.0:
+            raise SceneError(f"{where}: iron path l - k_l x = {shortest:g} m at a closed gap "
+                             f"(iron_path_m={self._l_fe:g} m, iron_path_change={self._k_l:g}, "
+                             f"gap_m={p['gap_m']:g} m): must stay > 0")
+        if self._loop and self._phimax >= self._c:
+            raise SceneError(f"{where}: loop_flux_max_wb={self._phimax:g} Wb must be below skeleton_c_wb="
+                             f"{self._c:g} Wb (H_md = a Phi/(c - Phi) is infinite at Phi = c, III.10)")
+        self._iron = 0.0  # the iron's reluctance is now the term l H(Phi)
+
+    # -- the nonlinear magnetic circuit (III.17) -----------------------------------------
+    def _path(self, gap: float) -> float:
+        """Iron path l - k_l x [m], x = gap_m - g the armature's travel (III.17); 0 for linear iron."""
+        return self._l_fe - self._k_l * (self.p["gap_m"] - gap) if self._nonlinear else 0.0
+
+    def _field(self, flux: float, branch: float) -> float:
+        """H(Phi) on the branch [A/m] (III.11); 0 for linear iron (its mu_r is in the reluctance)."""
+        if not self._nonlinear:
+            return 0.0
+        h = core.skeleton_field(flux, self._a, self._c)
+        return h + branch * core.loop_half_width(flux, self._hmax, self._phimax) if self._loop else h
+
+    def _solve(self, alpha: float, beta: float, gamma: float, branch: float, guess: float) -> float:
+        """Flux with alpha Phi + beta H(Phi) + gamma = 0 (Newton; |Phi| kept below c)."""
+        if not self._nonlinear:
+            return -gamma / alpha
+        a, c, hmax, phimax, cap = self._a, self._c, self._hmax, self._phimax, self._cap
+        flux = guess
+        for _ in range(30):
+            slope = core.skeleton_slope(flux, a, c)
+            if self._loop:
+                slope += branch * core.loop_half_width_slope(flux, hmax, phimax)
+            derivative = alpha + beta * slope
+            if derivative < 0.5 * alpha:  # near the loop's tips H_n' is unbounded
+                derivative = alpha + beta * core.skeleton_slope(flux, a, c)
+            step = (alpha * flux + beta * self._field(flux, branch) + gamma) / derivative
+            new = flux - step
+            if new > cap or new < -cap:
+                new = 0.5 * (flux + (cap if new > 0.0 else -cap))
+            flux, done = new, abs(step) <= 1e-14 + 1e-12 * abs(new)
+            if done:
+                break
+        return flux
 
     def _reluctance(self, gap: float) -> float:
         p = self.p
@@ -157,6 +245,11 @@ class Electromagnet(ForceModel):
 
     def reset(self, data: mujoco.MjData) -> None:
         self.flux = 0.0
+        self.branch = -1.0  # falling: the state left by the bias winding switched on (zero coil current)
+        self.iron_loss = self.bias_energy = 0.0
+        if not self._simple:  # no coil current: the flux of the bias alone, I2 W2 = NI(Phi) (III.17)
+            g = self.p["gap_m"]
+            self.flux = self._solve(self._gap_coeff * g + self._iron, self._path(g), -self._bias, -1.0, 0.0)
         self.current = 0.0
         self.force = 0.0
         self.voltage = self.supply_voltage(float(data.time))
@@ -176,6 +269,9 @@ class Electromagnet(ForceModel):
         self._gap_prev = gap
         self.gap = gap
         self._count_impact(gap)
+        if not self._simple:
+            self._apply_general(data, gap)
+            return
 
         gap_mid = gap + 0.5 * dt * float(self._velocity[aid])
         r_now = self._gap_coeff * (gap if gap > 0.0 else 0.0) + self._iron
@@ -206,6 +302,71 @@ class Electromagnet(ForceModel):
         self._ctrl[aid] = -self.force  # attraction shortens the armature-stator distance
         self.flux = flux_next
 
+    def _apply_general(self, data: mujoco.MjData, gap: float) -> None:
+        """The step with nonlinear iron and/or a bias winding: i W = NI(Phi, g) - I2 W2 (III.17)."""
+        dt, turns, aid, bias = self.dt, self._turns, self.aid, self._bias
+        gap_mid = gap + 0.5 * dt * float(self._velocity[aid])
+        r_now = self._gap_coeff * (gap if gap > 0.0 else 0.0) + self._iron
+        r_mid = self._gap_coeff * (gap_mid if gap_mid > 0.0 else 0.0) + self._iron
+        l_now, l_mid = self._path(gap), self._path(gap_mid)
+        t = data.time
+        u_mid = self.supply_voltage(t + 0.5 * dt)
+        flux, branch = self.flux, self.branch
+        self.current = (r_now * flux + l_now * self._field(flux, branch) - bias) / turns
+        if self.diode and self.current < 0.0:
+            self.current = 0.0  # blocked: the flux is that of the bias alone at the mid-step gap
+        self.voltage = self.supply_voltage(t)
+        self.magnetic_energy = 0.5 * r_now * flux * flux + l_now * self._skeleton_energy(flux)
+        self._sampled = (gap, flux, self.current, self.voltage, self.energy_in, self.energy_resistive,
+                         self.energy_mechanical, self.magnetic_energy)
+
+        # Trapezoidal step of W dPhi/dt = U - r i, i = (R Phi + l H(Phi) - I2 W2) / W (III.15, III.17):
+        # W (Phi1 - Phi0) + k (NI(Phi0) + NI(Phi1) - 2 I2 W2) - dt U = 0, k = dt r / (2 W), on one branch.
+        k = 0.5 * dt * self.r_total / turns
+        stuck = False
+        ni0 = r_mid * flux + l_mid * self._field(flux, branch)
+        flux_next = self._solve(turns + k * r_mid, k * l_mid, k * (ni0 - 2.0 * bias) - turns * flux - dt * u_mid,
+                                branch, flux)
+        if self._loop and (flux_next - flux) * branch < 0.0:  # the flux turns: the other branch
+            ni0_other = r_mid * flux + l_mid * self._field(flux, -branch)
+            other = self._solve(turns + k * r_mid, k * l_mid,
+                                k * (ni0_other - 2.0 * bias) - turns * flux - dt * u_mid, -branch, flux)
+            if (other - flux) * branch <= 0.0:
+                branch, flux_next, ni0 = -branch, other, ni0_other
+            else:  # U / r lies inside the current jump between the branches: the flux holds
+                flux_next, stuck = flux, True
+        ni1 = r_mid * flux_next + l_mid * self._field(flux_next, branch)
+        if self.diode and ni1 - bias < 0.0:  # the diode blocks: no coil current (II.97), the bias's flux
+            flux_next = self._solve(r_mid, l_mid, -bias, branch, flux_next)
+            ni1 = bias
+        if data.time >= self._off:  # coil disconnected: the flux of the bias winding alone
+            flux = flux_next = self._solve(r_mid, l_mid, -bias, branch, flux)
+            ni0 = ni1 = bias
+        i_mid = self._u_over_r(u_mid) if stuck else (0.5 * (ni0 + ni1) - bias) / turns
+        flux_mid = 0.5 * (flux + flux_next)
+        self.energy_in += u_mid * i_mid * dt
+        self.bias_energy += bias * (flux_next - flux)  # the DC source's work I2 W2 dPhi
+        self.energy_in += bias * (flux_next - flux)
+        self.energy_resistive += self.r_total * i_mid * i_mid * dt
+        if self._loop:  # hysteresis loss l H_n |dPhi| (III.21)
+            loss = l_mid * core.loop_half_width(flux_mid, self._hmax, self._phimax) * abs(flux_next - flux)
+            self.iron_loss += loss
+            self.energy_resistive += loss
+        self.force = self.force_per_flux2 * flux_mid * flux_mid
+        self._ctrl[aid] = -self.force
+        self.flux, self.branch = flux_next, branch
+
+    def _u_over_r(self, u: float) -> float:
+        """Coil current while the flux holds: U = r i (III.15 with dPhi/dt = 0)."""
+        return u / self.r_total
+
+    def _skeleton_energy(self, flux: float) -> float:
+        """int_0^Phi H_md dPhi = a (-|Phi| - c ln(1 - |Phi|/c)) [J/m] (III.10); 0 for linear iron."""
+        if not self._nonlinear:
+            return 0.0
+        q = abs(flux)
+        return self._a * (-q - self._c * math.log1p(-q / self._c))
+
     def _count_impact(self, gap: float) -> None:
         if gap <= 0.0 and self._armed:
             self.impacts += 1
@@ -225,4 +386,7 @@ class Electromagnet(ForceModel):
         return (g, flux, current, self.force, voltage, e_in, e_r, e_mech, e_mag)
 
     def summary(self) -> dict:
-        return {"impacts": self.impacts, "inductance_at_gap_h": self.l0_h}
+        out = {"impacts": self.impacts, "inductance_at_gap_h": self.l0_h}
+        if not self._simple:
+            out.update(iron_loss_j=self.iron_loss, bias_energy_j=self.bias_energy)
+        return out

@@ -5,9 +5,9 @@ from plugins.registry import REGISTRY, lookup, register
 
 # Built-in models register themselves on import.
 from plugins import (  # noqa: E402,F401
-    bulk_load, bushing, counterweighted_plates, cubic_spring, design_errors, elastic_axis, elastic_bottom, electromagnet, hand_arm,
+    bulk_load, bushing, counterweighted_plates, cubic_spring, current_magnet, design_errors, elastic_axis, elastic_bottom, electromagnet, hand_arm,
     harmonic_force, impact_forcing, induction_motor, kinematic_drive, open_trough, prescribed_rotor,
-    torsion_frames, two_gap_electromagnet,
+    regulating_magnet, torsion_frames, two_gap_electromagnet,
 )
 
 __all__ = ["ForceModel", "REGISTRY", "lookup", "register"]

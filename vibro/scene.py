@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import mujoco
 
 from vibro import mjcf_values, params
+from vibro.damping import apply_psi
 from vibro.errors import SceneError
 from vibro.params import Param
 
@@ -30,6 +31,12 @@ MACHINE_PARAMS = (
     Param("trough", "-", "body of the working member (trough)", "trough", text=True),
     Param("reactive_mass", "-", "body of the reactive mass", "reactive_mass", text=True),
     Param("exciter", "-", "force model instance that drives the machine", "magnet", text=True),
+    Param("psi", "-", "the sources' damping coefficient of the working mode; 0: the scene's dampers", 0.0,
+          minimum=0.0),
+    Param("psi_reading", "-", "how psi is read: absorption (4 pi zeta) | decrement (2 pi zeta) | zeta",
+          "absorption", choices=("absorption", "decrement", "zeta")),
+    Param("springs", "-", "tendons of the elastic system that take the damping of machine.psi",
+          "spring1 spring2 spring3 spring4", text=True),
 )
 #: How a hand-arm run is evaluated (``vibro.exposure.*``, ISO 5349-1).
 EXPOSURE_PARAMS = (
@@ -140,6 +147,7 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
             raise
         except Exception as exc:
             raise SceneError(f"{path}: {force.name!r}: cannot set up the scene: {exc}") from None
+    apply_psi(spec, machine, path)
     try:
         model = spec.compile()
     except Exception as exc:

@@ -1,0 +1,234 @@
+"""Frequency response of the electromagnetic oscillator fed through a diode (seed 000 Part II
+section 14, eq. II.103, Fig. II.31), with the Duffing reference of eq. II.104 (Fig. II.29).
+
+scenes/rectified_oscillator.xml is swept over 7-61 Hz in both directions with continuation
+(vibro.sweep, the up and down curves in two processes). Read off the curves: the main
+resonance with its jump and hysteresis band (the hardening spring), and the low-frequency
+resonances where n times the supply frequency meets f0 (f0 from vibro.modes), with the
+frequency ratio dominant / supply of each.
+
+Independent references, from linear mechanics and the force's shape only:
+- positions: f0 / n;
+- heights: the half-wave pull F0 sin^2(w t) (0 <= w t <= pi, else 0; the resistive coil)
+  expanded in a Fourier series (analytic coefficients, checked with numpy on the measured
+  force), each harmonic times the linear receptance H(n f) = 1 / (k - m (2 pi n f)^2 +
+  i c 2 pi n f), summed and taken peak to peak;
+- the main band: harmonic balance of x'' + 2 zeta w0 x' + w0^2 x + (k3/m) x^3 = (F1/m) cos w t
+  with F1 the fundamental of the pull (the same cubic as tests/test_sweep.py).
+
+    python bench/rectified_resonances.py [--step 0.5]
+
+Writes bench/results/rectified_resonances.json, .csv and .png (about 30 s on two cores).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from vibro import periodic, sweep  # noqa: E402
+from vibro.modes import natural_modes  # noqa: E402
+from vibro.scene import load  # noqa: E402
+from vibro.summary import simulate, versions  # noqa: E402
+
+SCENE = ROOT / "scenes" / "rectified_oscillator.xml"
+OUT = ROOT / "bench" / "results" / "rectified_resonances"
+RANGE = "magnet.frequency_hz=7:61:{step}"
+CHUNK_S, MAX_S = 1.5, 6.0      # a chunk holds >= 5 steadiness windows of 2 periods down to 7 Hz
+ORDERS = (1, 2, 3, 4, 5)
+MU0 = 4e-7 * math.pi
+
+
+def oscillator(scene_path: str | Path = SCENE) -> dict:
+    """Mass, stiffness, damping, cubic stiffness and the pull's peak F0 of the scene (SI)."""
+    scene = load(scene_path)
+    model, magnet = scene.model, scene.force("magnet").p
+    joint = model.joint("x")
+    dof = int(joint.dofadr[0])
+    mass = float(model.body_mass[model.body("trough").id])
+    l0 = magnet["turns"] ** 2 * MU0 * magnet["pole_area_m2"] / (magnet["poles"] * magnet["gap_m"])
+    current = math.sqrt(2.0) * magnet["voltage_v"] / magnet["resistance_ohm"]
+    return {"m_kg": mass, "k_n_m": float(model.jnt_stiffness[joint.id]), "c_n_s_m": float(model.dof_damping[dof]),
+            "k3_n_m3": float(scene.force("hardening").p["stiffness_n_m3"]), "l0_h": l0,
+            "peak_current_a": current,
+            "f0_peak_n": 0.5 * l0 * current**2 / magnet["gap_m"]}       # eq. III.28 at x = 0
+
+
+def halfwave_coefficients(n_max: int = 12) -> np.ndarray:
+    """Complex Fourier coefficients C_n / F0, n = 0..n_max, of F(t) = F0 sin^2(theta) on
+    0 <= theta <= pi, 0 on pi..2 pi: F = Re sum C_n e^{i n theta} (C_0 the mean 1/4).
+    C_2 = -1/4, C_n = 0 for even n >= 4, and for odd n C_n = -i b_n with
+    b_n = (1/n - (1/(n+2) + 1/(n-2)) / 2) / pi (b_1 = 4/(3 pi), b_3 = -4/(15 pi), b_5 = -4/(105 pi))."""
+    c = np.zeros(n_max + 1, dtype=complex)
+    c[0] = 0.25
+    if n_max >= 2:
+        c[2] = -0.25
+    for n in range(1, n_max + 1, 2):
+        c[n] = -1j * (1.0 / n - 0.5 * (1.0 / (n + 2) + 1.0 / (n - 2))) / math.pi
+    return c
+
+
+def receptance(f_hz: np.ndarray | float, m: float, k: float, c: float) -> np.ndarray:
+    """Linear receptance x / F [m/N] of the mass on its spring and damper."""
+    w = 2 * math.pi * np.asarray(f_hz, dtype=float)
+    return 1.0 / (k - m * w * w + 1j * c * w)
+
+
+def linear_p2p(f_supply_hz: np.ndarray, osc: dict, n_max: int = 12) -> np.ndarray:
+    """Double amplitude [m] of the linear oscillator under the half-wave pull at each supply
+    frequency: sum over n of C_n F0 H(n f) e^{i n theta}, peak to peak over a period."""
+    coeffs = halfwave_coefficients(n_max) * osc["f0_peak_n"]
+    theta = np.linspace(0.0, 2 * math.pi, 720, endpoint=False)
+    out = []
+    for f in np.atleast_1d(f_supply_hz):
+        x = sum(np.real(coeffs[n] * receptance(n * f, osc["m_kg"], osc["k_n_m"], osc["c_n_s_m"])
+                        * np.exp(1j * n * theta)) for n in range(1, n_max + 1))
+        out.append(float(np.ptp(x)))
+    return np.array(out)
+
+
+def harmonic_balance_band(osc: dict, force_n: float, lo_hz: float, hi_hz: float) -> tuple[float, float] | None:
+    """Edges [Hz] of the band with three harmonic-balance amplitudes of the Duffing oscillator
+    m x'' + c x' + k x + k3 x^3 = F cos w t (eq. II.104), None if there is none."""
+    m, k, c, k3 = osc["m_kg"], osc["k_n_m"], osc["c_n_s_m"], osc["k3_n_m3"]
+    inside = []
+    for hz in np.arange(lo_hz, hi_hz, 0.01):
+        w = 2 * math.pi * hz
+        a, b = 0.75 * k3 / m, k / m - w * w
+        roots = np.roots([a * a, 2 * a * b, b * b + (c / m * w) ** 2, -(force_n / m) ** 2])
+        if sum(1 for r in roots if abs(r.imag) < 1e-9 * abs(r) and r.real > 0) == 3:
+            inside.append(hz)
+    return (min(inside), max(inside)) if inside else None
+
+
+def resonances(values: np.ndarray, amplitude: np.ndarray, f0_hz: float, orders=ORDERS) -> list[dict]:
+    """For each n the highest point of a curve in [0.9, 1.15] f0 / n (hardening shifts peaks up),
+    and whether it is a local maximum (a resonance) rather than the window's edge."""
+    out = []
+    for n in orders:
+        inside = np.flatnonzero((values >= 0.9 * f0_hz / n) & (values <= 1.15 * f0_hz / n))
+        i = int(inside[np.argmax(amplitude[inside])])
+        peak = 0 < i < len(values) - 1 and amplitude[i] > amplitude[i - 1] and amplitude[i] >= amplitude[i + 1]
+        out.append({"n": n, "f0_over_n_hz": f0_hz / n, "position_hz": float(values[i]),
+                    "height_mm": float(amplitude[i]), "local_maximum": bool(peak)})
+    return out
+
+
+def jumps(values: np.ndarray, up: np.ndarray, down: np.ndarray) -> dict:
+    """The up sweep's largest drop and the down sweep's largest rise (midpoints of the steps) and
+    the points where the two curves differ by more than 5 %: the hysteresis band."""
+    drop = int(np.argmin(np.diff(up)))
+    rise = int(np.argmin(np.diff(down)))          # down[i] is at values[i]; rising while decreasing f
+    apart = values[np.abs(up - down) > 0.05 * np.maximum(up, down)]
+    return {"up_drop_hz": float(0.5 * (values[drop] + values[drop + 1])),
+            "up_drop_mm": [float(up[drop]), float(up[drop + 1])],
+            "down_rise_hz": float(0.5 * (values[rise] + values[rise + 1])),
+            "down_rise_mm": [float(down[rise + 1]), float(down[rise])],
+            "band_hz": [float(apart.min()), float(apart.max())] if apart.size else None}
+
+
+def force_harmonics(f_supply_hz: float, seconds: float = 2.0, n_max: int = 5) -> dict:
+    """|F_n| / F0 of the measured pull (numpy FFT over the steady part of a run from rest)."""
+    scene = load(SCENE, [f"magnet.frequency_hz={f_supply_hz}"])
+    summary, rec = simulate(scene, seconds)
+    dt = float(scene.model.opt.timestep)
+    period = round(1.0 / f_supply_hz / dt)
+    force = rec["magnet.force_n"]
+    force = force[len(force) - (len(force) // period - 1) * period:]     # whole periods at the end
+    freqs, spectrum = periodic.spectrum(force, dt)
+    f0 = oscillator()["f0_peak_n"]
+    out = {"supply_hz": f_supply_hz, "mean_over_f0": float(force.mean() / f0)}
+    for n in range(1, n_max + 1):
+        out[f"F{n}_over_f0"] = float(abs(spectrum[int(np.argmin(np.abs(freqs - n * f_supply_hz)))]) / f0)
+    return out
+
+
+def measure(step: float = 0.5, workers: int | None = 2, rows: list[dict] | None = None) -> dict:
+    """Sweep (unless rows are given) and compare with the references."""
+    osc = oscillator()
+    modes, _ = natural_modes(spec=load(SCENE).spec)
+    f0 = modes[0].frequency_hz
+    start = time.perf_counter()
+    if rows is None:
+        rows = sweep.sweep(sweep.curves(str(SCENE), [], RANGE.format(step=step), "both",
+                                        chunk_s=CHUNK_S, max_s=MAX_S), workers)
+    wall = time.perf_counter() - start
+    up = sorted((r for r in rows if r["direction"] == "up"), key=lambda r: r["value"])
+    down = sorted((r for r in rows if r["direction"] == "down"), key=lambda r: r["value"])
+    values = np.array([r["value"] for r in up])
+    a_up = np.array([r["double_amplitude_mm"] for r in up])
+    a_down = np.array([r["double_amplitude_mm"] for r in down])
+    fine = np.arange(values[0], values[-1] + 1e-9, 0.01)
+    linear = linear_p2p(fine, osc) * 1e3
+    peaks_up = resonances(values, a_up, f0)
+    peaks_linear = resonances(fine, linear, f0)
+    ratio = {r["value"]: r["frequency_ratio"] for r in up}
+    for measured, reference in zip(peaks_up, peaks_linear):
+        measured["frequency_ratio"] = ratio[measured["position_hz"]]
+        measured["linear_position_hz"] = reference["position_hz"]
+        measured["linear_height_mm"] = reference["height_mm"]
+        measured["height_over_n1"] = measured["height_mm"] / peaks_up[0]["height_mm"]
+        measured["linear_height_over_n1"] = reference["height_mm"] / peaks_linear[0]["height_mm"]
+    coeffs = halfwave_coefficients()
+    band = harmonic_balance_band(osc, abs(coeffs[1]) * osc["f0_peak_n"], 40.0, 61.0)
+    return {
+        "scene": str(SCENE.relative_to(ROOT)), "sweep": RANGE.format(step=step), "chunk_s": CHUNK_S, "max_s": MAX_S,
+        "sweep_wall_s": wall, "simulated_s": float(sum(r["point_time_s"] for r in rows)),
+        "points_not_steady": int(sum(not r["steady_state"] for r in rows)),
+        "oscillator": osc, "f0_modes_hz": f0, "zeta_modes": modes[0].damping_ratio,
+        "fourier_over_f0": {f"C{n}": float(abs(coeffs[n])) for n in range(0, 8)},
+        "force_harmonics_measured": [force_harmonics(f0), force_harmonics(f0 / 2)],
+        "resonances": peaks_up,
+        "jumps": jumps(values, a_up, a_down),
+        "harmonic_balance_band_hz": band,
+        "max_up_down_difference_outside_band": _outside_band(values, a_up, a_down),
+        "rows": rows,
+    }
+
+
+def _outside_band(values, up, down) -> float:
+    """Largest relative up/down difference away from the points that differ by > 5 %."""
+    apart = np.abs(up - down) > 0.05 * np.maximum(up, down)
+    keep = ~apart
+    if apart.any():
+        lo, hi = values[apart].min(), values[apart].max()
+        keep &= (values < lo - 0.6) | (values > hi + 0.6)
+    return float(np.max(np.abs(up - down)[keep] / np.maximum(up, down)[keep]))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--step", type=float, default=0.5, help="sweep step [Hz]")
+    args = parser.parse_args()
+    result = measure(args.step)
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    name = "magnet.frequency_hz"
+    sweep.write_csv(str(OUT.with_suffix(".csv")), result["rows"], name)
+    sweep.plot(str(OUT.with_suffix(".png")), result["rows"], name)
+    result.pop("rows")
+    result["versions"] = versions()
+    OUT.with_suffix(".json").write_text(json.dumps(result, indent=1))
+    print(f"f0 {result['f0_modes_hz']:.2f} Hz; sweep {result['sweep_wall_s']:.1f} s wall "
+          f"({result['simulated_s']:.0f} s simulated, {result['points_not_steady']} points not steady)")
+    for r in result["resonances"]:
+        print(f"  n={r['n']}: f0/n {r['f0_over_n_hz']:.2f} Hz, peak {r['position_hz']:.1f} Hz "
+              f"(linear {r['linear_position_hz']:.2f}) {r['height_mm']:.3f} mm (linear {r['linear_height_mm']:.3f}),"
+              f" /n=1 {r['height_over_n1']:.3f} (linear {r['linear_height_over_n1']:.3f}),"
+              f" ratio {r['frequency_ratio']:.2f}, local max {r['local_maximum']}")
+    print(f"  jumps {result['jumps']}; harmonic balance band {result['harmonic_balance_band_hz']}")
+    print(f"  up/down outside the band within {result['max_up_down_difference_outside_band']:.4f}")
+    print(f"  force harmonics {result['force_harmonics_measured']}")
+    print(f"wrote {OUT.with_suffix('.json')}, .csv, .png")
+
+
+if __name__ == "__main__":
+    main()

@@ -7,36 +7,13 @@ import math
 import numpy as np
 import pytest
 
+from conftest import ROOT
 from vibro.sweep import Curve, parse_range, run_curve
 
 M, F0, ZETA, F, K3 = 1.0, 10.0, 0.02, 10.0, 1.1e6       # kg, Hz, -, N, N/m^3
 K = M * (2 * math.pi * F0) ** 2
 
-DUFFING = f"""
-<mujoco>
-  <option timestep="0.001" integrator="implicitfast" gravity="0 0 0"/>
-  <custom>
-    <text name="vibro.magnet.plugin" data="harmonic_force"/>
-    <numeric name="vibro.magnet.amplitude_n" data="{F}"/>
-    <numeric name="vibro.magnet.frequency_hz" data="8"/>
-    <text name="vibro.hardening.plugin" data="cubic_spring"/>
-    <text name="vibro.hardening.actuator" data="spring3"/>
-    <numeric name="vibro.hardening.stiffness_n_m3" data="{K3}"/>
-  </custom>
-  <worldbody>
-    <site name="stator" pos="0 0 0"/>
-    <body name="trough" pos="0 0 0.1">
-      <joint name="x" type="slide" axis="0 0 1" stiffness="{K}" damping="{2 * ZETA * math.sqrt(K * M)}"/>
-      <geom type="box" size="0.05 0.05 0.05" mass="{M}" contype="0" conaffinity="0"/>
-      <site name="armature" pos="0 0 0"/>
-    </body>
-  </worldbody>
-  <actuator>
-    <general name="magnet" site="armature" refsite="stator" gear="0 0 1 0 0 0"/>
-    <general name="spring3" site="armature" refsite="stator" gear="0 0 1 0 0 0"/>
-  </actuator>
-</mujoco>
-"""
+DUFFING = ROOT / "scenes" / "duffing_oscillator.xml"   # m, f0, zeta, F, k3 as above
 
 
 def harmonic_balance_band() -> tuple[float, float]:
@@ -59,15 +36,20 @@ def test_parse_range_includes_the_stop():
     assert parse_range("magnet.frequency_hz=40:41:0.25")[2] == pytest.approx([40, 40.25, 40.5, 40.75, 41])
 
 
-def test_duffing_sweeps_jump_at_the_harmonic_balance_band_edges(tmp_path):
+def test_duffing_sweeps_jump_at_the_harmonic_balance_band_edges():
     # Reference: harmonic balance of the hardening Duffing oscillator (seed 000 eq. II.104;
     # e.g. Nayfeh & Mook): an up sweep follows the upper branch to the band's upper edge and
     # drops; a down sweep follows the lower branch to the lower edge and jumps up; inside the
     # band the two directions differ (hysteresis). Tolerance: each jump within one sweep step
     # (0.25 Hz) of the band edge (10.96 and 12.42 Hz for these numbers).
+    from vibro.scene import load
+
+    scene = load(DUFFING)      # the shipped scene carries the constants the reference uses (1e-6)
+    assert scene.model.jnt_stiffness[0] == pytest.approx(K, rel=1e-6)
+    assert scene.model.dof_damping[0] == pytest.approx(2 * ZETA * math.sqrt(K * M), rel=1e-6)
+    assert scene.force("hardening").p["stiffness_n_m3"] == K3 and scene.force("magnet").p["amplitude_n"] == F
     low, high = harmonic_balance_band()
-    path = tmp_path / "duffing.xml"
-    path.write_text(DUFFING)
+    path = DUFFING
     values = tuple(np.arange(10.0, 14.0 + 1e-9, 0.25))
     up = run_curve(Curve(str(path), (), "magnet", "frequency_hz", values, "up", chunk_s=1.0, max_s=12.0))
     down = run_curve(Curve(str(path), (), "magnet", "frequency_hz", values[::-1], "down", chunk_s=1.0, max_s=12.0))

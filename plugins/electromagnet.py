@@ -213,6 +213,10 @@ class Electromagnet(ForceModel):
     def _solve(self, alpha: float, beta: float, gamma: float, branch: float, guess: float) -> float:
         """Flux with alpha Phi + beta H(Phi) + gamma = 0 (Newton; |Phi| kept below c)."""
         if not self._nonlinear:
+            if alpha <= 0.0:
+                raise SceneError(f"{self.source}: electromagnet {self.name!r}: the gap closed with ideal iron "
+                                 f"(iron_path_m=0) and bias_ampere_turns={self._bias:g} A: the flux is "
+                                 "unbounded; give the iron path")
             return -gamma / alpha
         a, c, hmax, phimax, cap = self._a, self._c, self._hmax, self._phimax, self._cap
         flux = guess

@@ -16,9 +16,10 @@ Independent references, from linear mechanics and the force's shape only:
 - the main band: harmonic balance of x'' + 2 zeta w0 x' + w0^2 x + (k3/m) x^3 = (F1/m) cos w t
   with F1 the fundamental of the pull (the same cubic as tests/test_sweep.py).
 
-    python bench/rectified_resonances.py [--step 0.5]
+    python bench/rectified_resonances.py [--step 0.5] [--spring hardening|linear]
 
-Writes bench/results/rectified_resonances.json, .csv and .png (about 30 s on two cores).
+Writes bench/results/rectified_resonances.json, .csv and .png (about 45 s on two cores);
+``--spring linear`` (k3 = 0: the rectified drive alone) writes rectified_resonances_linear.*.
 """
 
 from __future__ import annotations
@@ -48,9 +49,9 @@ ORDERS = (1, 2, 3, 4, 5)
 MU0 = 4e-7 * math.pi
 
 
-def oscillator(scene_path: str | Path = SCENE) -> dict:
+def oscillator(scene_path: str | Path = SCENE, assignments: tuple[str, ...] = ()) -> dict:
     """Mass, stiffness, damping, cubic stiffness and the pull's peak F0 of the scene (SI)."""
-    scene = load(scene_path)
+    scene = load(scene_path, list(assignments))
     model, magnet = scene.model, scene.force("magnet").p
     joint = model.joint("x")
     dof = int(joint.dofadr[0])
@@ -136,9 +137,10 @@ def jumps(values: np.ndarray, up: np.ndarray, down: np.ndarray) -> dict:
             "band_hz": [float(apart.min()), float(apart.max())] if apart.size else None}
 
 
-def force_harmonics(f_supply_hz: float, seconds: float = 2.0, n_max: int = 5) -> dict:
+def force_harmonics(f_supply_hz: float, assignments: tuple[str, ...] = (), seconds: float = 2.0,
+                    n_max: int = 5) -> dict:
     """|F_n| / F0 of the measured pull (numpy FFT over the steady part of a run from rest)."""
-    scene = load(SCENE, [f"magnet.frequency_hz={f_supply_hz}"])
+    scene = load(SCENE, list(assignments) + [f"magnet.frequency_hz={f_supply_hz}"])
     summary, rec = simulate(scene, seconds)
     dt = float(scene.model.opt.timestep)
     period = round(1.0 / f_supply_hz / dt)
@@ -152,15 +154,14 @@ def force_harmonics(f_supply_hz: float, seconds: float = 2.0, n_max: int = 5) ->
     return out
 
 
-def measure(step: float = 0.5, workers: int | None = 2, rows: list[dict] | None = None) -> dict:
-    """Sweep (unless rows are given) and compare with the references."""
-    osc = oscillator()
+def measure(step: float = 0.5, workers: int | None = 2, assignments: tuple[str, ...] = ()) -> dict:
+    """Sweep (--set assignments on the scene) and compare with the references."""
+    osc = oscillator(SCENE, assignments)
     modes, _ = natural_modes(spec=load(SCENE).spec)
     f0 = modes[0].frequency_hz
     start = time.perf_counter()
-    if rows is None:
-        rows = sweep.sweep(sweep.curves(str(SCENE), [], RANGE.format(step=step), "both",
-                                        chunk_s=CHUNK_S, max_s=MAX_S), workers)
+    rows = sweep.sweep(sweep.curves(str(SCENE), list(assignments), RANGE.format(step=step), "both",
+                                    chunk_s=CHUNK_S, max_s=MAX_S), workers)
     wall = time.perf_counter() - start
     up = sorted((r for r in rows if r["direction"] == "up"), key=lambda r: r["value"])
     down = sorted((r for r in rows if r["direction"] == "down"), key=lambda r: r["value"])
@@ -179,14 +180,14 @@ def measure(step: float = 0.5, workers: int | None = 2, rows: list[dict] | None 
         measured["height_over_n1"] = measured["height_mm"] / peaks_up[0]["height_mm"]
         measured["linear_height_over_n1"] = reference["height_mm"] / peaks_linear[0]["height_mm"]
     coeffs = halfwave_coefficients()
-    band = harmonic_balance_band(osc, abs(coeffs[1]) * osc["f0_peak_n"], 40.0, 61.0)
+    band = harmonic_balance_band(osc, abs(coeffs[1]) * osc["f0_peak_n"], 40.0, 61.0) if osc["k3_n_m3"] else None
     return {
-        "scene": str(SCENE.relative_to(ROOT)), "sweep": RANGE.format(step=step), "chunk_s": CHUNK_S, "max_s": MAX_S,
+        "scene": str(SCENE.relative_to(ROOT)), "set": list(assignments), "sweep": RANGE.format(step=step), "chunk_s": CHUNK_S, "max_s": MAX_S,
         "sweep_wall_s": wall, "simulated_s": float(sum(r["point_time_s"] for r in rows)),
         "points_not_steady": int(sum(not r["steady_state"] for r in rows)),
         "oscillator": osc, "f0_modes_hz": f0, "zeta_modes": modes[0].damping_ratio,
         "fourier_over_f0": {f"C{n}": float(abs(coeffs[n])) for n in range(0, 8)},
-        "force_harmonics_measured": [force_harmonics(f0), force_harmonics(f0 / 2)],
+        "force_harmonics_measured": [force_harmonics(f0, assignments), force_harmonics(f0 / 2, assignments)],
         "resonances": peaks_up,
         "jumps": jumps(values, a_up, a_down),
         "harmonic_balance_band_hz": band,
@@ -208,15 +209,19 @@ def _outside_band(values, up, down) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=0.5, help="sweep step [Hz]")
+    parser.add_argument("--spring", choices=("hardening", "linear"), default="hardening",
+                        help="the scene's hardening spring, or k3 = 0")
     args = parser.parse_args()
-    result = measure(args.step)
-    OUT.parent.mkdir(parents=True, exist_ok=True)
+    linear = args.spring == "linear"
+    result = measure(args.step, assignments=("hardening.stiffness_n_m3=0",) if linear else ())
+    out = OUT.with_name(OUT.name + "_linear") if linear else OUT
+    out.parent.mkdir(parents=True, exist_ok=True)
     name = "magnet.frequency_hz"
-    sweep.write_csv(str(OUT.with_suffix(".csv")), result["rows"], name)
-    sweep.plot(str(OUT.with_suffix(".png")), result["rows"], name)
+    sweep.write_csv(str(out.with_suffix(".csv")), result["rows"], name)
+    sweep.plot(str(out.with_suffix(".png")), result["rows"], name)
     result.pop("rows")
     result["versions"] = versions()
-    OUT.with_suffix(".json").write_text(json.dumps(result, indent=1))
+    out.with_suffix(".json").write_text(json.dumps(result, indent=1))
     print(f"f0 {result['f0_modes_hz']:.2f} Hz; sweep {result['sweep_wall_s']:.1f} s wall "
           f"({result['simulated_s']:.0f} s simulated, {result['points_not_steady']} points not steady)")
     for r in result["resonances"]:
@@ -227,7 +232,7 @@ def main() -> None:
     print(f"  jumps {result['jumps']}; harmonic balance band {result['harmonic_balance_band_hz']}")
     print(f"  up/down outside the band within {result['max_up_down_difference_outside_band']:.4f}")
     print(f"  force harmonics {result['force_harmonics_measured']}")
-    print(f"wrote {OUT.with_suffix('.json')}, .csv, .png")
+    print(f"wrote {out.with_suffix('.json')}, .csv, .png")
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@
   <custom>
     <text name="vibro.magnet.plugin" data="harmonic_force"/>
     <numeric name="vibro.magnet.amplitude_n" data="10"/>
-    <numeric name="vibro.magnet.frequency_hz" data="8"/>
+    <numeric name="vibro.magnet.frequency_hz" data="14"/>
     <text name="vibro.hardening.plugin" data="cubic_spring"/>
     <text name="vibro.hardening.actuator" data="spring3"/>
     <numeric name="vibro.hardening.stiffness_n_m3" data="1100000"/>

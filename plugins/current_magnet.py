@@ -24,11 +24,10 @@ import math
 import mujoco
 
 from plugins.base import ForceModel
+from plugins.electromagnet import MU0, inductance_force
 from plugins.registry import register
 from vibro.errors import SceneError
 from vibro.params import Param
-
-MU0 = 4e-7 * math.pi  # vacuum permeability [H/m]
 
 
 @register("current_magnet")
@@ -83,8 +82,8 @@ class CurrentMagnet(ForceModel):
         elif self.gap > 0.05 * p["gap_m"]:
             self._armed = True
         self.current = self.current_at(data.time + 0.5 * self.dt)
-        gap = max(self.gap, 1e-6)
-        self.force = min(0.5 * p["inductance_h"] * p["gap_m"] * self.current ** 2 / (gap * gap),   # III.23
+        closing = min(p["gap_m"] - self.gap, p["gap_m"] - 1e-6)
+        self.force = min(inductance_force(self.current, p["inductance_h"], p["gap_m"], closing),   # III.23
                          self.saturated_force_n)
         self._ctrl[self.aid] = -self.force
         if self._first:

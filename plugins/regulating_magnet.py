@@ -21,6 +21,7 @@ import math
 import mujoco
 
 from plugins.base import ForceModel
+from plugins.electromagnet import inductance_force
 from plugins.registry import register
 from vibro.errors import SceneError
 from vibro.params import Param
@@ -77,8 +78,7 @@ class RegulatingMagnet(ForceModel):
             a = 0.5 * dt * r / self._inductance(x)
             self.linkage = (self.linkage * (1.0 - a) + dt * u_mid) / (1.0 + a)
             self.current = self.linkage / self._inductance(x)
-            gap = p["gap_m"] + x
-            self.force = 0.5 * p["inductance_h"] * p["gap_m"] * self.current ** 2 / (gap * gap)
+            self.force = inductance_force(self.current, p["inductance_h"], p["gap_m"], -x)   # its gap delta + x
         self._ctrl[self.aid] = self.force            # pushes the masses apart: against F1
 
     def sample(self) -> tuple[float, ...]:

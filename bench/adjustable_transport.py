@@ -22,16 +22,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.load_trajectory import load_trajectory  # noqa: E402
+from bench.design_error_transport import load_figures  # noqa: E402
 from vibro.scene import load  # noqa: E402
-from vibro.summary import bulk_load, simulate, versions  # noqa: E402
+from vibro.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "adjustable_exciter_loaded.xml"
 SECONDS = 1.5
 SETTINGS = [[f"axis.angle_deg={a}"] for a in (0, 10, 20, 30, 40)] + [
     ["axis.angle_deg=10", "axis.longitudinal_hz=100", "axis.transverse_hz=50"]]
-LOAD = ("transport_velocity_mm_s", "transport_velocity_block_spread_mm_s", "throw_number", "bed_point_amplitude_mm",
-        "bed_point_vibration_angle_deg", "bed_point_ellipse_ratio")
 
 
 def measure(settings: list[str], seconds: float = SECONDS) -> dict:
@@ -40,9 +38,7 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     summary, record = simulate(scene, seconds)
     out = {"settings": settings, "trajectory": summary["trajectory"],
            "trough_double_amplitude_mm": summary["trough_double_amplitude_mm"]}
-    out.update({f"load_{k}": summary["load"][k] for k in LOAD})
-    out.update({f"load_{k}": v for k, v in load_trajectory(
-        bulk_load(scene), record, scene.machine["trough"], summary["load"]["transport_window_s"], 50.0).items()})
+    out.update(load_figures(scene, record, summary["load"], summary["load"]["transport_window_s"], 50.0))
     return out
 
 

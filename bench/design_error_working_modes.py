@@ -78,7 +78,7 @@ def measure(machine: dict, settings: list[str], seconds: float = SECONDS) -> dic
     if "window_from_s" in machine:       # after the subharmonic mode has built up (about 2.2 s)
         t0 = machine["window_from_s"]
         window = [t0, t0 + int((seconds - t0) * f + 1e-9) / f]
-        steps = slice(int(np.searchsorted(record.time, window[0] - 1e-12)), int(np.searchsorted(record.time, window[1] - 1e-12)))
+        steps = record.steps(window)
         loaded["transport_velocity_mm_s"] = float(np.mean(record[f"{bulk_load(scene).name}.velocity_m_s"][steps]) * 1e3)
         loaded["throw_number"] = summary["throw_number"]          # the trough's, along the exciter axis
         loaded["transport_window_s"] = window

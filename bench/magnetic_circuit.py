@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from plugins import iron as core  # noqa: E402
-from plugins.electromagnet import reluctance  # noqa: E402
+from plugins.electromagnet import constant_mmf_pull, constant_mmf_stiffness, reluctance  # noqa: E402
 from vibro.scene import load  # noqa: E402
 from vibro.summary import simulate, versions  # noqa: E402
 from vibro.sweep import curves, sweep  # noqa: E402
@@ -84,13 +84,13 @@ def free_decay_shift(scene: Path, bias_values, sets=()) -> list[dict]:
         p = sc.force("magnet").p
         gap = float(record["magnet.gap_m"][-2000:].mean())
         lr = p["iron_path_m"] / p["iron_permeability"]
-        k_m = core.constant_mmf_stiffness(ni, gap, p["poles"], p["pole_area_m2"], lr)
+        k_m = constant_mmf_stiffness(ni, gap, p["poles"], p["pole_area_m2"], lr)
         f = summary["free_decay"]["frequency_hz"] if summary.get("free_decay") else None
         if ni == 0:
             base = f
         rows.append({"bias_ampere_turns": ni, "rest_gap_m": gap, "free_decay_hz": f,
                      "free_decay_psi": summary["free_decay"]["psi"] if summary.get("free_decay") else None,
-                     "magnetic_stiffness_n_m": k_m, "pull_n": core.constant_mmf_pull(ni, gap, p["poles"],
+                     "magnetic_stiffness_n_m": k_m, "pull_n": constant_mmf_pull(ni, gap, p["poles"],
                                                                                      p["pole_area_m2"], lr),
                      "flux_wb": ni / reluctance(gap, p["poles"], p["pole_area_m2"], p["iron_path_m"],
                                                 p["iron_permeability"])})

@@ -62,6 +62,24 @@ def maxwell_force(flux_wb: float, poles: float, pole_area_m2: float) -> float:
     return poles * flux_wb * flux_wb / (2.0 * MU0 * pole_area_m2)
 
 
+def constant_mmf_pull(ampere_turns: float, gap_m: float, poles: float, area_m2: float,
+                      iron_term_m: float = 0.0) -> float:
+    """Pull of a constant magnetising force NI, Phi = NI / R(g), linear iron [N] (III.1, III.17);
+    ``iron_term_m`` = l_fe / mu_r."""
+    flux = ampere_turns / reluctance(gap_m, poles, area_m2, iron_term_m, 1.0)
+    return maxwell_force(flux, poles, area_m2)
+
+
+def constant_mmf_stiffness(ampere_turns: float, gap_m: float, poles: float, area_m2: float,
+                           iron_term_m: float = 0.0) -> float:
+    """Magnetic stiffness dF/dg = -2 poles F / (poles g + l_fe/mu_r) [N/m] at constant NI.
+
+    Negative: the pull grows as the gap closes, so it subtracts from the springs' stiffness,
+    k_eff = k + dF/dg (the bias current of §8 lowers the natural frequency)."""
+    force = constant_mmf_pull(ampere_turns, gap_m, poles, area_m2, iron_term_m)
+    return -2.0 * poles * force / (poles * gap_m + iron_term_m)
+
+
 def inductance_force(current_a: float, l0_h: float, gap0_m: float, x_m: float) -> float:
     """Attraction in the inductance form F = L0 delta i^2 / (2 (delta - x)^2) [N] (eq. III.28)."""
     return 0.5 * l0_h * gap0_m * current_a**2 / (gap0_m - x_m) ** 2
@@ -207,8 +225,7 @@ class Electromagnet(ForceModel):
         """H(Phi) on the branch [A/m] (III.11); 0 for linear iron (its mu_r is in the reluctance)."""
         if not self._nonlinear:
             return 0.0
-        h = core.skeleton_field(flux, self._a, self._c)
-        return h + branch * core.loop_half_width(flux, self._hmax, self._phimax) if self._loop else h
+        return core.branch_field(flux, branch, self._a, self._c, self._hmax, self._phimax)   # H_n = 0 without a loop
 
     def _solve(self, alpha: float, beta: float, gamma: float, branch: float, guess: float) -> float:
         """Flux with alpha Phi + beta H(Phi) + gamma = 0 (Newton; |Phi| kept below c)."""

@@ -75,24 +75,3 @@ def skeleton_constants(h1_a_m: float, flux1_wb: float, h2_a_m: float, flux2_wb: 
     """(a, c) of the skeleton through (H1, Phi1) and (H2, Phi2) (III.12)."""
     rh, rp = h2_a_m / h1_a_m, flux2_wb / flux1_wb
     return (rp - 1.0) / (rh - rp) * h2_a_m, (rh - 1.0) / (rh - rp) * flux2_wb
-
-
-# -- magnetic stiffness of a constant magnetising force (Part III §8-§9) --------------------------
-def constant_mmf_pull(ampere_turns: float, gap_m: float, poles: float, area_m2: float,
-                      iron_term_m: float = 0.0) -> float:
-    """Pull F = poles Phi^2 / (2 mu0 S) with Phi = NI / R(g), linear iron [N] (III.1, III.17).
-
-    ``iron_term_m`` = l_fe / mu_r, so R(g) = (poles g + l_fe / mu_r) / (mu0 S)."""
-    mu0 = 4e-7 * math.pi
-    flux = ampere_turns * mu0 * area_m2 / (poles * gap_m + iron_term_m)
-    return poles * flux * flux / (2.0 * mu0 * area_m2)
-
-
-def constant_mmf_stiffness(ampere_turns: float, gap_m: float, poles: float, area_m2: float,
-                           iron_term_m: float = 0.0) -> float:
-    """Magnetic stiffness dF/dg = -2 poles F / (poles g + l_fe/mu_r) [N/m] at constant NI.
-
-    Negative: the pull grows as the gap closes, so it subtracts from the springs' stiffness,
-    k_eff = k + dF/dg (the bias current of §8 lowers the natural frequency)."""
-    force = constant_mmf_pull(ampere_turns, gap_m, poles, area_m2, iron_term_m)
-    return -2.0 * poles * force / (poles * gap_m + iron_term_m)

@@ -42,7 +42,6 @@ class RegulatingMagnet(ForceModel):
         Param("gap_m", "m", "delta, the regulating magnet's gap at rest", 0.004, minimum=0.0, exclusive=True),
         Param("actuator", "-", "actuator (site = armature, refsite = stator) carrying F2", "regulator", text=True),
     )
-    ADDS_APPLIED_FORCES = False
     SIGNALS = (("force_n", "N"), ("current_a", "A"))
 
     def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:

@@ -9,6 +9,7 @@ import pytest
 
 from conftest import run_scene, run_spec
 from plugins import iron as core
+from plugins.electromagnet import constant_mmf_pull, constant_mmf_stiffness
 from plugins.electromagnet import MU0
 from vibro.build import TwoMassDesign, two_mass
 from vibro.errors import SceneError
@@ -104,8 +105,8 @@ def test_magnetic_stiffness_formula():
     # its derivative -2 poles F / (poles g + l/mu_r) against a central difference, 1e-6.
     ni, g, poles, s, lr = 1500.0, 2.5e-3, 2.0, 1.2e-3, 1e-4
     h = 1e-7
-    fd = (core.constant_mmf_pull(ni, g + h, poles, s, lr) - core.constant_mmf_pull(ni, g - h, poles, s, lr)) / (2 * h)
-    assert core.constant_mmf_stiffness(ni, g, poles, s, lr) == pytest.approx(fd, rel=1e-6)
+    fd = (constant_mmf_pull(ni, g + h, poles, s, lr) - constant_mmf_pull(ni, g - h, poles, s, lr)) / (2 * h)
+    assert constant_mmf_stiffness(ni, g, poles, s, lr) == pytest.approx(fd, rel=1e-6)
 
 
 def test_bias_lowers_the_natural_frequency_by_the_magnetic_stiffness():
@@ -122,8 +123,8 @@ def test_bias_lowers_the_natural_frequency_by_the_magnetic_stiffness():
     lo, hi = 1.5e-3, 2.5e-3
     for _ in range(100):
         mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if k * (2.5e-3 - mid) - core.constant_mmf_pull(ni, mid, 2, 1.2e-3) < 0 else (mid, hi)
-    k_m = core.constant_mmf_stiffness(ni, lo, 2, 1.2e-3)
+        lo, hi = (lo, mid) if k * (2.5e-3 - mid) - constant_mmf_pull(ni, mid, 2, 1.2e-3) < 0 else (mid, hi)
+    k_m = constant_mmf_stiffness(ni, lo, 2, 1.2e-3)
     assert -k_m > 0.1 * k
     expected = math.sqrt((k + k_m) / design.reduced_mass_kg) / (2 * math.pi)
     assert summary["free_decay"]["frequency_hz"] == pytest.approx(expected, rel=0.003)

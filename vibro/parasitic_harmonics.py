@@ -32,7 +32,7 @@ def parasitic_harmonics(scene: Scene, rec: Record, window_s: list[float], freque
     body, exciter = scene.machine["trough"], scene.machine["exciter"]
     if not rec.has(f"{body}.quat_w"):
         raise SceneError(f"the trough body {body!r} has no recorded pose")
-    seg = slice(int(np.searchsorted(rec.time, window_s[0] - 1e-12)), int(np.searchsorted(rec.time, window_s[1] - 1e-12)))
+    seg = rec.steps(window_s)
     dt = float(scene.model.opt.timestep)
     if seg.stop - seg.start < 4:
         raise SceneError(f"window {window_s} s holds no samples")

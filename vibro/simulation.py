@@ -45,6 +45,10 @@ class Record:
     def has(self, name: str) -> bool:
         return name in self.channels
 
+    def steps(self, span) -> slice:
+        """The steps from span[0] to span[1] [s]."""
+        return slice(int(np.searchsorted(self.time, span[0] - 1e-12)), int(np.searchsorted(self.time, span[1] - 1e-12)))
+
     def until(self, t: float) -> "Record":
         """The per-step part of the record before time ``t`` (3D frames dropped)."""
         n = int(np.searchsorted(self.time, t))

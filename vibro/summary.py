@@ -91,7 +91,7 @@ def summarize_parts(scene: Scene, rec: Record, out: dict) -> dict:
     if not parts or not frequency or len(rec.time) < 4:
         return {}
     span = out.get("load", {}).get("transport_window_s")
-    seg = _window(rec, span) if span else slice(len(rec.time) // 2, len(rec.time))
+    seg = rec.steps(span) if span else slice(len(rec.time) // 2, len(rec.time))
     channel = f"{exciter.name}.displacement_normal_m"
     normal = rec[channel] if rec.has(channel) else None
     dt = float(scene.model.opt.timestep)
@@ -124,18 +124,13 @@ def summarize_load(scene: Scene, load, rec: Record, frequency_hz: float | None =
     out["trough_tilt_deg"] = math.degrees(tilt)
     if local is not None:
         out.update(transport.local_vibration(local[:, [0, 2]], dt, frequency))
-        window = _window(rec, out["transport_window_s"])
+        window = rec.steps(out["transport_window_s"])
         for section in out.get("section_profile", []):   # the trough's motion under each section
             centre = (section["from_mm"] + section["to_mm"]) / 2e3
             motion = bottom_point_motion(scene, rec, origin, axes, centre)[window]
             section.update(transport.local_vibration(motion[:, [0, 2]], dt, frequency))
             section.update(transport.throw_number(motion[:, 2], dt, frequency, tilt))
     return out
-
-
-def _window(rec: Record, span: list[float]) -> slice:
-    """Steps of ``rec`` from span[0] to span[1] [s]."""
-    return slice(int(np.searchsorted(rec.time, span[0] - 1e-12)), int(np.searchsorted(rec.time, span[1] - 1e-12)))
 
 
 def bottom_point_motion(scene: Scene, rec: Record, origin: np.ndarray, axes: np.ndarray,

@@ -235,7 +235,11 @@ class BulkLoad(ForceModel):
             start = model.body_geomadr[b]
             geoms[start:start + model.body_geomnum[b]] = i
         self.geom_particle = geoms
+        self._touch_slot = np.where(geoms >= 0, geoms, self.n)   # geom -> particle, other geoms -> slot n
+        self._is_bottom = np.zeros(model.ngeom, dtype=bool)
+        self._is_bottom[self.bottom_geoms] = True
         self.top = self.radii * (_BOX_HALF if p["shape"] == "box" else 1.0)   # centre to bottom face at rest
+        self._top_min = float(self.top.min())
         self.section = self.length - p["section_m"]
         self.snapshot_every = max(1, round(1.0 / (p["snapshot_hz"] * model.opt.timestep)))
         self.model, self.data = model, data
@@ -253,7 +257,7 @@ class BulkLoad(ForceModel):
         self.steps = 0
         self.last_contact = np.zeros(self.n, dtype=np.int64)
         self.flight_steps = 0
-        self._touch = np.zeros(self.n, dtype=bool)
+        self._touch = np.zeros(self.n + 1, dtype=bool)   # slot n: contacts of no particle
         self.snap_time, self.snap_x, self.snap_z, self.snap_local, self.snap_vz = [], [], [], [], []
         self.frames: list[tuple[float, np.ndarray, np.ndarray]] = []
         x, _, frame = self._relative(data)
@@ -330,23 +334,26 @@ class BulkLoad(ForceModel):
     def apply(self, data: mujoco.MjData) -> None:
         x, v, frame = self._relative(data)
         along = x[:, 0]
-        live = ~self.parked
         crossed = (self.previous_x < self.section) != (along < self.section)
         if crossed.any():
             forward = np.sign(along - self.previous_x)
-            self.passed += float(np.sum((self.mass * forward)[crossed & live]))
-        behind = self.p["feed"] == "periodic"   # periodic: also wrap what leaves the inlet end backwards
-        out = live & ((along > self.length + self.top) | (behind & (along < -self.top)) | (x[:, 2] < -FELL_OFF)
-                      | (np.abs(x[:, 1]) > self.width / 2 + FELL_OFF))
-        if out.any():
-            self._reenter(np.flatnonzero(out), x, frame, data)
-            x, v, frame = self._relative(data)
-            along = x[:, 0]
+            self.passed += float(np.sum((self.mass * forward)[crossed & ~self.parked]))
+        if self._leaving(x):
+            out = ~self.parked & self._outside(x)
+            if out.any():
+                self._reenter(np.flatnonzero(out), x, frame, data)
+                x, v, frame = self._relative(data)
+                along = x[:, 0]
         self.previous_x = along.copy()
         self.height = x[:, 2]
         np.maximum(self.rise, self.height - self.contact_height, out=self.rise)
-        self.velocity = float(v[live, 0].mean()) if live.any() else 0.0
+        if self.parked.any():
+            live = ~self.parked
+            self.velocity = float(v[live, 0].mean()) if live.any() else 0.0
+        else:
+            self.velocity = float(v[:, 0].mean())
         if self.steps % self.snapshot_every == 0:
+            live = ~self.parked
             self.snap_time.append(data.time)
             self.snap_x.append((along + self.offset).astype(np.float32))
             self.snap_z.append(np.where(live, x[:, 2], np.nan).astype(np.float32))
@@ -356,23 +363,38 @@ class BulkLoad(ForceModel):
             self.frames.append((data.time, self.qpos[:, :3].astype(np.float32), v[:, 0].astype(np.float32)))
         self.steps += 1
 
+    def _outside(self, x: np.ndarray) -> np.ndarray:
+        """Particles past the discharge end (or, periodic feed, the inlet end), below the bottom or
+        beside the walls."""
+        behind = self.p["feed"] == "periodic"   # periodic: also wrap what leaves the inlet end backwards
+        return ((x[:, 0] > self.length + self.top) | (behind & (x[:, 0] < -self.top)) | (x[:, 2] < -FELL_OFF)
+                | (np.abs(x[:, 1]) > self.width / 2 + FELL_OFF))
+
+    def _leaving(self, x: np.ndarray) -> bool:
+        """Cheap test whether any particle may be outside (four reductions instead of the masks)."""
+        top = self._top_min
+        return bool(x[:, 0].max() > self.length + top or x[:, 0].min() < -top or x[:, 2].min() < -FELL_OFF
+                    or np.abs(x[:, 1]).max() > self.width / 2 + FELL_OFF)
+
     def observe(self, data: mujoco.MjData) -> None:
         """Contact probes after the solve: share of particles touching nothing, bottom force."""
         normal = 0.0
-        ncon = data.ncon
-        if ncon:
-            pairs = data.contact.geom
-            owner = self.geom_particle[pairs]
-            self._touch[:] = False
-            self._touch[owner[owner >= 0]] = True
-            touching = np.flatnonzero(self._touch)
-            gap = self.steps - self.last_contact[touching] - 1
-            flew = (gap > TOUCH_STEPS) & (self.rise[touching] > FLIGHT_RISE * self.top[touching])
-            self.flight_steps += int(gap[flew].sum())   # whole flights, counted on landing
-            self.last_contact[touching] = self.steps
-            self.rise[touching] = 0.0
-            self.contact_height[touching] = self.height[touching]
-            on_bottom = np.isin(pairs, self.bottom_geoms).any(axis=1) & (data.contact.efc_address >= 0)
+        if data.ncon:
+            contact = data.contact
+            pairs = contact.geom
+            touch = self._touch
+            touch[:] = False
+            touch[self._touch_slot[pairs]] = True
+            touch = touch[:-1]
+            gap = self.steps - 1 - self.last_contact
+            flew = touch & (gap > TOUCH_STEPS) & (self.rise > FLIGHT_RISE * self.top)
+            if flew.any():
+                self.flight_steps += int(gap[flew].sum())   # whole flights, counted on landing
+            np.putmask(self.last_contact, touch, self.steps)
+            np.putmask(self.rise, touch, 0.0)
+            np.putmask(self.contact_height, touch, self.height)
+            bottom = self._is_bottom[pairs]
+            on_bottom = (bottom[:, 0] | bottom[:, 1]) & (contact.efc_address >= 0)
             if on_bottom.any():
                 normal = self._normal_force(data, np.flatnonzero(on_bottom))
         self.values = (self.velocity, float(self.flight_steps), normal, self.passed, float(self.reentered))
@@ -393,7 +415,7 @@ class BulkLoad(ForceModel):
     def _reenter(self, which: np.ndarray, x: np.ndarray, frame, data) -> None:
         origin, axes = frame
         feed = self.p["feed"]
-        rng = np.random.default_rng(int(self.p["seed"]) * 1_000_003 + self.steps)
+        rng = np.random.default_rng(int(self.p["seed"]) * 1_000_003 + self.steps) if feed == "recirculate" else None
         for i in which:
             if feed == "batch":
                 self.parked[i] = True

@@ -8,12 +8,20 @@
   poured over the first 100 mm of the bottom (bed about 3 diameters deep) and
   recirculated: what leaves the discharge end re-enters at the inlet.
 
+  Run settings (docs/validation.md, "A bed on the kinematic trough: convergence" and "Speed"):
+  binary collisions of 1 ms (load.contact_time_s) resolved in 4 steps of 0.25 ms, where the
+  transport velocity is converged in the step for sliding and hopping beds; Euler integration
+  (nothing in the scene needs implicit damping); midphase off (the trough is one body with
+  three geoms, each tested directly against each particle); CG with 10 iterations.
+
   The particles and the trough's geoms are written by vibro when the scene is loaded
   (plugins bulk_load and open_trough); the trough body here carries the default geometry.
 -->
 <mujoco model="trough_kinematic">
   <compiler angle="degree" autolimits="true"/>
-  <option timestep="0.0002" integrator="implicitfast" solver="CG" iterations="10" tolerance="1e-6" gravity="0 0 -9.81" cone="elliptic"/>
+  <option timestep="0.00025" integrator="Euler" solver="CG" iterations="10" tolerance="1e-6" gravity="0 0 -9.81" cone="elliptic">
+    <flag midphase="disable"/>
+  </option>
   <include file="../mjcf/feeder_defaults.xml"/>
 
   <custom>
@@ -38,6 +46,7 @@
     <numeric name="vibro.load.restitution" data="0.5"/>
     <numeric name="vibro.load.wall_restitution" data="0.5"/>
     <numeric name="vibro.load.fill_length_m" data="0.1"/>
+    <numeric name="vibro.load.contact_time_s" data="0.001"/>
     <text name="vibro.load.feed" data="recirculate"/>
 
     <text name="vibro.machine.exciter" data="drive"/>

@@ -25,6 +25,10 @@ SIM_PARAMS = (
     Param("iterations", "-", "most solver iterations per step; 0: the scene's <option iterations>", 0.0, minimum=0.0),
     Param("cone", "-", "friction cone (default: the scene's <option cone>)", "scene",
           choices=("scene", "pyramidal", "elliptic")),
+    Param("integrator", "-", "integrator (default: the scene's <option integrator>)", "scene",
+          choices=("scene", "Euler", "implicitfast", "implicit", "RK4")),
+    Param("midphase", "-", "MuJoCo's midphase (geom BVH of multi-geom bodies; default: the scene's flag)",
+          "scene", choices=("scene", "enable", "disable")),
 )
 #: Which bodies and exciter the feeder summary talks about (``vibro.machine.*``).
 MACHINE_PARAMS = (
@@ -160,4 +164,10 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
         model.opt.cone = getattr(mujoco.mjtCone, f"mjCONE_{sim['cone'].upper()}")
     if sim["iterations"] > 0:
         model.opt.iterations = int(sim["iterations"])
+    if sim["integrator"] != "scene":
+        model.opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{sim['integrator'].upper()}")
+    if sim["midphase"] == "disable":
+        model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_MIDPHASE
+    elif sim["midphase"] == "enable":
+        model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE)
     return Scene(path, spec, model, forces, sim, machine, applied, exposure)

@@ -247,14 +247,17 @@ def table2_sync_torque() -> list[dict]:
 def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seconds: float = 1.0,
                     extra: list[str] | None = None) -> dict:
     """Load figures of one particle (e = 0.1) on the kinematic trough at throw number gamma
-    (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz)."""
+    (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz), with 2 ms collisions in 10 implicitfast
+    steps: so plastic an impact needs the finer resolution (at the scene's 4 Euler steps of
+    0.25 ms a cube with e = 0.1 chatters where it should slide)."""
     from vibro import point_theory
 
     amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA)
     scene = load(SCENES / "trough_kinematic.xml", [
         "load.count=1", f"load.shape={shape}", "load.radius_spread=0", f"load.rolling_friction={rolling}",
         "load.restitution=0.1", "load.wall_restitution=0.1", "load.fill_start_m=0.02", "load.fill_length_m=0.02",
-        "load.feed=periodic", "load.settle_s=0.1", f"drive.amplitude_m={amplitude}"] + (extra or []))
+        "load.feed=periodic", "load.settle_s=0.1", f"drive.amplitude_m={amplitude}",
+        "sim.timestep_s=0.0002", "load.contact_time_s=0.002", "sim.integrator=implicitfast"] + (extra or []))
     summary, _ = run(scene, seconds)
     return summary["load"]
 

@@ -4,9 +4,16 @@ The case of bench/peers/README.md: spheres r = 2 mm +-10 %, 2500 kg/m^3, mu = 0.
 trough 50 mm wide, periodic along x over L = 0.1 m per 1000 particles (same bed depth for
 every N), f = 50 Hz, beta = 30 deg, throw number 2 (hopping). For N = 100, 1 000, 5 000:
 simulated seconds per wall second and particle-steps per second on one core, the step's
-profile from mjData.timer, and the transport velocity measured. The settled bed is cached
-and not timed (neither is LIGGGHTS's settling). The same N = 1 000 bed with MuJoCo's default
-solver settings (Newton, pyramidal cones, default impedance) gives the "before" profile.
+profile from mjData.timer, and the transport velocity measured.
+
+Both codes run at steps where the bed's transport velocity is converged (halving the step
+changes it by < 5 %, hopping and sliding; bench/transport_convergence.py,
+bench/peers/liggghts_peer.py --rayleigh-fractions): vibro at the scene's 1 ms collisions in
+0.25 ms steps (the largest step at which the contact's time constant spans two steps), and
+LIGGGHTS at 12 % of the Rayleigh time (the usual choice) and at 48 % (still converged). The settled bed is cached and not
+timed (neither is LIGGGHTS's settling). The N = 1 000 bed with MuJoCo's default solver
+settings (Newton, pyramidal cones, default impedance) and with the scene's earlier settings
+(2 ms collisions in 0.2 ms implicitfast steps, midphase on) gives the "before" profiles.
 
     python bench/transport_speed.py [--seconds 0.3] [--counts 100 1000 5000] [--no-peer] [--threads 2]
 
@@ -46,17 +53,20 @@ def bed(count: int, extra: list[str] | None = None) -> list[str]:
             "load.wall_restitution=0.5"] + (extra or [])
 
 
-def run_vibro(count: int, seconds: float, naive: bool = False, threads: int = 0) -> dict:
+def run_vibro(count: int, seconds: float, naive: bool = False, threads: int = 0, extra: list[str] | None = None,
+              label: str = "scene") -> dict:
     """Time ``seconds`` of the vibrating bed (after a short transient) and read the profile.
 
-    threads > 0: MuJoCo's within-step thread pool (mju_threadpool: collision and island solve)."""
-    scene = load(SCENE, bed(count))
+    threads > 0: MuJoCo's within-step thread pool (mju_threadpool: collision and island solve);
+    extra: --set assignments on top of the scene's settings."""
+    scene = load(SCENE, bed(count, extra))
     model = scene.model
     if naive:  # MuJoCo's defaults: Newton, 100 iterations, tolerance 1e-8, pyramidal cones, solimp
         model.geom_solimp[:] = [0.9, 0.95, 0.001, 0.5, 2.0]
         model.opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
         model.opt.iterations, model.opt.tolerance = 100, 1e-8
         model.opt.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
+        label = "mujoco defaults (Newton, pyramidal, solimp 0.9-0.95)"
     sim = Simulation(scene, frame_rate_hz=0)
     if threads:
         mujoco.mju_threadpool(sim.data, threads)
@@ -73,8 +83,7 @@ def run_vibro(count: int, seconds: float, naive: bool = False, threads: int = 0)
     profile["step"] = data.timer[mujoco.mjtTimer.mjTIMER_STEP].duration / steps * 1e3
     profile["python_and_probes"] = wall / steps * 1e3 - profile["step"]
     load_figures = summarize_load(scene, bulk_load(scene), record) if not naive else {}
-    return {"n": count, "settings": "mujoco defaults" if naive else "scene (CG, 10 iterations, elliptic)",
-            "threads": threads,
+    return {"n": count, "settings": label, "assignments": extra or [], "threads": threads,
             "timestep_s": model.opt.timestep, "steps": steps, "simulated_s": steps * model.opt.timestep,
             "wall_s": wall, "sim_s_per_wall_s": steps * model.opt.timestep / wall,
             "particle_steps_per_s": count * steps / wall, "contacts_at_end": int(data.ncon),
@@ -82,7 +91,7 @@ def run_vibro(count: int, seconds: float, naive: bool = False, threads: int = 0)
             "transport_velocity_mm_s": load_figures.get("transport_velocity_mm_s")}
 
 
-def run_peer(count: int, seconds: float) -> dict | None:
+def run_peer(count: int, seconds: float, rayleigh_fraction: float) -> dict | None:
     try:
         import liggghts_peer
     except ImportError:
@@ -91,9 +100,17 @@ def run_peer(count: int, seconds: float) -> dict | None:
         print("LIGGGHTS not installed (apt-get install liggghts): peer skipped", file=sys.stderr)
         return None
     out = liggghts_peer.run_case(n=count, case="hopping", duration_s=seconds, average_s=seconds / 2,
-                                 radius_spread=0.1)
-    return {key: out.get(key) for key in ("n", "timestep_s", "steps", "simulated_s", "wall_s", "sim_s_per_wall_s",
+                                 radius_spread=0.1, rayleigh_fraction=rayleigh_fraction)
+    peer = {key: out.get(key) for key in ("n", "timestep_s", "steps", "simulated_s", "wall_s", "sim_s_per_wall_s",
                                           "particle_steps_per_s", "transport_velocity_mm_s", "liggghts_version")}
+    return dict(peer, rayleigh_fraction=rayleigh_fraction)
+
+
+#: vibro's converged settings: the scene's
+VIBRO_SETTINGS = (("scene: 1 ms collisions, 0.25 ms Euler steps", []),)
+#: LIGGGHTS's: 12 % and 48 % of the Rayleigh time
+PEER_FRACTIONS = (0.12, 0.48)
+PREVIOUS = ["sim.timestep_s=0.0002", "load.contact_time_s=0.002", "sim.integrator=implicitfast", "sim.midphase=enable"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -110,36 +127,50 @@ def main(argv: list[str] | None = None) -> int:
                            "cpus": os.cpu_count(), "python": platform.python_version()},
                "versions": versions(), "case": {"gamma": GAMMA, "frequency_hz": 50.0, "beta_deg": 30.0,
                                                 "radius_m": 0.002, "radius_spread": 0.1, "seconds": args.seconds},
-               "vibro": [], "liggghts": [], "threadpool": [], "before": None}
+               "vibro": [], "liggghts": [], "threadpool": [], "before": [], "ratios": []}
     for count in args.counts:
-        print(f"vibro N={count} ...", flush=True)
-        try:
-            results["vibro"].append(run_vibro(count, args.seconds))
-        except Exception as exc:  # keep the other sizes' figures
-            results["vibro"].append({"n": count, "error": str(exc)})
-        if args.threads and "error" not in results["vibro"][-1]:
+        for label, extra in VIBRO_SETTINGS:
+            print(f"vibro N={count}, {label} ...", flush=True)
+            try:
+                results["vibro"].append(run_vibro(count, args.seconds, extra=extra, label=label))
+            except Exception as exc:  # keep the other sizes' figures
+                results["vibro"].append({"n": count, "settings": label, "error": str(exc)})
+        scene_run = results["vibro"][-len(VIBRO_SETTINGS)]
+        if args.threads and "error" not in scene_run:
             print(f"vibro N={count}, thread pool of {args.threads} ...", flush=True)
             pooled = run_vibro(count, args.seconds, threads=args.threads)
-            pooled["speed_ratio_vs_one_thread"] = pooled["sim_s_per_wall_s"] / results["vibro"][-1]["sim_s_per_wall_s"]
+            pooled["speed_ratio_vs_one_thread"] = pooled["sim_s_per_wall_s"] / scene_run["sim_s_per_wall_s"]
             results["threadpool"].append(pooled)
         if not args.no_peer:
-            print(f"LIGGGHTS N={count} ...", flush=True)
-            peer = run_peer(count, max(args.seconds, 0.2))
-            if peer is not None:
-                results["liggghts"].append(peer)
+            for fraction in PEER_FRACTIONS:
+                print(f"LIGGGHTS N={count}, step {fraction:.0%} of the Rayleigh time ...", flush=True)
+                peer = run_peer(count, max(args.seconds, 0.2), fraction)
+                if peer is not None:
+                    results["liggghts"].append(peer)
     if 1000 in args.counts:
         print("vibro N=1000 with MuJoCo's default solver settings ...", flush=True)
-        results["before"] = run_vibro(1000, 0.004, naive=True)
-    for ours in results["vibro"]:
-        peer = next((p for p in results["liggghts"] if p["n"] == ours["n"]), None)
-        if peer and "error" not in ours:
-            ours["speed_ratio_vs_liggghts"] = ours["sim_s_per_wall_s"] / peer["sim_s_per_wall_s"]
+        results["before"].append(run_vibro(1000, 0.004, naive=True))
+        print("vibro N=1000 with the scene's earlier settings ...", flush=True)
+        results["before"].append(run_vibro(1000, args.seconds, extra=PREVIOUS,
+                                           label="earlier scene: 2 ms collisions, 0.2 ms implicitfast steps, midphase"))
+    for ours in (r for r in results["vibro"] if "error" not in r):
+        for peer in (p for p in results["liggghts"] if p["n"] == ours["n"]):
+            results["ratios"].append({"n": ours["n"], "vibro": ours["settings"], "vibro_timestep_s": ours["timestep_s"],
+                                      "liggghts_rayleigh_fraction": peer["rayleigh_fraction"],
+                                      "liggghts_timestep_s": peer["timestep_s"],
+                                      "speed_ratio": ours["sim_s_per_wall_s"] / peer["sim_s_per_wall_s"],
+                                      "velocity_mm_s": [ours["transport_velocity_mm_s"], peer["transport_velocity_mm_s"]]})
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     for ours in (r for r in results["vibro"] if "error" not in r):
-        print(f"N={ours['n']:5d}: {ours['sim_s_per_wall_s']:.4f} sim s / wall s, "
-              f"{ours['particle_steps_per_s']:.3g} particle-steps/s, v = {ours['transport_velocity_mm_s']}"
-              + (f", x{ours['speed_ratio_vs_liggghts']:.2f} LIGGGHTS" if "speed_ratio_vs_liggghts" in ours else ""))
+        print(f"N={ours['n']:5d} {ours['settings']}: {ours['sim_s_per_wall_s']:.4f} sim s / wall s, "
+              f"{ours['particle_steps_per_s']:.3g} particle-steps/s, v = {ours['transport_velocity_mm_s']:.1f} mm/s")
+    for peer in results["liggghts"]:
+        print(f"N={peer['n']:5d} LIGGGHTS at {peer['rayleigh_fraction']:.0%} Rayleigh: {peer['sim_s_per_wall_s']:.4f} "
+              f"sim s / wall s, v = {peer['transport_velocity_mm_s']:.1f} mm/s")
+    for ratio in results["ratios"]:
+        print(f"N={ratio['n']:5d} vibro dt={ratio['vibro_timestep_s'] * 1e3:.2f} ms / LIGGGHTS at "
+              f"{ratio['liggghts_rayleigh_fraction']:.0%} Rayleigh: x{ratio['speed_ratio']:.2f}")
     for pooled in results["threadpool"]:
         print(f"N={pooled['n']:5d}, {pooled['threads']} threads: x{pooled['speed_ratio_vs_one_thread']:.2f} one thread")
     print(f"wrote {args.out}")

@@ -113,6 +113,14 @@ class BulkLoad(ForceModel):
                                           p["rolling_friction"], float(np.mean(self.radii)))
         wall = contact_map.ContactLaw(p["wall_restitution"], p["wall_friction"], contact_time, timestep,
                                       p["rolling_friction"], float(np.mean(self.radii)))
+        for law, key in ((particle, "restitution"), (wall, "wall_restitution")):
+            timeconst = law.solref[0]
+            if timeconst < 2.0 * timestep:   # MuJoCo's refsafe would raise it to two steps
+                raise SceneError(
+                    f"{self.source}: {self.name!r}: {key}={p[key]:g} with collisions of {contact_time:g} s needs "
+                    f"a time step <= {timeconst / 2:.3g} s, not {timestep:g} s (the contact's time constant "
+                    f"{timeconst:.3g} s must span two steps; a shorter one is clamped and the contact chatters): "
+                    "set sim.timestep_s or a longer load.contact_time_s")
         self._dress_trough(spec, _trough_body_of(spec, bottom), wall)
         origin, frame, length, width = _bottom_frame(spec, bottom)
         self.length, self.width = length, width
@@ -413,6 +421,9 @@ class BulkLoad(ForceModel):
         return total
 
     def _reenter(self, which: np.ndarray, x: np.ndarray, frame, data) -> None:
+        """Move the particles ``which`` back to the inlet (or park them). Only qpos/qvel change:
+        the rest of this step (the solve, the integration) reads no body poses, and the next
+        step's kinematics places the moved bodies."""
         origin, axes = frame
         feed = self.p["feed"]
         rng = np.random.default_rng(int(self.p["seed"]) * 1_000_003 + self.steps) if feed == "recirculate" else None
@@ -444,7 +455,6 @@ class BulkLoad(ForceModel):
                 if self.moving_trough:
                     self.qvel[i, :3] = self._vel6[3:]
             self.reentered += 1
-        mujoco.mj_kinematics(self.model, data)
 
     def _free_height(self, i: int, target: np.ndarray, x: np.ndarray) -> float:
         """Lowest height from ``target``'s up, at its (x, y), where particle i overlaps no other

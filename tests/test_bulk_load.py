@@ -65,6 +65,8 @@ def test_settled_start_is_the_same_cached_or_not(tmp_path, monkeypatch):
     ("load.restitution=1.2", ["trough_kinematic.xml", "restitution", "1.2"]),
     ("load.fill_length_m=2", ["trough_kinematic.xml", "fill region", "does not fit"]),
     ("load.shape=cylinder", ["shape", "cylinder", "sphere"]),
+    # e = 0.1 in 1 ms collisions: solref timeconst 0.33 ms < 2 steps of 0.25 ms (MuJoCo's refsafe)
+    ("load.wall_restitution=0.1", ["trough_kinematic.xml", "wall_restitution=0.1", "time step", "0.00025"]),
 ])
 def test_bad_load_input_names_the_file_the_element_and_the_value(assignment, words):
     with pytest.raises(SceneError) as error:

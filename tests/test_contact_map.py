@@ -81,7 +81,9 @@ def slide_on_tilted_plate(tilt_deg: float, friction: float = 0.5, seconds: float
     scene = load(ROOT / "scenes" / "trough_kinematic.xml", [
         "load.count=1", "load.shape=box", "load.radius_spread=0", f"load.wall_friction={friction}",
         "load.restitution=0", "load.wall_restitution=0", "load.settle_s=0.1", "load.feed=batch",
-        "load.fill_start_m=0.05", "load.fill_length_m=0.02", "drive.amplitude_m=0", f"drive.tilt_deg={tilt_deg}"])
+        "load.fill_start_m=0.05", "load.fill_length_m=0.02", "drive.amplitude_m=0", f"drive.tilt_deg={tilt_deg}",
+        # e = 0 needs 10 steps per collision (the contact's time constant must span two steps)
+        f"sim.timestep_s={DT}", f"load.contact_time_s={CONTACT_TIME}", "sim.integrator=implicitfast"])
     sim = Simulation(scene)
     rec = sim.run(seconds)
     x = np.asarray(scene.force("load").snap_x)[:, 0]

@@ -352,8 +352,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--duration", type=float, default=1.0, help="vibration time [s]")
     p.add_argument("--average", type=float, default=0.5, help="averaging window at the end [s]")
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--radius-spread", type=float, default=0.0, help="relative half-width of the radii (5 bins)")
     p.add_argument("--convergence", action="store_true",
                    help="also run hopping with the timestep halved and with E = 5e7")
+    p.add_argument("--rayleigh-fractions", type=float, nargs="*", default=[],
+                   help="also run every case at these fractions of the Rayleigh time as step (e.g. 0.24 0.48)")
     p.add_argument("--check-drive", action="store_true", help="run the free-flight drive check first")
     p.add_argument("--out", default=None, help="JSON file to write")
     args = p.parse_args(argv)
@@ -367,11 +370,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.check_drive:
         out["drive_check"] = check_drive()
         print("drive check:", out["drive_check"], flush=True)
-    common = {"n": args.n, "duration_s": args.duration, "average_s": args.average, "seed": args.seed}
+    common = {"n": args.n, "duration_s": args.duration, "average_s": args.average, "seed": args.seed,
+              "radius_spread": args.radius_spread}
     for case in args.cases:
         r = run_case(case=case, youngs_modulus=args.youngs_modulus, **common)
         out["cases"].append(r)
         print(_summary(r), flush=True)
+    for fraction in args.rayleigh_fractions:
+        for case in args.cases:
+            r = run_case(case=case, youngs_modulus=args.youngs_modulus, rayleigh_fraction=fraction, **common)
+            out.setdefault("step_series", []).append(dict(r, rayleigh_fraction=fraction))
+            print(f"{fraction:.0%} of t_R:", _summary(r), flush=True)
     if args.convergence:
         base = next((c for c in out["cases"] if c["case"] == "hopping"), None)
         if base is None:

@@ -15,7 +15,7 @@ timed (neither is LIGGGHTS's settling). The N = 1 000 bed with MuJoCo's default 
 settings (Newton, pyramidal cones, default impedance) and with the scene's earlier settings
 (2 ms collisions in 0.2 ms implicitfast steps, midphase on) gives the "before" profiles.
 
-    python bench/transport_speed.py [--seconds 0.3] [--counts 100 1000 5000] [--no-peer] [--threads 2]
+    python bench/transport_speed.py [--seconds 0.3] [--counts 100 1000 5000] [--repeats 2] [--no-peer] [--threads 2]
 
 Writes bench/results/transport_speed.json.
 """
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import platform
 import sys
@@ -91,6 +92,29 @@ def run_vibro(count: int, seconds: float, naive: bool = False, threads: int = 0,
             "transport_velocity_mm_s": load_figures.get("transport_velocity_mm_s")}
 
 
+def run_floor(count: int, seconds: float) -> dict:
+    """MuJoCo's step alone on the same bed: the drive as a time-varying gravity (the inertial
+    field -a(t) of the translating trough frame is uniform per unit mass, as gravity is), no
+    probes, no recording: what vibro could reach with nothing of its own in the loop."""
+    scene = load(SCENE, bed(count))
+    model = scene.model
+    sim = Simulation(scene, frame_rate_hz=0)
+    sim.run(0.1)
+    data, drive = sim.data, scene.force("drive")
+    gravity = model.opt.gravity.copy()
+    omega, amplitude = drive.omega, drive.p["amplitude_m"]
+    steps = int(round(seconds / model.opt.timestep))
+    start = time.perf_counter()
+    for _ in range(steps):
+        model.opt.gravity[:] = gravity + amplitude * omega**2 * math.sin(omega * data.time) * drive.direction
+        mujoco.mj_step(model, data)
+    wall = time.perf_counter() - start
+    model.opt.gravity[:] = gravity
+    return {"n": count, "settings": "mj_step alone, drive as gravity", "timestep_s": model.opt.timestep,
+            "steps": steps, "wall_s": wall, "sim_s_per_wall_s": steps * model.opt.timestep / wall,
+            "particle_steps_per_s": count * steps / wall}
+
+
 def run_peer(count: int, seconds: float, rayleigh_fraction: float) -> dict | None:
     try:
         import liggghts_peer
@@ -106,6 +130,14 @@ def run_peer(count: int, seconds: float, rayleigh_fraction: float) -> dict | Non
     return dict(peer, rayleigh_fraction=rayleigh_fraction)
 
 
+def best_of(tries: list[dict]) -> dict:
+    """The fastest of repeated runs (the machine's noise only slows a run down), with all speeds."""
+    good = [t for t in tries if "error" not in t] or tries
+    best = dict(max(good, key=lambda t: t.get("sim_s_per_wall_s", 0.0)))
+    best["repeats_sim_s_per_wall_s"] = [t.get("sim_s_per_wall_s") for t in tries]
+    return best
+
+
 #: vibro's converged settings: the scene's
 VIBRO_SETTINGS = (("scene: 1 ms collisions, 0.25 ms Euler steps", []),)
 #: LIGGGHTS's: 12 % and 48 % of the Rayleigh time
@@ -118,6 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=0.3, help="simulated seconds timed per case")
     parser.add_argument("--counts", type=int, nargs="+", default=[100, 1000, 5000])
     parser.add_argument("--no-peer", action="store_true", help="skip LIGGGHTS")
+    parser.add_argument("--repeats", type=int, default=2, help="interleaved runs per case; the fastest is kept")
     parser.add_argument("--threads", type=int, default=0,
                         help="also time each N with MuJoCo's thread pool of this many workers")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "transport_speed.json"))
@@ -127,49 +160,56 @@ def main(argv: list[str] | None = None) -> int:
                            "cpus": os.cpu_count(), "python": platform.python_version()},
                "versions": versions(), "case": {"gamma": GAMMA, "frequency_hz": 50.0, "beta_deg": 30.0,
                                                 "radius_m": 0.002, "radius_spread": 0.1, "seconds": args.seconds},
-               "vibro": [], "liggghts": [], "threadpool": [], "before": [], "ratios": []}
+               "vibro": [], "mujoco_floor": [], "liggghts": [], "threadpool": [], "before": [], "ratios": []}
+    earlier = "earlier scene: 2 ms collisions, 0.2 ms implicitfast steps, midphase"
     for count in args.counts:
-        for label, extra in VIBRO_SETTINGS:
-            print(f"vibro N={count}, {label} ...", flush=True)
-            try:
-                results["vibro"].append(run_vibro(count, args.seconds, extra=extra, label=label))
-            except Exception as exc:  # keep the other sizes' figures
-                results["vibro"].append({"n": count, "settings": label, "error": str(exc)})
+        runs: dict[str, list] = {}
+        for repeat in range(args.repeats):   # interleaved, so that both codes see the same machine
+            for label, extra in VIBRO_SETTINGS + (((earlier, PREVIOUS),) if count == 1000 else ()):
+                print(f"vibro N={count}, {label} ({repeat + 1}/{args.repeats}) ...", flush=True)
+                try:
+                    runs.setdefault(label, []).append(run_vibro(count, args.seconds, extra=extra, label=label))
+                except Exception as exc:  # keep the other sizes' figures
+                    runs.setdefault(label, []).append({"n": count, "settings": label, "error": str(exc)})
+            print(f"MuJoCo's step alone, N={count} ({repeat + 1}/{args.repeats}) ...", flush=True)
+            runs.setdefault("floor", []).append(run_floor(count, args.seconds))
+            for fraction in () if args.no_peer else PEER_FRACTIONS:
+                print(f"LIGGGHTS N={count}, step {fraction:.0%} of the Rayleigh time ({repeat + 1}/{args.repeats}) ...",
+                      flush=True)
+                peer = run_peer(count, max(args.seconds, 0.2), fraction)
+                if peer is not None:
+                    runs.setdefault(fraction, []).append(peer)
+        for key, tries in runs.items():
+            bucket = {earlier: "before", "floor": "mujoco_floor"}.get(key, "liggghts" if isinstance(key, float) else "vibro")
+            results[bucket].append(best_of(tries))
         scene_run = results["vibro"][-len(VIBRO_SETTINGS)]
         if args.threads and "error" not in scene_run:
             print(f"vibro N={count}, thread pool of {args.threads} ...", flush=True)
             pooled = run_vibro(count, args.seconds, threads=args.threads)
             pooled["speed_ratio_vs_one_thread"] = pooled["sim_s_per_wall_s"] / scene_run["sim_s_per_wall_s"]
             results["threadpool"].append(pooled)
-        if not args.no_peer:
-            for fraction in PEER_FRACTIONS:
-                print(f"LIGGGHTS N={count}, step {fraction:.0%} of the Rayleigh time ...", flush=True)
-                peer = run_peer(count, max(args.seconds, 0.2), fraction)
-                if peer is not None:
-                    results["liggghts"].append(peer)
     if 1000 in args.counts:
         print("vibro N=1000 with MuJoCo's default solver settings ...", flush=True)
         results["before"].append(run_vibro(1000, 0.004, naive=True))
-        print("vibro N=1000 with the scene's earlier settings ...", flush=True)
-        results["before"].append(run_vibro(1000, args.seconds, extra=PREVIOUS,
-                                           label="earlier scene: 2 ms collisions, 0.2 ms implicitfast steps, midphase"))
-    for ours in (r for r in results["vibro"] if "error" not in r):
+    for ours in (r for r in results["vibro"] + results["mujoco_floor"] if "error" not in r):
         for peer in (p for p in results["liggghts"] if p["n"] == ours["n"]):
             results["ratios"].append({"n": ours["n"], "vibro": ours["settings"], "vibro_timestep_s": ours["timestep_s"],
                                       "liggghts_rayleigh_fraction": peer["rayleigh_fraction"],
                                       "liggghts_timestep_s": peer["timestep_s"],
                                       "speed_ratio": ours["sim_s_per_wall_s"] / peer["sim_s_per_wall_s"],
-                                      "velocity_mm_s": [ours["transport_velocity_mm_s"], peer["transport_velocity_mm_s"]]})
+                                      "velocity_mm_s": [ours.get("transport_velocity_mm_s"), peer["transport_velocity_mm_s"]]})
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     for ours in (r for r in results["vibro"] if "error" not in r):
         print(f"N={ours['n']:5d} {ours['settings']}: {ours['sim_s_per_wall_s']:.4f} sim s / wall s, "
               f"{ours['particle_steps_per_s']:.3g} particle-steps/s, v = {ours['transport_velocity_mm_s']:.1f} mm/s")
+    for floor in results["mujoco_floor"]:
+        print(f"N={floor['n']:5d} {floor['settings']}: {floor['sim_s_per_wall_s']:.4f} sim s / wall s")
     for peer in results["liggghts"]:
         print(f"N={peer['n']:5d} LIGGGHTS at {peer['rayleigh_fraction']:.0%} Rayleigh: {peer['sim_s_per_wall_s']:.4f} "
               f"sim s / wall s, v = {peer['transport_velocity_mm_s']:.1f} mm/s")
     for ratio in results["ratios"]:
-        print(f"N={ratio['n']:5d} vibro dt={ratio['vibro_timestep_s'] * 1e3:.2f} ms / LIGGGHTS at "
+        print(f"N={ratio['n']:5d} {ratio['vibro'].split(':')[0]} / LIGGGHTS at "
               f"{ratio['liggghts_rayleigh_fraction']:.0%} Rayleigh: x{ratio['speed_ratio']:.2f}")
     for pooled in results["threadpool"]:
         print(f"N={pooled['n']:5d}, {pooled['threads']} threads: x{pooled['speed_ratio_vs_one_thread']:.2f} one thread")

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from conftest import SCENES, run_file
+from conftest import ROOT, SCENES, run_file
 from vibro.modes import natural_modes
 from vibro.scene import load
 
@@ -58,3 +58,25 @@ def test_feeder_50hz_nominal_run(feeder_path):
     assert 0.0 < summary["phase_deg"] < 90.0
     assert summary["double_amplitude_mm"] == pytest.approx(1.231, rel=0.02)
     assert summary["energy_balance_error"] < 0.01
+
+
+def test_run_settings_override_the_scenes_options():
+    scene = ROOT / "scenes" / "trough_kinematic.xml"
+    small = ["load.count=5", "load.settle_s=0.05"]
+    shipped = load(scene, small).model.opt
+    assert shipped.integrator == mujoco.mjtIntegrator.mjINT_EULER
+    assert shipped.disableflags & mujoco.mjtDisableBit.mjDSBL_MIDPHASE
+    changed = load(scene, small + ["sim.integrator=implicitfast", "sim.midphase=enable", "sim.solver=Newton",
+                                   "sim.iterations=20", "sim.cone=pyramidal"]).model.opt
+    assert changed.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    assert not changed.disableflags & mujoco.mjtDisableBit.mjDSBL_MIDPHASE
+    assert (changed.solver, changed.iterations, changed.cone) == (mujoco.mjtSolver.mjSOL_NEWTON, 20,
+                                                                 mujoco.mjtCone.mjCONE_PYRAMIDAL)
+
+
+def test_unknown_integrator_names_the_assignment_and_the_choices():
+    from vibro.errors import SceneError
+    with pytest.raises(SceneError) as error:
+        load(ROOT / "scenes" / "trough_kinematic.xml", ["load.count=5", "sim.integrator=leapfrog"])
+    for word in ("--set sim.integrator=leapfrog", "implicitfast", "Euler"):
+        assert word in str(error.value)

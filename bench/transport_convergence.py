@@ -5,6 +5,7 @@ f = 50 Hz, beta = 30 deg, mu = 0.5, e = 0.5) in the hopping (Gamma = 2) and the 
 (Gamma = 0.8) regime, at the settings of scenes/trough_kinematic.xml (1 ms collisions,
 0.25 ms Euler steps). For each regime: the step halved with the collision held at 1 ms (a
 doubled step would leave the contact's time constant under two steps, which vibro refuses);
+3 and 6 steps per collision (a step of 1/3000 s and its half);
 the collision time halved and doubled at 4 steps per collision; the last half and the last
 quarter of the run; two more pour seeds. These are the vibro numbers of
 docs/validation.md, "Bulk transport".
@@ -69,6 +70,8 @@ def plan(step: float, contact: float) -> list[tuple[str, dict]]:
     """(what is varied, run arguments) around the scene's step and collision time."""
     return [("scene", {}),
             ("step halved", {"timestep": step / 2, "contact_time": contact}),
+            ("3 steps per collision", {"timestep": step * 4 / 3, "contact_time": contact}),
+            ("6 steps per collision", {"timestep": step * 2 / 3, "contact_time": contact}),
             ("collision halved", {"timestep": step / 2, "contact_time": contact / 2}),
             ("collision doubled", {"timestep": step * 2, "contact_time": contact * 2}),
             ("seed 2", {"seed": 2}), ("seed 3", {"seed": 3})]

@@ -9,7 +9,7 @@ profile from mjData.timer, and the transport velocity measured.
 Both codes run at steps where the bed's transport velocity is converged (halving the step
 changes it by < 5 %, hopping and sliding; bench/transport_convergence.py,
 bench/peers/liggghts_peer.py --rayleigh-fractions): vibro at the scene's 1 ms collisions in
-0.25 ms steps (the largest step at which the contact's time constant spans two steps), and
+0.25 ms steps (3 steps per collision are not converged for sliding beds), and
 LIGGGHTS at 12 % of the Rayleigh time (the usual choice) and at 48 % (still converged). The settled bed is cached and not
 timed (neither is LIGGGHTS's settling). The N = 1 000 bed with MuJoCo's default solver
 settings (Newton, pyramidal cones, default impedance) and with the scene's earlier settings

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import platform
 import sys
@@ -102,11 +101,10 @@ def run_floor(count: int, seconds: float) -> dict:
     sim.run(0.1)
     data, drive = sim.data, scene.force("drive")
     gravity = model.opt.gravity.copy()
-    omega, amplitude = drive.omega, drive.p["amplitude_m"]
     steps = int(round(seconds / model.opt.timestep))
     start = time.perf_counter()
     for _ in range(steps):
-        model.opt.gravity[:] = gravity + amplitude * omega**2 * math.sin(omega * data.time) * drive.direction
+        model.opt.gravity[:] = gravity - drive.acceleration(data.time) * drive.direction
         mujoco.mj_step(model, data)
     wall = time.perf_counter() - start
     model.opt.gravity[:] = gravity

@@ -114,13 +114,12 @@ class BulkLoad(ForceModel):
         wall = contact_map.ContactLaw(p["wall_restitution"], p["wall_friction"], contact_time, timestep,
                                       p["rolling_friction"], float(np.mean(self.radii)))
         for law, key in ((particle, "restitution"), (wall, "wall_restitution")):
-            timeconst = law.solref[0]
-            if timeconst < 2.0 * timestep:   # MuJoCo's refsafe would raise it to two steps
+            if timestep > law.longest_timestep_s:
                 raise SceneError(
                     f"{self.source}: {self.name!r}: {key}={p[key]:g} with collisions of {contact_time:g} s needs "
-                    f"a time step <= {timeconst / 2:.3g} s, not {timestep:g} s (the contact's time constant "
-                    f"{timeconst:.3g} s must span two steps; a shorter one is clamped and the contact chatters): "
-                    "set sim.timestep_s or a longer load.contact_time_s")
+                    f"a time step <= {law.longest_timestep_s:.3g} s, not {timestep:g} s (the contact's time "
+                    f"constant {law.solref[0]:.3g} s must span two steps; a shorter one is clamped and the contact "
+                    "chatters): set sim.timestep_s or a longer load.contact_time_s")
         self._dress_trough(spec, _trough_body_of(spec, bottom), wall)
         origin, frame, length, width = _bottom_frame(spec, bottom)
         self.length, self.width = length, width

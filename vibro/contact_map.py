@@ -131,6 +131,13 @@ class ContactLaw:
         return [1.0 / (omega * zeta), zeta]
 
     @property
+    def longest_timestep_s(self) -> float:
+        """Longest step that resolves this contact: MuJoCo's refsafe holds the solref time
+        constant at two steps or more, so a longer step would clamp it (a stiffer contact than
+        mapped, which chatters)."""
+        return self.solref[0] / 2.0
+
+    @property
     def solimp(self) -> list[float]:
         return [IMPEDANCE, IMPEDANCE, 0.001, 0.5, 2.0]
 

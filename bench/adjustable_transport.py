@@ -5,7 +5,7 @@ against the magnet's force (20 deg to the horizontal), longitudinal / transverse
 52 / 48 Hz, and the eight-shaped setting (100 / 50 Hz, alpha 10 deg); a 0.45 kg block on the
 trough. Per setting: the trough's path (summary `trajectory`: shape, ellipse ratio, harmonics),
 the bottom's motion under the block (amplitude, angle to the bottom, ellipse ratio), the block's
-throw number, transport velocity and vertical trajectory (vibro.load_trajectory).
+throw number, transport velocity and vertical trajectory (vibro.analysis.load_trajectory).
 
     python bench/adjustable_transport.py
 
@@ -23,8 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bench.design_error_transport import load_figures  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.summary import simulate, versions  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.analysis.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "adjustable_exciter_loaded.xml"
 SECONDS = 1.5

@@ -10,7 +10,7 @@ The loaded conveyor (scenes/inertial_conveyor_loaded.xml: 1000 spheres r = 7 mm 
 
 For each of three sections the trough's local motion under it (amplitude, vibration angle,
 throw number) and the load's transport velocity and vertical velocity; beside the velocity,
-the material-point theory (vibro.point_theory) at that local motion, with the load's
+the material-point theory (vibro.references.point_theory) at that local motion, with the load's
 particle-wall friction and restitution. Seed 001 section 3 (Fig. 10-13) states that the
 feed and discharge sections move differently when the resultant misses the centre of mass.
 
@@ -30,10 +30,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro import point_theory  # noqa: E402
-from vibro.build_conveyor import conveyor_variant  # noqa: E402
-from vibro.scene import from_spec, load  # noqa: E402
-from vibro.summary import simulate, versions  # noqa: E402
+from vibro.references import point_theory  # noqa: E402
+from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
+from vibro.core.scene import from_spec, load  # noqa: E402
+from vibro.analysis.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "inertial_conveyor_loaded.xml"
 CONFIGS = {"lab": None, "through_com": (30.0, 0.0, 0.151, 0.0)}   # (gamma, nu, xi10, eta10)

@@ -28,9 +28,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro import point_theory  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.summary import simulate, versions  # noqa: E402
+from vibro.references import point_theory  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.analysis.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "counterweighted_plate.xml"
 CASES = {

@@ -19,8 +19,8 @@ with the transverse motion) tuned by the transverse and torsional joint stiffnes
 
 Errors phi0 (the force turned about the vertical) 0 to 0.15 rad and e_y (sideways eccentricity)
 0 to 15 mm, tuned and detuned. Each row gives the trough's parasitic motion at 25, 50 and
-100 Hz (vibro.parasitic_harmonics), the load's transport velocity and its trajectory
-(vibro.load_trajectory).
+100 Hz (vibro.analysis.parasitic_harmonics), the load's transport velocity and its trajectory
+(vibro.analysis.load_trajectory).
 
     python bench/design_error_harmonics.py [--harmonic 100|25|all]
 
@@ -39,9 +39,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bench.design_error_transport import load_figures  # noqa: E402
-from vibro.parasitic_harmonics import parasitic_harmonics  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.summary import simulate, versions  # noqa: E402
+from vibro.analysis.parasitic_harmonics import parasitic_harmonics  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.analysis.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 SECONDS = 1.5

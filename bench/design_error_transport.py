@@ -27,9 +27,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.load_trajectory import load_trajectory  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.summary import bulk_load, simulate, versions  # noqa: E402
+from vibro.analysis.load_trajectory import load_trajectory  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.analysis.summary import bulk_load, simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 SECONDS = 1.5

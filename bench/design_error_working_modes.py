@@ -20,9 +20,9 @@ mode builds up over 2.2 s (3.5 s runs, figures over 2.5-3.5 s). Transverse mode 
 
 Errors phi0 (the force turned about the vertical) 0 to 0.15 rad and e_y (sideways
 eccentricity) 0 to 15 mm. Each row: the trough's motion at the working frequency and at 50 Hz
-(vibro.parasitic_harmonics), the load's transport velocity and throw number at the working
-frequency (vibro.summary.summarize_load) and its trajectory over one working period
-(vibro.load_trajectory).
+(vibro.analysis.parasitic_harmonics), the load's transport velocity and throw number at the working
+frequency (vibro.analysis.summary.summarize_load) and its trajectory over one working period
+(vibro.analysis.load_trajectory).
 
     python bench/design_error_working_modes.py
 
@@ -43,9 +43,9 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 from bench.design_error_transport import load_figures  # noqa: E402
-from vibro.parasitic_harmonics import parasitic_harmonics  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.summary import bulk_load, simulate, summarize_load, versions  # noqa: E402
+from vibro.analysis.parasitic_harmonics import parasitic_harmonics  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.analysis.summary import bulk_load, simulate, summarize_load, versions  # noqa: E402
 
 SECONDS = 1.5
 K_Y, K_RX = "mjcf.joint.spring_transverse.stiffness", "mjcf.joint.spring_rx.stiffness"

@@ -27,10 +27,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from plugins.elastic_bottom import plate_frequencies_hz  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.summary import simulate, versions  # noqa: E402
-from vibro.periodic import harmonic  # noqa: E402
+from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.analysis.periodic import harmonic  # noqa: E402
 
 SCENE = ROOT / "scenes" / "elastic_bottom.xml"
 

@@ -30,8 +30,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.scene import from_spec, read_spec  # noqa: E402
-from vibro.summary import simulate, versions  # noqa: E402
+from vibro.core.scene import from_spec, read_spec  # noqa: E402
+from vibro.analysis.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "impact_drill_hand_arm.xml"
 #: seed 002 Table 1 (Z direction): point -> (RMS acceleration [m/s^2], velocity [m/s], displacement [m])

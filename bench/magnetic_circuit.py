@@ -28,11 +28,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from plugins import iron as core  # noqa: E402
-from plugins.electromagnet import constant_mmf_pull, constant_mmf_stiffness, reluctance  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.summary import simulate, versions  # noqa: E402
-from vibro.sweep import curves, sweep  # noqa: E402
+from vibro.plugins.exciters import iron as core  # noqa: E402
+from vibro.plugins.exciters.electromagnet import constant_mmf_pull, constant_mmf_stiffness, reluctance  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.analysis.sweep import curves, sweep  # noqa: E402
 
 S25 = ROOT / "scenes" / "em_feeder_25_50.xml"
 S50 = ROOT / "scenes" / "em_feeder_50hz.xml"

@@ -1,6 +1,6 @@
 """One particle on the kinematic trough against the material-point theory, Gamma 0.5 to 3.
 
-mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz. Columns: the theory (vibro.point_theory,
+mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz. Columns: the theory (vibro.references.point_theory,
 plastic impact), MuJoCo's cube (cannot roll; e = 0.1), a sphere with rolling resistance
 (mu_r = 1: cannot roll) and a free sphere. The table of docs/validation.md, "Material point".
 
@@ -17,8 +17,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro import point_theory  # noqa: E402
-from vibro.summary import versions  # noqa: E402
+from vibro.references import point_theory  # noqa: E402
+from vibro.analysis.summary import versions  # noqa: E402
 from vibro.validation import single_particle  # noqa: E402
 
 GAMMAS = (0.5, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0)

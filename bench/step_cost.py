@@ -28,9 +28,9 @@ import mujoco
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.scene import load  # noqa: E402
-from vibro.simulation import Simulation  # noqa: E402
-from vibro.summary import versions  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.core.simulation import Simulation  # noqa: E402
+from vibro.analysis.summary import versions  # noqa: E402
 
 SCENES = ["scenes/em_feeder_50hz.xml", "scenes/em_feeder_25_50.xml", "scenes/inertial_conveyor.xml"]
 
@@ -78,7 +78,7 @@ def measure(path: str, steps: int, repeat: int) -> dict:
 def cli_wall_time(repeat: int) -> dict:
     """Wall time of the README's command, process start and rerun recording included."""
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, "-m", "vibro.cli", "run", str(ROOT / SCENES[0]), "--duration", "2",
+        cmd = [sys.executable, "-m", "vibro.ui.cli", "run", str(ROOT / SCENES[0]), "--duration", "2",
                "--json", os.path.join(tmp, "out.json"), "--save", os.path.join(tmp, "run.rrd")]
         wall = best_of(repeat, lambda: subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT))
         summary = json.loads(Path(tmp, "out.json").read_text())

@@ -29,10 +29,10 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
 from transport_speed import SCENE, bed  # noqa: E402
-from vibro import point_theory  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.simulation import Simulation  # noqa: E402
-from vibro.summary import bulk_load, summarize_load, versions  # noqa: E402
+from vibro.references import point_theory  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.core.simulation import Simulation  # noqa: E402
+from vibro.analysis.summary import bulk_load, summarize_load, versions  # noqa: E402
 
 CASES = {"hopping": 2.0, "sliding": 0.8}
 

@@ -36,9 +36,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench" / "peers"))
 
-from vibro.scene import load  # noqa: E402
-from vibro.simulation import Simulation  # noqa: E402
-from vibro.summary import bulk_load, summarize_load, versions  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.core.simulation import Simulation  # noqa: E402
+from vibro.analysis.summary import bulk_load, summarize_load, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "trough_kinematic.xml"
 GAMMA = 2.0

@@ -26,7 +26,7 @@ from __future__ import annotations
 import mujoco
 
 from vibro.errors import SceneError
-from vibro.params import Param
+from vibro.core.params import Param
 
 
 class ForceModel:

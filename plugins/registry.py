@@ -6,7 +6,7 @@ import importlib
 import importlib.util
 from pathlib import Path
 
-from plugins.base import ForceModel
+from vibro.plugins.base import ForceModel
 from vibro.errors import SceneError
 
 REGISTRY: dict[str, type[ForceModel]] = {}

@@ -25,7 +25,7 @@
     load: one cube of 56 mm (0.45 kg, 2500 kg/m^3), mu = 0.5, e = 0.1 on the bottom, placed
       on the centre line 100-210 mm from the inlet (bulk_load, shape box, count 1): a rigid
       block is the book's transported load M3 (eq. I.42) and the body the material-point
-      theory describes (vibro.point_theory), and one body gives a clean vertical trajectory
+      theory describes (vibro.references.point_theory), and one body gives a clean vertical trajectory
       z3 and a transport velocity resolvable in one second; time step 0.1 ms (1 ms contacts).
 -->
 <mujoco model="em_feeder_spatial_loaded">

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from vibro.scene import from_spec, load
-from vibro.summary import simulate
+from vibro.core.scene import from_spec, load
+from vibro.analysis.summary import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = sorted((ROOT / "scenes").glob("*.xml"))

@@ -8,9 +8,9 @@ import math
 import pytest
 
 from conftest import ROOT
-from vibro import point_theory
-from vibro.scene import load
-from vibro.summary import simulate
+from vibro.references import point_theory
+from vibro.core.scene import load
+from vibro.analysis.summary import simulate
 
 SCENE = ROOT / "scenes" / "adjustable_exciter_loaded.xml"
 
@@ -46,7 +46,7 @@ def test_the_eight_shaped_setting():
 
 
 def test_rectilinear_sliding_transport_against_the_material_point_theory():
-    # Reference: the material-point theory (vibro.point_theory, mu = 0.5, e = 0.1) on the bottom's
+    # Reference: the material-point theory (vibro.references.point_theory, mu = 0.5, e = 0.1) on the bottom's
     # measured motion under the block, alpha = 0 at 120 V (throw number 0.48, sliding): within
     # 20 % (ours +18 %; +6 % at 100 V: in sliding MuJoCo's soft contact lets the block creep
     # while it should stick, docs/validation.md "The bed against LIGGGHTS").

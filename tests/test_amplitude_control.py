@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.modes import natural_modes
-from vibro.scene import load
-from vibro.simulation import Simulation
-from vibro.summary import simulate
+from vibro.analysis.modes import natural_modes
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+from vibro.analysis.summary import simulate
 
 CURRENT = ROOT / "scenes" / "amplitude_control_f2.xml"
 VOLTAGE = ROOT / "scenes" / "amplitude_control_f2_voltage.xml"

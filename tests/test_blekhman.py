@@ -1,4 +1,4 @@
-"""Synchronizing torque by Blekhman's first approximation (vibro.blekhman), no time stepping."""
+"""Synchronizing torque by Blekhman's first approximation (vibro.references.blekhman), no time stepping."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.blekhman import linear_machine, vibrational_torque
-from vibro.build_conveyor import conveyor_variant
-from vibro.sync_torque import eq44_sync_torque
+from vibro.references.blekhman import linear_machine, vibrational_torque
+from vibro.builders.conveyor_variants import conveyor_variant
+from vibro.analysis.sync_torque import eq44_sync_torque
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
 
@@ -79,7 +79,7 @@ def test_co_rotating_rotors_on_a_free_plane_body():
 def test_rotor_torque_has_no_term_bilinear_in_body_and_rotor_speed():
     # Reference: the Coriolis force 2 m Omega x v_rel on the unbalance lies along the crank and has
     # no moment about the shaft, so the rotor's bias torque has no part linear in the body's
-    # velocity (what lets eq. (2) of vibro.blekhman drop it). Checked at a generic state of the
+    # velocity (what lets eq. (2) of vibro.references.blekhman drop it). Checked at a generic state of the
     # conveyor: |d tau_rotor / d v_body| < 1e-9 N m s relative to m e w ~ 13 N m s.
     scene_model = linear_machine(SCENE, suspension=False)
     m = scene_model.model
@@ -105,7 +105,7 @@ def test_rotor_torque_has_no_term_bilinear_in_body_and_rotor_speed():
 
 
 def test_lab_bench_agrees_with_the_simulated_synchronizing_torque():
-    # Reference: vibro.sync_torque.synchronizing_torque (prescribed rotors at 24.9 Hz, body on the
+    # Reference: vibro.analysis.sync_torque.synchronizing_torque (prescribed rotors at 24.9 Hz, body on the
     # isolators, time-stepped) gave M_sync,max = 0.974 N m for scenes/inertial_conveyor.xml. The
     # first approximation with the isolators' K_q, B_q gives 0.9714 N m (-0.27 %); tolerance 1 %.
     # The free body gives 0.933 N m, and the body's rotation carries 98 % of the torque.

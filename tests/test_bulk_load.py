@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from vibro.errors import SceneError
-from vibro.scene import load
-from vibro.simulation import Simulation
-from vibro.summary import simulate
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+from vibro.analysis.summary import simulate
 
 from conftest import ROOT
 

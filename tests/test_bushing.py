@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-import plugins.bushing  # noqa: F401  (registers "bushing")
-from plugins.bushing import symmetric
+import vibro.plugins.elastic.bushing  # noqa: F401  (registers "bushing")
+from vibro.plugins.elastic.bushing import symmetric
 from vibro.errors import SceneError
-from vibro.scene import from_spec
-from vibro.simulation import Simulation
+from vibro.core.scene import from_spec
+from vibro.core.simulation import Simulation
 
 SCENE = """
 <mujoco>

@@ -1,4 +1,4 @@
-"""The purely frictional clamp of a torsion bar (seed 000 Part II §11, eq. II.70-II.74, vibro.clamp)."""
+"""The purely frictional clamp of a torsion bar (seed 000 Part II §11, eq. II.70-II.74, vibro.references.clamp)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import functools
 import numpy as np
 import pytest
 
-from vibro import clamp
+from vibro.references import clamp
 
 # Fig. II.11 / II.13 of the seed: G I_k = 33e3 N m^2, q = 1e4 N, M_k = 3.7e2 N m; a 60 mm clamp
 # (the slip reaches M_k / q = 37 mm into it).

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from vibro.cli import main
+from vibro.ui.cli import main
 
 REQUIRED = ("duration_s", "supply_frequency_hz", "dominant_frequency_hz", "double_amplitude_mm",
             "trough_double_amplitude_mm", "phase_deg", "current_rms_a", "current_peak_a", "force_peak_n",

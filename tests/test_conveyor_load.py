@@ -6,9 +6,9 @@ import functools
 
 import pytest
 
-from vibro.build_conveyor import conveyor_variant
-from vibro.scene import from_spec, load
-from vibro.summary import simulate
+from vibro.builders.conveyor_variants import conveyor_variant
+from vibro.core.scene import from_spec, load
+from vibro.analysis.summary import simulate
 
 from conftest import ROOT
 

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro import point_theory
-from vibro.modes import linearize, natural_modes
-from vibro.scene import load
-from vibro.summary import simulate
+from vibro.references import point_theory
+from vibro.analysis.modes import linearize, natural_modes
+from vibro.core.scene import load
+from vibro.analysis.summary import simulate
 
 SCENE = ROOT / "scenes" / "counterweighted_plate.xml"
 A, F, BETA = 0.0002, 50.0, math.radians(30.0)          # the frame (kinematic_drive)
@@ -97,7 +97,7 @@ def theory_velocity(relative_edge_m: float, points: int = 10) -> float:
 
 
 def test_the_counterweighted_plate_speeds_up_transport_as_the_point_theory_says():
-    # Reference: the material-point theory (vibro.point_theory, Blekhman / Goncharevich) applied
+    # Reference: the material-point theory (vibro.references.point_theory, Blekhman / Goncharevich) applied
     # to the local motion of the plate (the frame's plus the plate's rotation), averaged over the
     # plate as a grain samples it (harmonic mean). One 4 mm cube (mu 0.5, e 0.1) on 40 plates
     # 24.5 mm long, so that the 1.5 s it is measured over cross whole plates: on the tuned plates

@@ -8,10 +8,10 @@ import math
 import pytest
 
 from conftest import ROOT
-from vibro import point_theory
-from vibro.load_trajectory import load_trajectory
-from vibro.scene import load
-from vibro.summary import bulk_load, simulate
+from vibro.references import point_theory
+from vibro.analysis.load_trajectory import load_trajectory
+from vibro.core.scene import load
+from vibro.analysis.summary import bulk_load, simulate
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 TUNED = "mjcf.joint.spring_transverse.stiffness=700000"   # transverse-torsion mode at 49.8 Hz
@@ -43,7 +43,7 @@ def test_without_errors_trough_and_load_stay_in_the_vibration_plane():
 
 
 def test_the_block_slides_as_the_material_point_theory_says():
-    # Reference: the material-point theory (Blekhman; Goncharevich; vibro.point_theory, mu = 0.5,
+    # Reference: the material-point theory (Blekhman; Goncharevich; vibro.references.point_theory, mu = 0.5,
     # e = 0.1) on the bottom's measured motion under the block (amplitude and angle of its first
     # harmonic). At 170 V the throw number is 0.59 (sliding, no flight): within 15 % (the diode's
     # second force harmonic in the trough's motion and MuJoCo's soft contact; at Gamma 0.8 the

@@ -8,9 +8,9 @@ import functools
 import pytest
 
 from conftest import ROOT
-from vibro.parasitic_harmonics import parasitic_harmonics
-from vibro.scene import load
-from vibro.summary import simulate
+from vibro.analysis.parasitic_harmonics import parasitic_harmonics
+from vibro.core.scene import load
+from vibro.analysis.summary import simulate
 
 K_Y, K_RX = "mjcf.joint.spring_transverse.stiffness", "mjcf.joint.spring_rx.stiffness"
 # 100 Hz machine: AC magnet, main springs 4 x 1078 kN/m -> working mode 102.0 Hz (`vibro modes`)

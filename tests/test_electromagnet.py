@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from conftest import run_file, run_scene, run_spec
-from plugins.electromagnet import MU0, inductance_force, maxwell_force, reluctance
-from vibro.build import TwoMassDesign, two_mass
+from vibro.plugins.exciters.electromagnet import MU0, inductance_force, maxwell_force, reluctance
+from vibro.builders.two_mass import TwoMassDesign, two_mass
 from vibro.validation import fixed_gap
 
 COIL = {"turns": 4000, "resistance_ohm": 180.0, "pole_area_m2": 1.2e-3, "poles": 2, "gap_m": 0.0025}

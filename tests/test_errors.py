@@ -6,7 +6,7 @@ import shutil
 
 
 from conftest import ROOT
-from vibro.cli import main
+from vibro.ui.cli import main
 
 
 def scene_copy(tmp_path, replace: tuple[str, str] | None = None):

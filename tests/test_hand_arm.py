@@ -11,13 +11,13 @@ import pytest
 
 from conftest import ROOT
 from vibro.errors import SceneError
-from vibro.hand_arm import (AXES, ISO10068_FREQUENCIES_HZ, ISO10068_IMPEDANCE_N_S_M, driving_point_impedance,
+from vibro.references.hand_arm_model import (AXES, ISO10068_FREQUENCIES_HZ, ISO10068_IMPEDANCE_N_S_M, driving_point_impedance,
                             handle_jacobian, natural_frequencies_hz, read_parameters, receptance, scene_matrices)
-from vibro.modes import linearize
-from vibro.periodic import harmonic
-from vibro.scene import load
-from vibro.simulation import Simulation
-from vibro.summary import simulate
+from vibro.analysis.modes import linearize
+from vibro.analysis.periodic import harmonic
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+from vibro.analysis.summary import simulate
 
 SCENE = ROOT / "scenes" / "impact_drill_hand_arm.xml"
 PARAMETERS = ROOT / "mjcf" / "hand_arm_parameters.toml"
@@ -68,7 +68,7 @@ def test_the_mujoco_model_equals_the_matrix_model():
     # handle's rigid-body displacement of eq. 2-7) and the same parameter file, numpy. The
     # undamped natural frequencies and the rear handle's receptance to a harmonic force along the
     # spindle over 5-500 Hz agree within 1e-3 relative (seen: 1e-7, the finite differences of
-    # vibro.modes.linearize).
+    # vibro.analysis.modes.linearize).
     s = scene()
     mass, damping, stiffness, force, rear = reference(s)
     m_mj, c_mj, k_mj = mujoco_linear(s)
@@ -127,7 +127,7 @@ def test_handle_displacement_is_the_rigid_body_motion():
 
 def test_parameter_sets_give_a_hand_arm_impedance():
     # Reference: ISO 10068:2012 Annex A, the driving-point impedance of the hand-arm (mean and
-    # lower/upper limits at the one-third-octave frequencies 10-500 Hz; vibro.hand_arm holds
+    # lower/upper limits at the one-third-octave frequencies 10-500 Hz; vibro.references.hand_arm_model holds
     # the table). x (Dong et al. 2013, the 5-dof model proposed for ISO 10068) follows the x_h
     # mean within 20 % and lies inside the band everywhere; y (the placeholder, fitted to the
     # y_h mean) within 15 % and inside the band; z (Dong et al. 2007, grip + push: its own

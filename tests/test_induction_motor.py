@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 
 # Importing the module registers "induction_motor".
-from plugins.induction_motor import InductionMotor, kloss_torque, operating_slip
-from plugins.registry import REGISTRY
+from vibro.plugins.drives.induction_motor import InductionMotor, kloss_torque, operating_slip
+from vibro.plugins.registry import REGISTRY
 from vibro.errors import SceneError
-from vibro.scene import from_spec
-from vibro.simulation import Simulation
+from vibro.core.scene import from_spec
+from vibro.core.simulation import Simulation
 
 J = 0.0035  # rotor inertia about its axis [kg m^2] (seed 001 Table 1, J_w)
 M_LOAD = 0.0087  # resistance torque [N m] (seed 001 Table 1)

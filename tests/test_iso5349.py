@@ -1,4 +1,4 @@
-"""Hand-transmitted vibration evaluation: the W_h weighting, a_hv and A(8) (vibro.iso5349)."""
+"""Hand-transmitted vibration evaluation: the W_h weighting, a_hv and A(8) (vibro.references.iso5349)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from vibro import iso5349
+from vibro.references import iso5349
 
 # ISO 5349-1:2001 Table A.2, weighting factors W_hi of the one-third-octave bands 6.3-1250 Hz
 # (the standard's table as it is commonly reproduced; the standard itself was not at hand).

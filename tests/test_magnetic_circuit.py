@@ -8,12 +8,12 @@ import mujoco
 import pytest
 
 from conftest import run_scene, run_spec
-from plugins import iron as core
-from plugins.electromagnet import constant_mmf_pull, constant_mmf_stiffness
-from plugins.electromagnet import MU0
-from vibro.build import TwoMassDesign, two_mass
+from vibro.plugins.exciters import iron as core
+from vibro.plugins.exciters.electromagnet import constant_mmf_pull, constant_mmf_stiffness
+from vibro.plugins.exciters.electromagnet import MU0
+from vibro.builders.two_mass import TwoMassDesign, two_mass
 from vibro.errors import SceneError
-from vibro.scene import from_spec
+from vibro.core.scene import from_spec
 from vibro.validation import FIXED_GAP
 
 BOOK_LOOP = {"a": 480.0, "c": 340e-4, "h_max": 60.0, "flux_max": 38e-4, "s": 120e-4}  # Part III §6, Fig. III.7

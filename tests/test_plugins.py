@@ -10,8 +10,8 @@ import pytest
 from test_errors import scene_copy
 
 USER_MODULE = '''
-from plugins import ForceModel
-from vibro.params import Param
+from vibro.plugins import ForceModel
+from vibro.core.params import Param
 
 
 class ConstantPull(ForceModel):
@@ -42,8 +42,8 @@ def test_user_module_drives_the_feeder(tmp_path):
     text = text.replace("</custom>", '<numeric name="vibro.magnet.force_n" data="100"/></custom>')
     path.write_text(text)
     (path.parent / "my_exciters.py").write_text(USER_MODULE)
-    from vibro.scene import load
-    from vibro.simulation import Simulation
+    from vibro.core.scene import load
+    from vibro.core.simulation import Simulation
 
     scene = load(path)
     sim = Simulation(scene)
@@ -58,7 +58,7 @@ def test_user_module_drives_the_feeder(tmp_path):
 
 def test_unknown_module_is_a_clear_error(tmp_path):
     from vibro.errors import SceneError
-    from vibro.scene import load
+    from vibro.core.scene import load
 
     path = scene_copy(tmp_path, ('data="electromagnet"', 'data="missing_module.py:Exciter"'))
     with pytest.raises(SceneError, match="missing_module.py"):

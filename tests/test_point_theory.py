@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from vibro.point_theory import (
+from vibro.references.point_theory import (
     HOPPING_LIMIT,
     amplitude_for_throw_number,
     backward_slip_onset,

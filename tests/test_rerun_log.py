@@ -1,4 +1,4 @@
-"""Tests of vibro.rerun_log: a short feeder run saved to .rrd and read back with rerun's reader."""
+"""Tests of vibro.ui.rerun_log: a short feeder run saved to .rrd and read back with rerun's reader."""
 
 import math
 from pathlib import Path
@@ -10,9 +10,9 @@ import pytest
 rr = pytest.importorskip("rerun")
 from rerun.chunk import RrdReader  # noqa: E402
 
-from vibro import rerun_log  # noqa: E402
-from vibro.scene import load  # noqa: E402
-from vibro.simulation import Record, Simulation  # noqa: E402
+from vibro.ui import rerun_log  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+from vibro.core.simulation import Record, Simulation  # noqa: E402
 
 SCENE = Path(__file__).resolve().parents[1] / "scenes" / "em_feeder_50hz.xml"
 DURATION_S = 0.2

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, SCENES, run_file
-from vibro.modes import natural_modes
-from vibro.scene import load
+from vibro.analysis.modes import natural_modes
+from vibro.core.scene import load
 
 assert SCENES, "no scenes shipped"
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.sweep import Curve, parse_range, run_curve
+from vibro.analysis.sweep import Curve, parse_range, run_curve
 
 M, F0, ZETA, F, K3 = 1.0, 10.0, 0.02, 10.0, 1.1e6       # kg, Hz, -, N, N/m^3
 K = M * (2 * math.pi * F0) ** 2
@@ -42,7 +42,7 @@ def test_duffing_sweeps_jump_at_the_harmonic_balance_band_edges():
     # drops; a down sweep follows the lower branch to the lower edge and jumps up; inside the
     # band the two directions differ (hysteresis). Tolerance: each jump within one sweep step
     # (0.25 Hz) of the band edge (10.96 and 12.42 Hz for these numbers).
-    from vibro.scene import load
+    from vibro.core.scene import load
 
     scene = load(DUFFING)      # the shipped scene carries the constants the reference uses (1e-6)
     assert scene.model.jnt_stiffness[0] == pytest.approx(K, rel=1e-6)
@@ -69,7 +69,7 @@ def test_sweep_command_writes_csv_and_plot(tmp_path, feeder_path):
     # The README's sweep: both directions run in parallel processes; the CSV has one row per
     # point with the columns; the up and down curves of this (weakly nonlinear) feeder
     # agree point by point within 2 % (no hysteresis at 1 mm).
-    from vibro.cli import main
+    from vibro.ui.cli import main
 
     out, png = tmp_path / "afc.csv", tmp_path / "afc.png"
     assert main(["sweep", str(feeder_path), "--param", "magnet.frequency_hz=49:51:1", "--out", str(out),

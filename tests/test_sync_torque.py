@@ -7,8 +7,8 @@ import math
 import pytest
 
 from conftest import ROOT
-from vibro.periodic import fit_harmonic
-from vibro.sync_torque import holds_synchronism, servo_torques
+from vibro.analysis.periodic import fit_harmonic
+from vibro.analysis.sync_torque import holds_synchronism, servo_torques
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
 

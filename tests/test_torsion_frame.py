@@ -1,4 +1,4 @@
-"""The torsional elastic frame's design relations (seed 000 Part II, vibro.torsion_frame)."""
+"""The torsional elastic frame's design relations (seed 000 Part II, vibro.references.torsion_frame_design)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from vibro import torsion_frame as tf
-from vibro.cli import main
+from vibro.references import torsion_frame_design as tf
+from vibro.ui.cli import main
 
 
 def frame(**changes) -> tf.TorsionFrame:

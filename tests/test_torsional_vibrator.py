@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro import torsion_frame as tf
-from vibro.modes import natural_modes
-from vibro.scene import load
-from vibro.sweep import curves, sweep
+from vibro.references import torsion_frame_design as tf
+from vibro.analysis.modes import natural_modes
+from vibro.core.scene import load
+from vibro.analysis.sweep import curves, sweep
 
 SCENE = ROOT / "scenes" / "torsional_vibrator.xml"
 
@@ -56,7 +56,7 @@ def scene(*settings):
 
 
 def test_frames_stiffness_is_the_design_formula():
-    # Reference: seed 000 eq. II.6-II.7 for the scene's frames (vibro.torsion_frame) and the
+    # Reference: seed 000 eq. II.6-II.7 for the scene's frames (vibro.references.torsion_frame_design) and the
     # two-mass formula f = sqrt(n k_t / m_b) / (2 pi), m_b = 20 * 60 / 80 = 15 kg; `vibro modes`
     # (small amplitude: every clamp sticks) within 0.5 % (the soft mounts of the reactive mass).
     s = scene()

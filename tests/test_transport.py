@@ -1,7 +1,7 @@
 """Transport of a bulk load on a vibrating trough against the material-point theory,
 conservation of mass, and the load's reaction on the trough bottom.
 
-References: vibro.point_theory (Blekhman / Goncharevich material-point theory, an independent
+References: vibro.references.point_theory (Blekhman / Goncharevich material-point theory, an independent
 event-driven integration that does not use MuJoCo), mass conservation in a recirculating
 loop, and the mean of the normal force over whole periods (= weight x cos(tilt), since the
 trough's mean acceleration is zero).
@@ -14,9 +14,9 @@ import math
 import numpy as np
 import pytest
 
-from vibro import point_theory
-from vibro.scene import load
-from vibro.summary import simulate
+from vibro.references import point_theory
+from vibro.core.scene import load
+from vibro.analysis.summary import simulate
 from vibro.validation import single_particle
 
 from conftest import ROOT
@@ -127,7 +127,7 @@ def test_section_profile_bins_the_travel_by_where_it_happens():
     # Reference: the made-up load above; each section's velocity is its own (exact), its mean
     # count one third of the particles, the vertical velocity's RMS sqrt(0.3^2 / 2 + 0.05^2 / 3)
     # and its interquartile range across particles 0.05 m/s (both within 1 %: the grid).
-    from vibro.transport import _section_profile
+    from vibro.analysis.transport import _section_profile
     fake = _SnapshotLoad()
     times = np.asarray(fake.snap_time)
     profile = _section_profile(fake, times, np.asarray(fake.snap_x), 0, len(times) - 1)

@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from vibro.build import TwoMassDesign, stiffness_for, two_mass
+from vibro.builders.two_mass import TwoMassDesign, stiffness_for, two_mass
 
 
 def test_stiffness_for_tunes_the_machine():
@@ -27,7 +27,7 @@ def test_vibro_modes_cli_on_a_built_scene_file(tmp_path):
 
     trough_kg, reactive_kg, k = 15.0, 35.0, 1.0e6
 
-    from vibro.cli import main
+    from vibro.ui.cli import main
 
     design = TwoMassDesign(trough_mass_kg=trough_kg, reactive_mass_kg=reactive_kg, stiffness_n_m=k,
                            exciter_params={"amplitude_n": 1.0, "frequency_hz": 10.0})

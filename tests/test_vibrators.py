@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, run_file, run_scene
-from vibro.scene import load
-from vibro.simulation import Simulation
-from vibro.summary import summarize
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+from vibro.analysis.summary import summarize
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
 M_BODY, M_W, E = 50.92, 4.0, 0.0211   # seed 001 Table 1 [kg, kg, m]
@@ -60,7 +60,7 @@ def test_free_body_amplitude_on_soft_isolators():
 
 
 def test_small_motion_bushing_form_matches_the_exact_one():
-    # Reference: the exact bushing (plugins/bushing.py, checked in test_bushing.py). The
+    # Reference: the exact bushing (plugins/elastic/bushing.py, checked in test_bushing.py). The
     # small-motion form used by the scene must give the same body motion: trough position
     # within 1 % of the vibration amplitude after 2 s of start-up.
     records = []
@@ -78,8 +78,8 @@ def test_conveyor_variant_moves_only_the_principal_axes_and_the_vibrators():
     # while the isolators stay put. The builder must (1) reproduce the shipped lab bench for its
     # own gamma/nu/xi10/eta10 (keyframe within 1e-6) and (2) keep the isolators' world positions
     # for another gamma (1e-12 m), with the body at rest on them (equilibrium, force < 1e-6 N).
-    from vibro.build_conveyor import conveyor_variant
-    from vibro.scene import from_spec
+    from vibro.builders.conveyor_variants import conveyor_variant
+    from vibro.core.scene import from_spec
 
     same = from_spec(conveyor_variant(SCENE, 7.0, 23.0, 0.151, 0.132), "same").model
     shipped = load(SCENE).model
@@ -99,7 +99,7 @@ def test_recording_shows_rotors_and_their_phase_difference(tmp_path):
     # (exact entity paths and counts).
     from rerun.chunk import RrdReader
 
-    from vibro.cli import main
+    from vibro.ui.cli import main
 
     path = tmp_path / "conveyor.rrd"
     assert main(["run", str(SCENE), "--duration", "0.5", "--save", str(path)]) == 0
@@ -119,8 +119,8 @@ def test_point_trajectories_split_when_the_resultant_misses_the_centre_of_mass()
     # the feed and the discharge sections clearly differ. Tolerances: all four points within
     # 1.5 deg of 30 deg in the first case; feed and discharge ends more than 10 deg apart in
     # the second.
-    from vibro.build_conveyor import conveyor_variant
-    from vibro.scene import from_spec
+    from vibro.builders.conveyor_variants import conveyor_variant
+    from vibro.core.scene import from_spec
 
     def angles(scene):
         record = Simulation(scene, frame_rate_hz=0).run(10.0)
@@ -142,8 +142,8 @@ def test_oblique_angular_resonance_breaks_synchronism_only_without_offset():
     # synchronizing bond was broken, and beat phenomena of the body in all directions" appear;
     # with the centre of mass off the line the vibrators stay in step, disphased. Tolerances:
     # qualitative as the paper; transverse motion at least 100 times the nominal one.
-    from vibro.build_conveyor import conveyor_variant, stiffen_diagonal
-    from vibro.scene import from_spec, read_spec
+    from vibro.builders.conveyor_variants import conveyor_variant, stiffen_diagonal
+    from vibro.core.scene import from_spec, read_spec
 
     def run(spec):
         scene = from_spec(spec, "variant")

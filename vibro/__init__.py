@@ -9,9 +9,9 @@ The library computes; the caller owns the loop when it wants to::
 """
 
 from vibro.errors import DivergenceError, SceneError, VibroError
-from vibro.scene import Scene, load
-from vibro.simulation import Record, Simulation
-from vibro.summary import summarize
+from vibro.core.scene import Scene, load
+from vibro.core.simulation import Record, Simulation
+from vibro.analysis.summary import summarize
 
 __all__ = ["DivergenceError", "Record", "Scene", "SceneError", "Simulation", "VibroError", "load", "summarize"]
 __version__ = "0.1.0"

@@ -13,13 +13,13 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from plugins.electromagnet import reluctance
-from vibro import periodic
-from vibro.build import TwoMassDesign, stiffness_for, two_mass
-from vibro.modes import natural_modes
-from vibro.scene import Scene, from_spec, load
-from vibro.simulation import Simulation
-from vibro.summary import simulate
+from vibro.plugins.exciters.electromagnet import reluctance
+from vibro.analysis import periodic
+from vibro.builders.two_mass import TwoMassDesign, stiffness_for, two_mass
+from vibro.analysis.modes import natural_modes
+from vibro.core.scene import Scene, from_spec, load
+from vibro.core.simulation import Simulation
+from vibro.analysis.summary import simulate
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 BETA = math.radians(20.0)
@@ -220,9 +220,9 @@ TABLE2 = ((30.0, 0.0, 0.151, 0.0, 0.59), (25.0, 5.0, 0.150, 0.013, 0.59), (20.0,
 def table2_sync_torque() -> list[dict]:
     """Seed 001 Table 2: synchronizing torque as the principal axes turn against the vibrators'
     working plane (resultant through the centre of mass). About a minute."""
-    from vibro.blekhman import vibrational_torque
-    from vibro.build_conveyor import conveyor_variant
-    from vibro.sync_torque import synchronizing_torque
+    from vibro.references.blekhman import vibrational_torque
+    from vibro.builders.conveyor_variants import conveyor_variant
+    from vibro.analysis.sync_torque import synchronizing_torque
 
     ours, theory = [], []
     for gamma, nu, xi10, eta10, _ in TABLE2:
@@ -235,7 +235,7 @@ def table2_sync_torque() -> list[dict]:
     rows = [row(check, f"M_sync,max [N m], gamma {g:g}, nu {n:g}", m, p, 0.30, "seed 001 Table 2 (magnitude)")
             for (g, n, *_), m, p in zip(TABLE2, ours, paper)]
     rows += [row(check, f"M_sync,max [N m], gamma {g:g}, nu {n:g}: time-stepped vs first approximation", m, t,
-                 0.01, "Blekhman's first approximation on the same model (vibro.blekhman)")
+                 0.01, "Blekhman's first approximation on the same model (vibro.references.blekhman)")
              for (g, n, *_), m, t in zip(TABLE2, ours, theory)]
     rows.append(row(check, "growth, last row over first [-]", ours[-1] / ours[0], paper[-1] / paper[0], 0.05,
                     "seed 001 Table 2: 0.82 / 0.59"))
@@ -250,7 +250,7 @@ def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seco
     (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz), with 2 ms collisions in 10 implicitfast
     steps: so plastic an impact needs the finer resolution (at the scene's 4 Euler steps of
     0.25 ms a cube with e = 0.1 chatters where it should slide)."""
-    from vibro import point_theory
+    from vibro.references import point_theory
 
     amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA)
     scene = load(SCENES / "trough_kinematic.xml", [
@@ -264,10 +264,10 @@ def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seco
 
 def material_point() -> list[dict]:
     """A cube on the kinematically vibrating trough against the material-point theory."""
-    from vibro import point_theory
+    from vibro.references import point_theory
 
     rows = []
-    source = "material-point theory (Blekhman; Goncharevich), vibro.point_theory"
+    source = "material-point theory (Blekhman; Goncharevich), vibro.references.point_theory"
     for gamma in (0.8, 2.0):
         theory = point_theory.simulate_point(point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA),
                                              50.0, POINT_BETA, 0.0, 0.5)
@@ -283,10 +283,10 @@ def material_point() -> list[dict]:
 def hand_arm() -> list[dict]:
     """The impact drill with two ISO 10068-structure arms (seed 002): MuJoCo against the matrix
     model, the arm parameters against ISO 10068's impedance, W_h against ISO 5349-1."""
-    from vibro import iso5349
-    from vibro.hand_arm import (ISO10068_FREQUENCIES_HZ, ISO10068_IMPEDANCE_N_S_M, driving_point_impedance,
+    from vibro.references import iso5349
+    from vibro.references.hand_arm_model import (ISO10068_FREQUENCIES_HZ, ISO10068_IMPEDANCE_N_S_M, driving_point_impedance,
                                 natural_frequencies_hz, read_parameters, scene_matrices)
-    from vibro.modes import linearize
+    from vibro.analysis.modes import linearize
 
     scene = load(SCENES / "impact_drill_hand_arm.xml")
     m = scene.model

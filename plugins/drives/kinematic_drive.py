@@ -1,0 +1,106 @@
+"""A prescribed harmonic trough motion: amplitude A, frequency f, vibration angle beta, tilt alpha.
+
+The trough is a rigid body moving in translation, s(t) = A sin(w t) along the direction at
+beta to its bottom (in its x-z plane). The scene keeps the trough fixed and the load is
+simulated in the trough's frame: each free body gets the inertial force -m a(t), with
+a(t) = -A w^2 sin(w t) (cos beta, 0, sin beta) in trough axes. For a translating rigid trough
+this is exact (the frame is uniformly accelerated), velocities are relative to the trough,
+and contacts with the fixed trough cost less than with a moving body. Parts of the trough that
+move relative to it on their own joints (the tiles of an elastic bottom, a hinged plate) get the
+same inertial field: generalized force -m J_c^T a, J_c the Jacobian of the trough subtree's
+centre of mass (exact for any joints, as MuJoCo's gravity is). The tilt rotates the trough body about its y axis so that
++x runs downhill for alpha > 0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from vibro.plugins.base import ForceModel
+from vibro.plugins.registry import register
+from vibro.errors import SceneError
+from vibro.core.params import Param
+
+
+@register("kinematic_drive")
+class KinematicDrive(ForceModel):
+    PARAMS = (
+        Param("amplitude_m", "m", "amplitude A of the trough's harmonic motion", 0.0004, minimum=0.0),
+        Param("frequency_hz", "Hz", "vibration frequency f", 50.0, minimum=0.0, exclusive=True),
+        Param("angle_deg", "deg", "vibration angle beta between the motion and the trough bottom", 30.0),
+        Param("tilt_deg", "deg", "trough tilt alpha; > 0: the discharge end lower", 0.0),
+        Param("trough", "-", "the static body of the trough", "trough", text=True),
+    )
+    ADDS_APPLIED_FORCES = True
+    SIGNALS = (("displacement_along_m", "m"), ("displacement_normal_m", "m"))
+
+    def configure(self, spec: mujoco.MjSpec) -> None:
+        body = spec.body(self.p["trough"])
+        if body is None:
+            raise SceneError(f"{self.source}: {self.name!r}: no <body name=\"{self.p['trough']}\"> to drive")
+        half = math.radians(self.p["tilt_deg"]) / 2.0  # rotation about +y by alpha tips +x down
+        body.quat = [math.cos(half), 0.0, math.sin(half), 0.0]
+
+    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        tid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, self.p["trough"])
+        if model.body_weldid[tid] != 0:  # moves with some joint
+            raise SceneError(f"{self.source}: {self.name!r}: body {self.p['trough']!r} must be fixed "
+                             "(no joints) for a kinematic drive")
+        free = np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)
+        first = int(model.jnt_dofadr[free[0]]) if free.size else 0
+        self.masses = model.body_mass[model.jnt_bodyid[free]][:, None]
+        if free.size and np.all(np.diff(model.jnt_dofadr[free]) == 6):  # one block of free bodies: a view
+            self.translations = data.qfrc_applied[first:first + 6 * free.size].reshape(free.size, 6)[:, :3]
+        else:
+            self.translations = None
+            self.dofs = model.jnt_dofadr[free][:, None] + np.arange(3)      # translational dofs
+        self.attached = any(_descends_from(model, int(model.jnt_bodyid[j]), tid) for j in range(model.njnt)
+                            if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE)
+        self.attached_mass = float(model.body_subtreemass[tid])
+        self._jac = np.zeros((3, model.nv))
+        self.model = model
+        self.omega = 2.0 * math.pi * self.p["frequency_hz"]
+        beta = math.radians(self.p["angle_deg"])
+        self.cos_beta, self.sin_beta = math.cos(beta), math.sin(beta)
+        self.trough_id = tid
+        self._qfrc = data.qfrc_applied
+        self.s = 0.0
+
+    def reset(self, data: mujoco.MjData) -> None:
+        frame = data.xmat[self.trough_id].reshape(3, 3)                      # trough axes in world
+        self.direction = frame @ np.array([self.cos_beta, 0.0, self.sin_beta])
+        self.s = 0.0
+
+    def acceleration(self, t: float) -> float:
+        """Trough acceleration along the motion direction at time t [m/s^2]."""
+        return -self.p["amplitude_m"] * self.omega**2 * math.sin(self.omega * t)
+
+    def apply(self, data: mujoco.MjData) -> None:
+        self.s = self.p["amplitude_m"] * math.sin(self.omega * data.time)
+        inertial = -self.acceleration(data.time) * self.direction           # -a(t) per unit mass
+        if self.translations is not None:
+            self.translations += self.masses * inertial
+        else:
+            self._qfrc[self.dofs] += self.masses * inertial
+        if self.attached:          # parts moving on the trough: -m J_c^T a
+            mujoco.mj_jacSubtreeCom(self.model, data, self._jac, self.trough_id)
+            self._qfrc += (self.attached_mass * inertial) @ self._jac
+
+    def sample(self) -> tuple[float, ...]:
+        return (self.s * self.cos_beta, self.s * self.sin_beta)
+
+    def summary(self) -> dict:
+        return {"drive_amplitude_mm": self.p["amplitude_m"] * 1e3, "drive_frequency_hz": self.p["frequency_hz"],
+                "vibration_angle_deg": self.p["angle_deg"], "tilt_deg": self.p["tilt_deg"]}
+
+
+def _descends_from(model: mujoco.MjModel, body: int, ancestor: int) -> bool:
+    """True if ``body`` is ``ancestor``'s descendant (not ``ancestor`` itself)."""
+    while body > 0:
+        body = int(model.body_parentid[body])
+        if body == ancestor:
+            return True
+    return False

@@ -1,0 +1,1 @@
+"""The elastic system: bushings, springs, torsion-bar frames, elastic trough bottoms."""

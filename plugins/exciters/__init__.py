@@ -1,0 +1,1 @@
+"""Exciters: electromagnets and their magnetic core, prescribed and impact forces, errors of the force line."""

@@ -1,0 +1,115 @@
+"""Exciter with frequency separation of operating vibrations: a middle core between two
+U-cores, flux through gap A (delta - x) or gap B (delta + x), seed 000 Part III section 4.
+
+Ref: seed 000 eq. III.8 and Fig. III.3. The printed equations are garbled; two readings:
+
+``switching`` (eq. III.8 as printed): one flux Phi, W dPhi/dt = U - r R(g) Phi / W with the
+    reluctance of the gap that attracts, F = +-Phi^2 / (2 mu0 S) ("+" from side A, "-" from B);
+    each flux pulse (Phi rising from zero) closes through the smaller gap at its start.
+``parallel``: the middle core's flux splits between both gaps as between parallel reluctances,
+    Phi_A = Phi g_B / (g_A + g_B), Phi_B = Phi g_A / (g_A + g_B), the coil sees their parallel
+    reluctance, and the net pull is (Phi_A^2 - Phi_B^2) / (2 mu0 S) towards A.
+
+x is the armature's displacement from its reference position along the actuator (towards
+side A); at rest the gaps are delta -+ offset (the "initial structural difference").
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+
+from vibro.plugins.base import ForceModel
+from vibro.plugins.exciters.electromagnet import MU0
+from vibro.plugins.registry import register
+from vibro.core.params import Param
+
+
+@register("two_gap_electromagnet")
+class TwoGapElectromagnet(ForceModel):
+    PARAMS = (
+        Param("model", "-", "switching (eq. III.8 as printed) | parallel (flux split)", "switching",
+              choices=("switching", "parallel")),
+        Param("supply", "-", "halfwave (diode 8 of Fig. III.3) | ac (no diode)", "halfwave", choices=("halfwave", "ac")),
+        Param("voltage_v", "V", "RMS supply voltage", minimum=0.0),
+        Param("frequency_hz", "Hz", "supply frequency", 50.0, minimum=0.0, exclusive=True),
+        Param("phase_deg", "deg", "supply phase at t = 0", 0.0),
+        Param("turns", "-", "coil turns W", minimum=0.0, exclusive=True),
+        Param("resistance_ohm", "ohm", "coil resistance r", minimum=0.0, exclusive=True),
+        Param("gap_m", "m", "each gap delta with the armature centred", minimum=0.0, exclusive=True),
+        Param("offset_m", "m", "armature off centre towards A at rest (gaps delta - offset, delta + offset)", 1e-4),
+        Param("pole_area_m2", "m^2", "pole area S", minimum=0.0, exclusive=True),
+        Param("actuator", "-", "actuator between armature (site) and middle core (refsite)", "magnet", text=True),
+    )
+    SIGNALS = (("gap_m", "m"), ("flux_wb", "Wb"), ("current_a", "A"), ("force_n", "N"), ("supply_voltage_v", "V"))
+
+    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        p = self.p
+        self.aid = self.actuator_id(model, p["actuator"])
+        rest = mujoco.MjData(model)
+        mujoco.mj_forward(model, rest)
+        self.length0 = float(rest.actuator_length[self.aid])
+        self.dt = float(model.opt.timestep)
+        self.omega = 2.0 * math.pi * p["frequency_hz"]
+        self.phase = math.radians(p["phase_deg"])
+        self.amplitude = math.sqrt(2.0) * p["voltage_v"]
+        self.diode = p["supply"] == "halfwave"
+        self.per_gap = 1.0 / (MU0 * p["pole_area_m2"])           # R = g / (mu0 S) [A/Wb per m]
+        self.pull = 1.0 / (2.0 * MU0 * p["pole_area_m2"])        # F = Phi^2 / (2 mu0 S) [N/Wb^2]
+        self._switching = p["model"] == "switching"
+        self._delta, self._offset, self._turns, self._r = p["gap_m"], p["offset_m"], p["turns"], p["resistance_ohm"]
+        self._length, self._velocity, self._ctrl = data.actuator_length, data.actuator_velocity, data.ctrl
+
+    def reset(self, data: mujoco.MjData) -> None:
+        self.flux, self.side, self.force, self.current, self.voltage = 0.0, 1.0, 0.0, 0.0, 0.0
+        self.gap = self._delta - self._offset
+        self._last_sign = 1.0
+
+    def retune(self, model: mujoco.MjModel, data: mujoco.MjData, params: dict) -> None:
+        """New parameters mid-run; the supply phase w t + phase stays continuous."""
+        angle = self.omega * data.time + self.phase
+        super().retune(model, data, params)
+        self.phase = angle - self.omega * data.time
+
+    def _gaps(self, x: float) -> tuple[float, float]:
+        shift = x + self._offset
+        return max(self._delta - shift, 0.0), max(self._delta + shift, 0.0)
+
+    def _reluctance(self, x: float) -> float:
+        gap_a, gap_b = self._gaps(x)
+        if self._switching:
+            return self.per_gap * (gap_a if self.side > 0 else gap_b)
+        return self.per_gap * gap_a * gap_b / max(gap_a + gap_b, 1e-12)
+
+    def _net_pull(self, flux: float, x: float) -> float:
+        if self._switching:
+            return self.side * self.pull * flux * flux
+        gap_a, gap_b = self._gaps(x)
+        total = max(gap_a + gap_b, 1e-12)
+        return self.pull * flux * flux * (gap_b * gap_b - gap_a * gap_a) / (total * total)
+
+    def apply(self, data: mujoco.MjData) -> None:
+        dt, turns = self.dt, self._turns
+        x = float(self._length[self.aid]) - self.length0
+        x_mid = x + 0.5 * dt * float(self._velocity[self.aid])
+        if self.flux == 0.0 or (not self.diode and self.flux * self._last_sign <= 0.0):
+            self.side = 1.0 if x + self._offset >= 0.0 else -1.0  # a new pulse: the smaller gap
+        self.gap = self._gaps(x)[0]
+        t = data.time
+        self.voltage = self.amplitude * math.sin(self.omega * t + self.phase)
+        u_mid = self.amplitude * math.sin(self.omega * (t + 0.5 * dt) + self.phase)
+        r_mid = self._reluctance(x_mid)
+        a = 0.5 * dt * self._r * r_mid / (turns * turns)
+        flux, flux_next = self.flux, (self.flux * (1.0 - a) + dt * u_mid / turns) / (1.0 + a)
+        if self.diode and flux_next < 0.0:
+            flux_next = 0.0  # the diode blocks (eq. III.8: sign Phi)
+        self.current = self._reluctance(x) * flux / turns
+        flux_mid = 0.5 * (flux + flux_next)
+        self.force = self._net_pull(flux_mid, x_mid)
+        self._ctrl[self.aid] = self.force
+        self._last_sign = 1.0 if flux >= 0.0 else -1.0
+        self.flux = flux_next
+
+    def sample(self) -> tuple[float, ...]:
+        return (self.gap, self.flux, self.current, self.force, self.voltage)

@@ -1,0 +1,1 @@
+"""The human body: the operator's hand and arm holding a tool."""

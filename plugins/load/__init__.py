@@ -1,0 +1,1 @@
+"""The bulk load: particles, their contact law, the open trough they lie in."""

@@ -1,0 +1,1 @@
+"""Analysis of a record: periodic figures, summary, transport, trajectories, modes, sweeps."""

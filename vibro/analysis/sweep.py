@@ -1,0 +1,152 @@
+"""Amplitude-frequency characteristics: sweeps of one parameter with continuation.
+
+Each point of an up or down sweep starts from the previous point's state (mechanics, and the
+force models' own state such as the flux, with the supply phase kept continuous), seed 000
+Part II section 14 (eq. II.103-II.104 and the "correction" there): without it the two stable
+branches of a nonlinear system are not found. A point runs in chunks until two consecutive
+chunks agree (steady state, detected), or gives up at ``max_s``. Curves (directions, other
+settings) are independent runs and go to a process pool, one per core.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from vibro.core import mjcf_values, params
+from vibro.errors import VibroError
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+from vibro.analysis.summary import exciter_axis, summarize
+
+COLUMNS = ("direction", "value", "double_amplitude_mm", "dominant_frequency_hz", "frequency_ratio", "phase_deg",
+           "current_rms_a", "force_peak_n", "impacts", "steady_state", "point_time_s",
+           "transverse_double_amplitude_mm", "vertical_double_amplitude_mm", "rocking_amplitude_rad",
+           "torsion_amplitude_rad", "yaw_amplitude_rad")
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One sweep: the scene, its --set assignments, the swept parameter and its values in order."""
+
+    scene: str
+    assignments: tuple[str, ...]
+    instance: str
+    field: str
+    values: tuple[float, ...]
+    direction: str
+    chunk_s: float = 0.5
+    max_s: float = 10.0
+    tol: float = 0.01
+
+
+def parse_range(text: str) -> tuple[str, str, np.ndarray]:
+    """``"magnet.frequency_hz=40:60:0.5"`` -> ("magnet", "frequency_hz", [40, 40.5, ..., 60])."""
+    instance, field, spec = params.parse_assignment(text)
+    try:
+        start, stop, step = (float(v) for v in spec.split(":"))
+    except ValueError:
+        raise VibroError(f"--param {text}: expected NAME=START:STOP:STEP") from None
+    if step <= 0 or stop < start:
+        raise VibroError(f"--param {text}: needs START <= STOP and STEP > 0")
+    count = int(np.floor((stop - start) / step + 1e-9)) + 1
+    return instance, field, start + step * np.arange(count)
+
+
+def curves(scene: str, assignments: list[str], text: str, direction: str, **options) -> list[Curve]:
+    instance, field, values = parse_range(text)
+    directions = ("up", "down") if direction == "both" else (direction,)
+    return [Curve(scene, tuple(assignments), instance, field,
+                  tuple(values if d == "up" else values[::-1]), d, **options) for d in directions]
+
+
+def run_curve(curve: Curve, progress: bool = False) -> list[dict]:
+    """All points of one curve, each from the previous point's state."""
+    mjcf = curve.instance == mjcf_values.NAMESPACE
+    first = [f"{curve.instance}.{curve.field}={curve.values[0]}"] if mjcf else []
+    scene = load(curve.scene, list(curve.assignments) + first)
+    force = scene.force(curve.instance)
+    param = next((p for p in (type(force).PARAMS if force is not None else ()) if p.name == curve.field), None)
+    if not mjcf and (force is None or param is None):
+        raise VibroError(f"--param {curve.instance}.{curve.field}: {curve.scene} has no such force-model parameter")
+    sim = Simulation(scene, frame_rate_hz=0)
+    axis = exciter_axis(scene, sim.model, sim.data)
+    rows = []
+    for value in curve.values:
+        where = f"--param {curve.instance}.{curve.field}"
+        if mjcf:      # an MJCF number: written into the compiled model, the state kept
+            mjcf_values.set_in_model(sim.model, curve.field, value, where)
+        else:
+            new = dict(force.p)
+            new[curve.field] = param.check(value, where)
+            force.retune(sim.model, sim.data, new)
+        rows.append(_point(scene, sim, axis, curve, value))
+        if progress:
+            print(f"  {curve.direction} {curve.instance}.{curve.field}={value:g}: "
+                  f"{rows[-1]['double_amplitude_mm']} mm", file=sys.stderr, flush=True)
+    return rows
+
+
+def _point(scene, sim: Simulation, axis, curve: Curve, value: float) -> dict:
+    """Run chunks until two consecutive ones give the same double amplitude (within tol)."""
+    before = dict(scene.force(scene.machine["exciter"]).summary())
+    previous, elapsed = None, 0.0
+    while True:
+        summary = summarize(scene, sim.run(curve.chunk_s), axis)
+        elapsed += curve.chunk_s
+        amplitude = summary.get("double_amplitude_mm")
+        settled = (previous is not None and amplitude is not None and summary.get("steady_state")
+                   and abs(amplitude - previous) <= curve.tol * max(abs(previous), 1e-12))
+        if settled or elapsed >= curve.max_s:
+            break
+        previous = amplitude
+    after = scene.force(scene.machine["exciter"]).summary()
+    row = {key: summary.get(key) for key in COLUMNS}
+    row.update(direction=curve.direction, value=float(value), steady_state=bool(settled), point_time_s=elapsed,
+               impacts=int(after.get("impacts", 0) - before.get("impacts", 0)))
+    return row
+
+
+def sweep(curve_list: list[Curve], workers: int | None = None, progress: bool = False) -> list[dict]:
+    """Run the curves, in parallel when there are several (one process each, up to the cores)."""
+    workers = min(len(curve_list), workers or os.cpu_count() or 1)
+    if workers <= 1:
+        return [row for curve in curve_list for row in run_curve(curve, progress)]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        results = list(pool.map(run_curve, curve_list, [progress] * len(curve_list)))
+    return [row for rows in results for row in rows]
+
+
+def write_csv(path: str, rows: list[dict], param_name: str) -> None:
+    header = ["direction", param_name] + [c for c in COLUMNS if c not in ("direction", "value")]
+    with open(path, "w") as out:
+        out.write(",".join(header) + "\n")
+        for row in rows:
+            cells = [row["direction"], row["value"]] + [row.get(c) for c in header[2:]]
+            out.write(",".join("" if v is None else str(v) for v in cells) + "\n")
+
+
+def plot(path: str, rows: list[dict], param_name: str) -> None:
+    """Double amplitude against the swept parameter, one line per direction (PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(7, 4))
+    for direction, marker in (("up", "^-"), ("down", "v--")):
+        points = [r for r in rows if r["direction"] == direction]
+        if points:
+            axes.plot([r["value"] for r in points], [r["double_amplitude_mm"] for r in points], marker,
+                      label=f"sweep {direction}", markersize=4)
+    axes.set_xlabel(param_name)
+    axes.set_ylabel("double amplitude [mm]")
+    axes.grid(True, alpha=0.3)
+    axes.legend()
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)

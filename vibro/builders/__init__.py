@@ -1,0 +1,1 @@
+"""Builders: scenes generated from a few design numbers (MjSpec), and variants of shipped ones."""

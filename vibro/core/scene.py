@@ -1,0 +1,173 @@
+"""Load a scene: MJCF file + ``vibro.*`` parameters -> compiled model and bound force models."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import mujoco
+
+from vibro.core import mjcf_values, params
+from vibro.core.damping import apply_psi
+from vibro.errors import SceneError
+from vibro.core.params import Param
+
+if TYPE_CHECKING:
+    from vibro.plugins.base import ForceModel
+
+#: Parameters of the run itself (``--set sim.timestep_s=5e-5``).
+SIM_PARAMS = (
+    Param("timestep_s", "s", "integration time step (default: the scene's <option timestep>)", 0.0, minimum=0.0),
+    Param("duration_s", "s", "simulated time when --duration is not given", 2.0, minimum=0.0, exclusive=True),
+    Param("solver", "-", "constraint solver (default: the scene's <option solver>)", "scene",
+          choices=("scene", "Newton", "CG", "PGS")),
+    Param("iterations", "-", "most solver iterations per step; 0: the scene's <option iterations>", 0.0, minimum=0.0),
+    Param("cone", "-", "friction cone (default: the scene's <option cone>)", "scene",
+          choices=("scene", "pyramidal", "elliptic")),
+    Param("integrator", "-", "integrator (default: the scene's <option integrator>)", "scene",
+          choices=("scene", "Euler", "implicitfast", "implicit", "RK4")),
+    Param("midphase", "-", "MuJoCo's midphase (geom BVH of multi-geom bodies; default: the scene's flag)",
+          "scene", choices=("scene", "enable", "disable")),
+)
+#: Which bodies and exciter the feeder summary talks about (``vibro.machine.*``).
+MACHINE_PARAMS = (
+    Param("trough", "-", "body of the working member (trough)", "trough", text=True),
+    Param("reactive_mass", "-", "body of the reactive mass", "reactive_mass", text=True),
+    Param("exciter", "-", "force model instance that drives the machine", "magnet", text=True),
+    Param("psi", "-", "the sources' damping coefficient of the working mode; 0: the scene's dampers", 0.0,
+          minimum=0.0),
+    Param("psi_reading", "-", "how psi is read: absorption (4 pi zeta) | decrement (2 pi zeta) | zeta",
+          "absorption", choices=("absorption", "decrement", "zeta")),
+    Param("springs", "-", "tendons of the elastic system that take the damping of machine.psi",
+          "spring1 spring2 spring3 spring4", text=True),
+)
+#: How a hand-arm run is evaluated (``vibro.exposure.*``, ISO 5349-1).
+EXPOSURE_PARAMS = (
+    Param("hours", "h", "daily exposure time for A(8)", 8.0, minimum=0.0),
+    Param("from_s", "s", "start of the evaluated part of the run (after the start-up)", 0.5, minimum=0.0),
+)
+BUILTIN = {"sim": SIM_PARAMS, "machine": MACHINE_PARAMS, "exposure": EXPOSURE_PARAMS}
+
+
+@dataclass
+class Scene:
+    """A compiled scene ready to simulate."""
+
+    path: Path
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    forces: list[ForceModel]
+    sim: dict
+    machine: dict
+    overrides: dict[str, str] = field(default_factory=dict)
+    exposure: dict = field(default_factory=dict)
+
+    def force(self, name: str) -> ForceModel | None:
+        return next((f for f in self.forces if f.name == name), None)
+
+
+def read_spec(path: str | Path) -> mujoco.MjSpec:
+    """Parse an MJCF file into an MjSpec, or raise a SceneError naming the file."""
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(f"{path}: no such scene file")
+    try:
+        return mujoco.MjSpec.from_file(str(path))
+    except Exception as exc:  # mujoco raises ValueError with the XML parser's message
+        raise SceneError(f"{path}: not a valid MJCF scene: {exc}") from None
+
+
+def declared(spec: mujoco.MjSpec, path: Path) -> dict[str, type[ForceModel]]:
+    """Force-model classes of the instances the scene declares."""
+    import vibro.plugins as plugins  # the force models; imported here so `import plugins` alone works too
+
+    classes = {}
+    for name, kind in params.instances(spec).items():
+        where = f"{path}: <text name=\"vibro.{name}.plugin\" data=\"{kind}\">"
+        if name in BUILTIN:
+            raise SceneError(f"{where}: {name!r} is reserved for vibro's own parameters")
+        classes[name] = plugins.lookup(kind, path.parent, where)
+    return classes
+
+
+def _check_namespaces(spec: mujoco.MjSpec, path: Path, classes: dict) -> None:
+    for full, (kind, value) in params.scene_entries(spec).items():
+        owner = full[len(params.PREFIX):].split(".")[0]
+        if owner not in classes and owner not in BUILTIN:
+            raise SceneError(
+                f"{path}: <{kind} name=\"{full}\">: no force model {owner!r} is declared "
+                f"(add <text name=\"vibro.{owner}.plugin\" data=\"...\"/>)"
+            )
+
+
+def apply_overrides(spec: mujoco.MjSpec, path: Path, classes: dict, assignments: list[str]) -> dict[str, str]:
+    """Write ``--set NAME=VALUE`` assignments into the spec, checking each against the declarations."""
+    applied = {}
+    for text in assignments:
+        instance, name, value = params.parse_assignment(text)
+        if instance == mjcf_values.NAMESPACE:
+            mjcf_values.set_in_spec(spec, name, value, f"--set {text}: {path}")
+            applied[f"{instance}.{name}"] = value
+            continue
+        if instance in BUILTIN:
+            table = BUILTIN[instance]
+        elif instance in classes:
+            table = classes[instance].PARAMS
+        else:
+            known = sorted(set(classes) | set(BUILTIN))
+            raise SceneError(f"--set {text}: {path} has no {instance!r}; it has: {', '.join(known)}")
+        param = next((p for p in table if p.name == name), None)
+        if param is None:
+            raise SceneError(
+                f"--set {text}: {instance!r} in {path} has no parameter {name!r}; "
+                f"known: {', '.join(p.name for p in table)}"
+            )
+        params.write(spec, instance, param, param.check(value, f"--set {text}"))
+        applied[f"{instance}.{name}"] = value
+    return applied
+
+
+def load(path: str | Path, assignments: list[str] | None = None) -> Scene:
+    """Read, override, configure and compile a scene file."""
+    return from_spec(read_spec(path), path, assignments)
+
+
+def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | None = None) -> Scene:
+    """Override, configure and compile a scene given as an MjSpec (``path`` names it in messages)."""
+    path = Path(path)
+    classes = declared(spec, path)
+    _check_namespaces(spec, path, classes)
+    applied = apply_overrides(spec, path, classes, assignments or [])
+    sim = params.resolve(spec, "sim", SIM_PARAMS, str(path))
+    machine = params.resolve(spec, "machine", MACHINE_PARAMS, str(path))
+    exposure = params.resolve(spec, "exposure", EXPOSURE_PARAMS, str(path))
+    forces = [cls(name, params.resolve(spec, name, cls.PARAMS, str(path)), str(path))
+              for name, cls in classes.items()]
+    for force in sorted(forces, key=lambda f: f.SETS_INITIAL_STATE):  # a bulk load sees the finished machine
+        try:
+            force.configure(spec)
+        except SceneError:
+            raise
+        except Exception as exc:
+            raise SceneError(f"{path}: {force.name!r}: cannot set up the scene: {exc}") from None
+    apply_psi(spec, machine, path)
+    try:
+        model = spec.compile()
+    except Exception as exc:
+        raise SceneError(f"{path}: MuJoCo cannot compile the scene: {exc}") from None
+    if sim["timestep_s"] > 0:
+        model.opt.timestep = sim["timestep_s"]
+    if sim["solver"] != "scene":
+        model.opt.solver = getattr(mujoco.mjtSolver, f"mjSOL_{sim['solver'].upper()}")
+    if sim["cone"] != "scene":
+        model.opt.cone = getattr(mujoco.mjtCone, f"mjCONE_{sim['cone'].upper()}")
+    if sim["iterations"] > 0:
+        model.opt.iterations = int(sim["iterations"])
+    if sim["integrator"] != "scene":
+        model.opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{sim['integrator'].upper()}")
+    if sim["midphase"] == "disable":
+        model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_MIDPHASE
+    elif sim["midphase"] == "enable":
+        model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE)
+    return Scene(path, spec, model, forces, sim, machine, applied, exposure)

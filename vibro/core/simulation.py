@@ -1,0 +1,211 @@
+"""The step loop: MuJoCo integrates the mechanics, force models add their forces.
+
+Each step: ``mj_step1`` (positions and velocities are current), every force
+model's ``apply`` (writes ``ctrl`` or adds applied forces), recording,
+``mj_step2``. No process-global MuJoCo callback is used, so any number of
+simulations can run in one process.
+"""
+
+from __future__ import annotations
+
+import time as wallclock
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from vibro.errors import DivergenceError
+from vibro.core.scene import Scene
+
+CHECK_EVERY = 200  # steps between divergence checks
+_BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS)
+
+
+@dataclass
+class Record:
+    """Signals of one run: every step for the channels, decimated for the 3D frames."""
+
+    time: np.ndarray                      # (n,) [s]
+    channels: list[str]                   # "magnet.gap_m", "trough.pos_x_m", ...
+    units: list[str]
+    values: np.ndarray                    # (n, channels)
+    frame_time: np.ndarray                # (k,) [s]
+    body_pos: np.ndarray                  # (k, nbody, 3) [m]
+    body_quat: np.ndarray                 # (k, nbody, 4) wxyz
+    wrap_pos: np.ndarray                  # (k, nwrap, 3) [m] tendon path points
+    wall_time_s: float = 0.0
+    meta: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.values[:, self.channels.index(name)]
+        except ValueError:
+            raise KeyError(f"no channel {name!r}; channels: {', '.join(self.channels)}") from None
+
+    def has(self, name: str) -> bool:
+        return name in self.channels
+
+    def steps(self, span) -> slice:
+        """The steps from span[0] to span[1] [s]."""
+        return slice(int(np.searchsorted(self.time, span[0] - 1e-12)), int(np.searchsorted(self.time, span[1] - 1e-12)))
+
+    def until(self, t: float) -> "Record":
+        """The per-step part of the record before time ``t`` (3D frames dropped)."""
+        n = int(np.searchsorted(self.time, t))
+        return Record(self.time[:n], self.channels, self.units, self.values[:n], np.empty(0),
+                      np.empty((0,) + self.body_pos.shape[1:]), np.empty((0,) + self.body_quat.shape[1:]),
+                      np.empty((0,) + self.wrap_pos.shape[1:]), self.wall_time_s, dict(self.meta))
+
+
+class Simulation:
+    """One run of a scene. ``frame_rate_hz``: rate of the recorded 3D frames."""
+
+    def __init__(self, scene: Scene, frame_rate_hz: float = 250.0):
+        self.scene = scene
+        self.model = scene.model
+        self.data = mujoco.MjData(self.model)
+        self.dt = float(self.model.opt.timestep)
+        self.frame_every = max(1, round(1.0 / (frame_rate_hz * self.dt))) if frame_rate_hz > 0 else 0
+        for force in scene.forces:
+            force.bind(self.model, self.data)
+        self.bodies = [b for b in (scene.machine["trough"], scene.machine["reactive_mass"])
+                       if mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) >= 0]
+        # 3D frames hold the machine's bodies; a bulk load records its particles itself
+        self.frame_bodies = min([f.first_body for f in scene.forces if hasattr(f, "first_body")] or [self.model.nbody])
+        self.reset()
+
+    def reset(self) -> None:
+        mujoco.mj_resetData(self.model, self.data)
+        if self.model.nkey > 0:
+            mujoco.mj_resetDataKeyframe(self.model, self.data, 0)
+        mujoco.mj_forward(self.model, self.data)
+        for force in sorted(self.scene.forces, key=lambda f: f.SETS_INITIAL_STATE):  # a bulk load: on the started machine
+            force.reset(self.data)
+
+    def channels(self) -> tuple[list[str], list[str]]:
+        names, units = [], []
+        for force in self.scene.forces:
+            for signal, unit in force.SIGNALS:
+                names.append(f"{force.name}.{signal}")
+                units.append(unit)
+        for body in self.bodies:
+            for axis in "xyz":
+                names.append(f"{body}.pos_{axis}_m")
+                units.append("m")
+        for body in self.bodies:
+            for part in "wxyz":
+                names.append(f"{body}.quat_{part}")
+                units.append("-")
+        return names, units
+
+    def run(self, duration_s: float, progress: bool = False) -> Record:
+        """Simulate ``duration_s`` seconds from the current state and return the record."""
+        m, d = self.model, self.data
+        n = int(round(duration_s / self.dt))
+        names, units = self.channels()
+        forces = self.scene.forces
+        signals = np.empty((n, sum(len(f.SIGNALS) for f in forces)))
+        ids = [m.body(b).id for b in self.bodies]
+        lo, hi = (min(ids), max(ids) + 1) if ids else (0, 0)
+        positions = np.empty((n, hi - lo, 3))  # xpos of the bodies lo..hi-1, every step
+        orientations = np.empty((n, hi - lo, 4))  # their xquat
+        times = np.empty(n)
+        every = self.frame_every
+        nframes = (n + every - 1) // every if every else 0
+        nwrap = int(d.ten_wrapnum.sum()) if m.ntendon else 0
+        nbody = self.frame_bodies
+        body_pos = np.empty((nframes, nbody, 3))
+        body_quat = np.empty((nframes, nbody, 4))
+        wrap_pos = np.empty((nframes, nwrap, 3))
+        xpos, xquat, wrap = d.xpos, d.xquat, d.wrap_xpos.reshape(-1, 3)[:nwrap]
+        sample = _sampler(forces)
+        bar = _progress_bar(n, self.dt) if progress else None
+        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+        clear = any(f.ADDS_APPLIED_FORCES for f in forces)
+        observers = [f for f in forces if f.OBSERVES]
+        start = wallclock.perf_counter()
+        frame, done, i = 0, n, 0
+        try:
+            for i in range(n):
+                step1(m, d)
+                if clear:
+                    d.qfrc_applied[:] = 0.0
+                    d.xfrc_applied[:] = 0.0
+                for force in forces:
+                    force.apply(d)
+                signals[i] = sample()
+                positions[i] = xpos[lo:hi]
+                orientations[i] = xquat[lo:hi]
+                times[i] = d.time
+                if every and i % every == 0:
+                    body_pos[frame] = xpos[:nbody]
+                    body_quat[frame] = xquat[:nbody]
+                    wrap_pos[frame] = wrap
+                    frame += 1
+                step2(m, d)
+                for force in observers:
+                    force.observe(d)
+                if i % CHECK_EVERY == CHECK_EVERY - 1:
+                    self._check(times[i - CHECK_EVERY + 1: i + 1], signals[i])
+                    if bar is not None:
+                        bar.update(CHECK_EVERY)
+        except KeyboardInterrupt:  # keep what was simulated
+            done = i
+        if bar is not None:
+            bar.close()
+        wall = wallclock.perf_counter() - start
+        rows = [b - lo for b in ids]
+        bodies = positions[:done, rows].reshape(done, -1)
+        quats = orientations[:done, rows].reshape(done, -1)
+        values = np.hstack([signals[:done], bodies, quats])
+        kept = (done + every - 1) // every if every else 0
+        frame_time = times[:done:every] if every else np.empty(0)
+        return Record(times[:done], names, units, values, frame_time, body_pos[:kept],
+                      body_quat[:kept], wrap_pos[:kept], wall, {"interrupted": done < n})
+
+    def _check(self, block_times: np.ndarray, row: np.ndarray) -> None:
+        """Stop a diverging run, naming the simulated time and what blew up.
+
+        MuJoCo resets the state when it meets a bad acceleration, so the time of the
+        blow-up is where the recorded clock jumps back.
+        """
+        m, d = self.model, self.data
+        bad = [w for w in _BAD if d.warning[w].number > 0]
+        if not bad and np.isfinite(row).all() and np.isfinite(d.qvel).all():
+            return
+        where = self.scene.path
+        back = np.flatnonzero(np.diff(block_times) < 0)
+        t = float(block_times[back[0]]) if back.size else float(block_times[-1])
+        if not np.isfinite(row).all():
+            names = [f"{f.name}.{s}" for f in self.scene.forces for s, _ in f.SIGNALS]
+            culprit = names[int(np.flatnonzero(~np.isfinite(row))[0])]
+            raise DivergenceError(f"{where}: simulation diverged near t = {t:.6f} s: "
+                                  f"{culprit} is not finite", t, culprit)
+        if bad:
+            dof = int(d.warning[bad[0]].lastinfo)
+        else:
+            dof = int(np.argmax(~np.isfinite(d.qvel) | (np.abs(d.qvel) == np.nanmax(np.abs(d.qvel)))))
+        dof = min(max(dof, 0), max(m.nv - 1, 0))
+        body = m.body(int(m.dof_bodyid[dof])).name if m.nv else "world"
+        warning = mujoco.mjtWarning(bad[0]).name if bad else "non-finite velocity"
+        raise DivergenceError(f"{where}: simulation diverged near t = {t:.6f} s: body {body!r} "
+                              f"(dof {dof}, MuJoCo {warning})", t, body)
+
+
+def _sampler(forces):
+    """One call returning every force model's ``sample()`` as one tuple."""
+    if len(forces) == 1:
+        return forces[0].sample
+    return lambda: tuple(v for force in forces for v in force.sample())
+
+
+def _progress_bar(steps: int, dt: float):
+    """A tqdm bar on a terminal for runs expected to take more than ~2 s, else None."""
+    import sys
+
+    if not sys.stderr.isatty() or steps < 100_000:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=steps, unit="step", desc=f"simulating {steps * dt:.3g} s", leave=False)
+

@@ -1,0 +1,1 @@
+"""User interfaces: the command line, scene descriptions, rerun recordings."""

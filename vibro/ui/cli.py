@@ -1,0 +1,424 @@
+"""Command line: ``vibro run | modes | info SCENE``.
+
+Units on the command line are the scene's SI units (``--set magnet.gap_m=0.003``);
+``--duration`` is in seconds. Exit codes: 0 ok, 2 bad input, 3 diverged.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from vibro.errors import DivergenceError, VibroError
+from vibro.core.scene import Scene, load
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.command(args)
+    except DivergenceError as exc:
+        print(f"vibro: {exc}", file=sys.stderr)
+        return 3
+    except VibroError as exc:
+        print(f"vibro: {exc}", file=sys.stderr)
+        return 2
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="vibro", description="Simulate vibratory conveying machines (MuJoCo).")
+    sub = parser.add_subparsers(required=True, metavar="COMMAND")
+
+    run = sub.add_parser("run", help="simulate a scene headless and summarise the steady state")
+    _scene_args(run)
+    run.add_argument("--duration", type=float, help="simulated time [s] (default: vibro.sim.duration_s)")
+    run.add_argument("--json", metavar="PATH", help="write the summary as JSON")
+    run.add_argument("--csv", metavar="PATH", help="write every step's signals as CSV")
+    run.add_argument("--save", metavar="PATH.rrd", help="record the run for the rerun viewer")
+    run.add_argument("--spawn", action="store_true", help="open the rerun viewer and stream the run to it")
+    run.add_argument("--measure", action="append", default=[], choices=["sync-torque", "sync-loss"],
+                     help="extra measurements: sync-torque (synchronizing torque of two vibrators, "
+                          "about 15 s), sync-loss (also the torque mismatch that breaks synchronism, "
+                          "about 30 s more)")
+    run.add_argument("--exaggerate", type=float, default=1.0,
+                     help="scale the bodies' displacements in the 3D recording (default 1 = true scale)")
+    run.set_defaults(command=cmd_run)
+
+    modes = sub.add_parser("modes", help="natural frequencies and mode shapes about the static equilibrium")
+    _scene_args(modes)
+    modes.add_argument("--json", metavar="PATH", help="write the modes as JSON")
+    modes.set_defaults(command=cmd_modes)
+
+    sweep = sub.add_parser("sweep", help="amplitude-frequency characteristic: sweep a parameter with continuation")
+    _scene_args(sweep)
+    sweep.add_argument("--param", required=True, metavar="NAME=START:STOP:STEP",
+                       help="the swept parameter, e.g. magnet.frequency_hz=40:60:0.5 (scene units)")
+    sweep.add_argument("--direction", choices=["up", "down", "both"], default="both")
+    sweep.add_argument("--out", metavar="PATH.csv", help="one row per point")
+    sweep.add_argument("--plot", metavar="PATH.png", help="double amplitude against the parameter")
+    sweep.add_argument("--json", metavar="PATH", help="the rows as JSON")
+    sweep.add_argument("--chunk", type=float, default=0.5, help="simulated time per steadiness check [s]")
+    sweep.add_argument("--max-point-time", type=float, default=10.0, help="give a point up after this [s]")
+    sweep.add_argument("--workers", type=int, help="processes (default: one per core, at most one per curve)")
+    sweep.set_defaults(command=cmd_sweep)
+
+    validate = sub.add_parser("validate", help="run the validation cases: vibro beside analytic and seed references")
+    validate.add_argument("--case", action="append",
+                          help="only this case (repeatable); default: all but the slow ones (table2_sync_torque)")
+    validate.add_argument("--json", metavar="PATH", help="write the rows as JSON")
+    validate.set_defaults(command=cmd_validate)
+
+    info = sub.add_parser("info", help="bodies, elastic elements, force models and their parameters")
+    _scene_args(info)
+    info.add_argument("--json", metavar="PATH", help="write the inventory as JSON")
+    info.set_defaults(command=cmd_info)
+
+    frame = sub.add_parser("frame", help="torsional elastic frame: stiffness from geometry (seed 000 Part II)")
+    frame.add_argument("--bar-length", type=float, required=True, metavar="M", help="torsion bar length l [m]")
+    frame.add_argument("--lever-arm", type=float, required=True, metavar="M", help="lever arm r [m]")
+    frame.add_argument("--bar-diameter", type=float, required=True, metavar="M", help="round torsion bar diameter d [m]")
+    frame.add_argument("--lever-width", type=float, required=True, metavar="M", help="lever section width b [m]")
+    frame.add_argument("--lever-height", type=float, required=True, metavar="M",
+                       help="lever section height h, in the force's direction [m]")
+    frame.add_argument("--frames", type=int, default=8, help="number of frames in parallel (8)")
+    frame.add_argument("--reduced-mass", type=float, metavar="KG", help="reduced mass m_b: gives the natural frequency")
+    frame.add_argument("--frequency", type=float, metavar="HZ",
+                       help="required natural frequency: gives the bar diameter (needs --reduced-mass)")
+    frame.add_argument("--json", metavar="PATH", help="write the figures as JSON")
+    frame.set_defaults(command=cmd_frame)
+    return parser
+
+
+def cmd_frame(args) -> int:
+    from vibro.references import torsion_frame_design as tf
+
+    try:
+        frame = tf.round_bar(args.bar_length, args.lever_arm, args.bar_diameter, args.lever_width, args.lever_height)
+    except ValueError as exc:
+        raise VibroError(f"vibro frame: {exc}") from None
+    k1, k2 = tf.moment_coefficients(frame)
+    z = tf.z_coefficients(frame)
+    out = {"stiffness_n_m": tf.stiffness(frame), "k1": k1, "k2": k2, "z1": z[0], "z2": z[1], "z3": z[2],
+           "frames": args.frames}
+    lines = [f"torsional frame: k_t = {out['stiffness_n_m']:.4g} N/m per frame (II.6), K1 = {k1:g}, K2 = {k2:.4f}, "
+             f"z1 = {z[0]:.4f}, z2 = {z[1]:.4f}, z3 = {z[2]:.4f} (II.4, II.7)"]
+    if args.reduced_mass:
+        out["natural_frequency_hz"] = tf.natural_frequency_hz(frame, args.frames, args.reduced_mass)
+        lines.append(f"  {args.frames} frames on {args.reduced_mass:g} kg: natural frequency "
+                     f"{out['natural_frequency_hz']:.4g} Hz")
+        if args.frequency:
+            designed = tf.bar_diameter_for(frame, args.frames, args.reduced_mass, args.frequency)
+            out["bar_diameter_for_frequency_m"] = (designed.bar_torsion_m4 * 32.0 / math.pi) ** 0.25
+            lines.append(f"  for {args.frequency:g} Hz: bar diameter {out['bar_diameter_for_frequency_m'] * 1e3:.2f} mm "
+                         f"(II.17, round bar)")
+    elif args.frequency:
+        raise VibroError("vibro frame: --frequency needs --reduced-mass")
+    print("\n".join(lines))
+    if args.json:
+        _write_json(args.json, out)
+    return 0
+
+
+def _scene_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scene", help="MJCF scene file")
+    parser.add_argument("--set", dest="assignments", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a scene parameter, e.g. magnet.voltage_v=200 (repeatable; see `vibro info`)")
+
+
+def cmd_run(args) -> int:
+    from vibro.core.simulation import Simulation
+    from vibro.analysis.summary import exciter_axis, summarize, versions
+
+    _check_output(args.save, ".rrd", "--save")
+    scene = load(args.scene, args.assignments)
+    duration = args.duration if args.duration is not None else scene.sim["duration_s"]
+    if not duration > 0:
+        raise VibroError(f"--duration {duration}: must be > 0 s")
+    sim = Simulation(scene)
+    axis = exciter_axis(scene, sim.model, sim.data)
+    record = sim.run(duration, progress=True)
+    summary = summarize(scene, record, axis)
+    summary["interrupted"] = record.meta.get("interrupted", False)
+    if args.measure:
+        summary.update(_measure(args, summary))
+    summary["versions"] = versions()
+    if args.json:
+        _write_json(args.json, summary)
+    if args.csv:
+        _write_csv(args.csv, record)
+    print(format_summary(summary))
+    if args.save or args.spawn:
+        _record(args, scene, record, axis)
+    return 0
+
+
+def _measure(args, summary: dict) -> dict:
+    """The --measure figures, at the rotor speed the run reached."""
+    from vibro.references import blekhman
+    from vibro.analysis import sync_torque
+    from vibro.core.scene import load
+
+    if "rotor_speed_hz" not in summary or len(summary["rotor_speed_hz"]) < 2:
+        raise VibroError(f"--measure {args.measure[0]}: {args.scene} has no pair of induction-motor vibrators")
+    speed = float(abs(summary["rotor_speed_hz"][0]))
+    out = sync_torque.synchronizing_torque(args.scene, args.assignments, speed)
+    theory = blekhman.vibrational_torque(load(args.scene, args.assignments), speed)
+    out["first_approximation_nm"] = theory["synchronizing_torque_nm"]
+    if "sync-loss" in args.measure:
+        limit = out["synchronizing_torque_nm"]
+        out["mismatch_limit_nm"] = sync_torque.mismatch_limit(args.scene, args.assignments, 0.5 * limit, 1.1 * limit)
+    return out
+
+
+def _record(args, scene: Scene, record, axis) -> None:
+    """Write the rerun recording; a viewer that cannot be reached is a clear error, not a traceback."""
+    from vibro.ui import rerun_log
+    from vibro.analysis.summary import bulk_load
+    from vibro.analysis.vibrators import fastening_points, phase_difference, point_positions
+
+    phase = phase_difference(scene, record)
+    last_second = slice(max(0, len(record.time) - int(round(1.0 / scene.model.opt.timestep))), len(record.time))
+    paths = point_positions(scene, record, fastening_points(scene), last_second) if phase is not None else {}
+    extra = {"phase_difference_deg": phase} if phase is not None else None
+    try:
+        stream = rerun_log.open_stream(save=args.save, spawn=args.spawn, channels=record.channels)
+        rerun_log.log_model(stream, scene.model)
+        rerun_log.log_record(stream, scene.model, record, axis=axis, exaggerate=args.exaggerate, extra=extra)
+        rerun_log.log_trajectories(stream, paths, exaggerate=args.exaggerate)
+        load = bulk_load(scene)
+        if load is not None:
+            rerun_log.log_load(stream, load, record, shift=_drive_shift(scene, record), model=scene.model,
+                               trough=scene.machine["trough"])
+        rerun_log.close(stream)
+    except (RuntimeError, OSError) as exc:
+        target = f"--save {args.save}" if args.save and not args.spawn else "--spawn"
+        raise VibroError(f"{target}: rerun could not take the recording ({exc}); "
+                         "the summary above and any --json/--csv output were written") from None
+
+
+def _drive_shift(scene: Scene, record):
+    """For a kinematic drive: t -> the trough's world displacement (its particles are simulated
+    in the trough's frame; the recording shows them in the lab frame). None otherwise."""
+    drive = scene.force(scene.machine["exciter"])
+    if drive is None or not record.has(f"{drive.name}.displacement_normal_m"):
+        return None
+    from vibro.analysis.summary import bulk_load
+
+    axes = bulk_load(scene).initial_frame[1]
+    along, normal = record[f"{drive.name}.displacement_along_m"], record[f"{drive.name}.displacement_normal_m"]
+    return lambda t: (np.interp(t, record.time, along) * axes[:, 0] + np.interp(t, record.time, normal) * axes[:, 2])
+
+
+def cmd_modes(args) -> int:
+    from vibro.analysis.modes import modes_table, natural_modes
+
+    scene = load(args.scene, args.assignments)
+    axis = _axis_at_rest(scene)
+    passive = tuple(f for f in scene.forces if getattr(f, "PASSIVE", False))
+    modes, found = natural_modes(spec=scene.spec, axis_names={"exciter axis": axis} if axis is not None else None,
+                                 passive=passive)
+    if not found:
+        print("vibro: no static equilibrium found; linearised about qpos0", file=sys.stderr)
+    table = modes_table(modes)
+    if args.json:
+        _write_json(args.json, {"scene": str(scene.path), "equilibrium_found": found, "modes": table})
+    print(f"{len(modes)} modes of {scene.path} (actuators off, contacts off, bulk material excluded):")
+    for i, mode in enumerate(modes, 1):
+        print(f"  {i:2d}. {mode.describe()}")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from vibro.analysis import sweep
+
+    load(args.scene, args.assignments)  # bad scene or --set: fail before starting workers
+    curve_list = sweep.curves(args.scene, args.assignments, args.param, args.direction,
+                              chunk_s=args.chunk, max_s=args.max_point_time)
+    name = f"{curve_list[0].instance}.{curve_list[0].field}"
+    print(f"sweeping {name} over {len(curve_list[0].values)} points, {len(curve_list)} curve(s)", file=sys.stderr)
+    rows = sweep.sweep(curve_list, args.workers, progress=sys.stderr.isatty())
+    if args.out:
+        sweep.write_csv(args.out, rows, name)
+    if args.json:
+        _write_json(args.json, {"scene": args.scene, "parameter": name, "rows": rows, "versions": _versions()})
+    if args.plot:
+        sweep.plot(args.plot, rows, name)
+    for row in rows:
+        amplitude = row["double_amplitude_mm"]
+        print(f"{row['direction']:>4} {name}={row['value']:<8g} double amplitude "
+              f"{'n/a' if amplitude is None else format(amplitude, '.4g')} mm, ratio {row['frequency_ratio'] or 0:.3f}, "
+              f"impacts {row['impacts']}, {'steady' if row['steady_state'] else 'NOT steady'}")
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from vibro.validation import CASES, SLOW_CASES, markdown
+
+    known = {**CASES, **SLOW_CASES}
+    names = args.case or list(CASES)
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise VibroError(f"--case {unknown[0]}: no such case; cases: {', '.join(known)}")
+    rows = [r for name in names for r in known[name]()]
+    if args.json:
+        _write_json(args.json, {"rows": rows, "versions": _versions()})
+    print(markdown(rows))
+    failed = [r for r in rows if not r["ok"]]
+    print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
+    return 1 if failed else 0
+
+
+def _versions() -> dict:
+    from vibro.analysis.summary import versions
+
+    return versions()
+
+
+def cmd_info(args) -> int:
+    from vibro.ui.info import describe, format_text
+
+    info = describe(load(args.scene, args.assignments))
+    if args.json:
+        _write_json(args.json, info)
+    print(format_text(info))
+    return 0
+
+
+def _axis_at_rest(scene: Scene) -> np.ndarray | None:
+    from vibro.analysis.summary import exciter_axis
+
+    data = mujoco.MjData(scene.model)
+    mujoco.mj_forward(scene.model, data)
+    for force in scene.forces:
+        force.bind(scene.model, data)
+    return exciter_axis(scene, scene.model, data)
+
+
+def format_summary(s: dict) -> str:
+    """A short human summary of a run."""
+    def fmt(key, unit="", spec=".4g"):
+        value = s.get(key)
+        return "n/a" if value is None else f"{value:{spec}}{unit}"
+
+    lines = [f"{s['scene']}: {fmt('duration_s', ' s', '.3g')} simulated in {fmt('wall_time_s', ' s', '.2f')}"
+             + (" (interrupted)" if s.get("interrupted") else "")]
+    if "double_amplitude_mm" in s:
+        state = f"steady from {s['steady_from_s']:.2f} s" if s["steady_state"] else "NOT steady (amplitude still changing)"
+        lines += [
+            f"  supply {fmt('supply_frequency_hz', ' Hz')}, response {fmt('dominant_frequency_hz', ' Hz')} "
+            f"(ratio {fmt('frequency_ratio', '', '.3f')}), {state}",
+            f"  double amplitude {fmt('double_amplitude_mm', ' mm')} relative, trough {fmt('trough_double_amplitude_mm', ' mm')}"
+            f" along exciter axis, throw number {fmt('throw_number', '', '.3f')}, phase lag {fmt('phase_deg', ' deg', '.1f')}",
+            f"  current {fmt('current_rms_a', ' A')} rms / {fmt('current_peak_a', ' A')} peak, force peak {fmt('force_peak_n', ' N')}",
+            f"  gap min {fmt('gap_min_mm', ' mm')}, impacts {s.get('impacts', 0)}, "
+            f"power {fmt('electrical_power_w', ' W')} in, energy balance error {fmt('energy_balance_error', '', '.2e')}",
+        ]
+    if s.get("free_decay"):
+        decay = s["free_decay"]
+        lines.append(f"  after switch-off at {s['switch_off_s']:g} s: free decay at {decay['frequency_hz']:.4g} Hz, "
+                     f"logarithmic decrement {decay['logarithmic_decrement']:.4f}, zeta {decay['damping_ratio']:.4f}, "
+                     f"psi {decay['psi']:.4f} ({decay['cycles']} cycles)")
+    if "rotor_speed_hz" in s:
+        speeds = ", ".join(f"{v:.3f}" for v in s["rotor_speed_hz"])
+        state = f"steady from {s['steady_from_s']:.2f} s" if s["steady_state"] else "NOT steady"
+        sync = "in synchronism" if s.get("synchronized") else "NOT synchronized"
+        lines += [
+            f"  rotors {speeds} Hz, {sync}, phase difference {fmt('phase_difference_deg', ' deg', '.1f')} "
+            f"(spread {fmt('phase_difference_spread_deg', ' deg', '.2f')}), {state}",
+            f"  work direction {fmt('work_direction_double_amplitude_mm', ' mm')} double amplitude at "
+            f"{fmt('work_direction_angle_deg', ' deg', '.1f')}, transverse {fmt('transverse_double_amplitude_mm', ' mm')}, "
+            f"rocking {fmt('rocking_amplitude_rad', ' rad', '.2e')}",
+        ]
+    if "load" in s:
+        lines += _format_load(s["load"])
+    for name, part in s.items():
+        if isinstance(part, dict) and "edge_total_amplitude_mm" in part:
+            lines.append(f"  {name}: rotation {part['rotation_amplitude_rad']:.3g} rad at {part['plate_frequency_hz']:.4g} Hz "
+                         f"tuning; upstream edge {part['edge_total_amplitude_mm']:.4g} mm normal amplitude against the "
+                         f"frame's {part['frame_normal_amplitude_mm']:.4g} mm (phase {part['edge_phase_to_frame_deg']:.0f} deg)")
+    if "rms" in s:
+        lines += _format_exposure(s)
+    if "synchronizing_torque_nm" in s:
+        lines.append(f"  synchronizing torque {fmt('synchronizing_torque_nm', ' N m')} at {fmt('speed_hz', ' Hz')} "
+                     f"(first approximation {fmt('first_approximation_nm', ' N m')})"
+                     + (f"; synchronism lost for a mismatch between {s['mismatch_limit_nm']['holds_nm']:.3f} and "
+                        f"{s['mismatch_limit_nm']['loses_nm']:.3f} N m" if "mismatch_limit_nm" in s else ""))
+    return "\n".join(lines)
+
+
+def _format_exposure(s: dict) -> list[str]:
+    """Hand-arm figures: RMS along each arm, weighted handle acceleration, A(8)."""
+    lines = [f"  from {s['evaluated_from_s']:.2f} s; RMS acceleration x / y / z [m/s^2], handle -> shoulder:"]
+    for point, values in s["rms"].items():
+        acc = values["acceleration_m_s2"]
+        lines.append(f"    {point:14s} " + " / ".join(f"{acc[a]:.3g}" if a in acc else "-" for a in "xyz"))
+    for hand, weighted in s["weighted_acceleration_m_s2"].items():
+        lines.append(f"  {hand} hand: a_hw {' / '.join(f'{weighted[a]:.3g}' for a in 'xyz')} m/s^2, "
+                     f"a_hv {s['vibration_total_value_m_s2'][hand]:.3g} m/s^2, "
+                     f"A(8) {s['a8_m_s2'][hand]:.3g} m/s^2 for {s['exposure_hours']:g} h")
+    verdict = s["exposure_assessment"]
+    lines.append(f"  {verdict['hand']} hand {verdict['verdict']}; action value reached after "
+                 f"{verdict['hours_to_action_value']:.2g} h, limit value after {verdict['hours_to_limit_value']:.2g} h a day")
+    return lines
+
+
+def _format_load(load: dict) -> list[str]:
+    """Lines of the bulk-load part of the summary."""
+    if "error" in load:
+        return [f"  load: {load['error']}"]
+
+    def fmt(key, unit="", spec=".4g"):
+        value = load.get(key)
+        return "n/a" if value is None else f"{value:{spec}}{unit}"
+
+    window = load.get("transport_window_s", [0.0, 0.0])
+    lines = [
+        f"  load {load.get('load_count')} {load.get('load_shape')} particles, {fmt('load_mass_kg', ' kg')}, "
+        f"feed {load.get('load_feed')}, bed height {fmt('bed_height_mm', ' mm', '.3g')}",
+        f"  transport velocity {fmt('transport_velocity_mm_s', ' mm/s')} mean, {fmt('transport_velocity_median_mm_s', ' mm/s')}"
+        f" median (block spread {fmt('transport_velocity_block_spread_mm_s', ' mm/s', '.2g')}) over "
+        f"{window[0]:.2f}-{window[1]:.2f} s; mass flow {fmt('mass_flow_kg_h', ' kg/h')}",
+        f"  throw number {fmt('throw_number', '', '.3f')}, airborne {fmt('airborne_fraction', '', '.2f')}, "
+        f"normal force on the bottom {fmt('normal_force_n', ' N')} (load weight x cos(tilt) {fmt('load_weight_normal_n', ' N')})",
+    ]
+    profile = load.get("velocity_profile")
+    if profile:
+        lines.append("  profile over bed height: " + ", ".join(
+            f"{layer['height_mm']:.1f} mm: {layer['velocity_mm_s']:.3g} mm/s" for layer in profile
+            if layer["velocity_mm_s"] is not None))
+    return lines
+
+
+def _check_output(path: str | None, suffix: str, flag: str) -> None:
+    if path and not path.endswith(suffix):
+        raise VibroError(f"{flag} {path}: expected a {suffix} file name")
+
+
+def _write_json(path: str, payload: dict) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(json.dumps(payload, indent=2, default=_jsonable) + "\n")
+
+
+def _jsonable(value):
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def _write_csv(path: str, record) -> None:
+    header = ",".join(["time_s"] + record.channels)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    np.savetxt(path, np.column_stack([record.time, record.values]), delimiter=",", header=header, comments="", fmt="%.9g")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

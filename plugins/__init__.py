@@ -12,19 +12,35 @@ One model per module, registered by name, grouped by what it is:
 - ``human``     -- the operator: hand-arm chains holding a tool.
 """
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import REGISTRY, lookup, register
+import importlib
 
-# Built-in models register themselves on import.
-from vibro.plugins.drives import induction_motor, kinematic_drive, prescribed_rotor  # noqa: E402,F401
-from vibro.plugins.elastic import (  # noqa: E402,F401
-    bushing, counterweighted_plates, cubic_spring, elastic_axis, elastic_bottom, torsion_frames,
+# The built-in models register themselves when their modules are imported; that happens on
+# first use of the registry (PEP 562), so that `import vibro.plugins.load.dem` alone (the
+# particle engine's entry point, run by `import mujoco`) stays light.
+BUILTIN = (
+    "drives.induction_motor", "drives.kinematic_drive", "drives.prescribed_rotor",
+    "elastic.bushing", "elastic.counterweighted_plates", "elastic.cubic_spring", "elastic.elastic_axis",
+    "elastic.elastic_bottom", "elastic.torsion_frames",
+    "exciters.current_magnet", "exciters.design_errors", "exciters.electromagnet", "exciters.harmonic_force",
+    "exciters.impact_forcing", "exciters.regulating_magnet", "exciters.two_gap_electromagnet",
+    "human.hand_arm",
+    "load.bulk_load", "load.open_trough",
 )
-from vibro.plugins.exciters import (  # noqa: E402,F401
-    current_magnet, design_errors, electromagnet, harmonic_force, impact_forcing, regulating_magnet,
-    two_gap_electromagnet,
-)
-from vibro.plugins.human import hand_arm  # noqa: E402,F401
-from vibro.plugins.load import bulk_load, open_trough  # noqa: E402,F401
 
-__all__ = ["ForceModel", "REGISTRY", "lookup", "register"]
+__all__ = ["ForceModel", "Param", "REGISTRY", "lookup", "register"]
+
+
+def __getattr__(name: str):
+    if name == "ForceModel":
+        from vibro.plugins.base import ForceModel
+        return ForceModel
+    if name == "Param":
+        from vibro.core.params import Param
+        return Param
+    if name in ("REGISTRY", "lookup", "register"):
+        from vibro.plugins import registry
+        if name != "register":
+            for module in BUILTIN:
+                importlib.import_module(f"vibro.plugins.{module}")
+        return getattr(registry, name)
+    raise AttributeError(f"module 'vibro.plugins' has no attribute {name!r}")

@@ -1,0 +1,228 @@
+"""The native particle engine ``vibro.dem``: loading, its state as numpy views, its time step.
+
+The engine is a MuJoCo engine plugin compiled from ``plugins/load/native/dem_engine.c`` at
+install (see that file for the contact law and the state layout). ``import mujoco`` registers it
+in every process through the entry point ``mujoco.plugins`` -> :func:`register_engine`, so a
+scene declaring ``<plugin plugin="vibro.dem">`` opens in ``python -m mujoco.viewer`` too.
+
+This module imports nothing of vibro beyond itself at import time: the entry point runs while
+``mujoco`` is still being imported.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import importlib.machinery
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+PLUGIN = "vibro.dem"
+HEADER_FIELDS = {  # header slots of the state (dem_engine.c, enum H_*)
+    "a0": slice(0, 3), "a1": slice(3, 6), "omega": 6, "phase": 7, "steps": 8, "overflow": 9,
+    "rebuilds": 10, "max_overlap": 11, "contacts": 12, "wall_force": slice(13, 16), "version": 16, "bank": 17,
+}
+ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
+              "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
+              "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color")
+_registered = False
+
+
+def library_path() -> Path | None:
+    """The compiled engine next to this file, or None when it was not built."""
+    here = Path(__file__).parent
+    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+        candidate = here / f"_dem_engine{suffix}"
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def register_engine() -> bool:
+    """Register the engine with MuJoCo (the ``mujoco.plugins`` entry point); False when it was
+    not built. Safe to call again."""
+    global _registered
+    if _registered:
+        return True
+    path = library_path()
+    if path is None:
+        return False
+    import mujoco
+
+    mujoco.mj_loadPluginLibrary(str(path))
+    _registered = True
+    return True
+
+
+def require_engine(where: str) -> None:
+    """Make sure the engine is registered and matches the running MuJoCo; a clear error if not."""
+    from vibro.errors import SceneError
+
+    if not register_engine():
+        raise SceneError(
+            f"{where}: the native particle engine ({PLUGIN}) is not built: reinstall with a C compiler "
+            "(`python -m pip install -e .`; it was skipped if VIBRO_NO_NATIVE was set), or use load.engine=mujoco")
+    import mujoco
+
+    built = _layout_function()(1, 1, 0, (ctypes.c_int * 16)())
+    if built != mujoco.mj_version():
+        raise SceneError(
+            f"{where}: the native particle engine was compiled against MuJoCo {built} but MuJoCo "
+            f"{mujoco.mj_version()} is running: rebuild it with `python -m pip install -e . --no-deps --force-reinstall`")
+
+
+def _layout_function():
+    lib = ctypes.CDLL(str(library_path()))
+    fn = lib.vibro_dem_layout
+    fn.argtypes = (ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.POINTER(ctypes.c_int))
+    fn.restype = ctypes.c_int
+    return fn
+
+
+@dataclass
+class Engine:
+    """Numpy views on one engine instance's state in an MjData (writes go into the state).
+
+    pos, vel, omega (n, 3) [m, m/s, rad/s] world frame; quat (n, 4); radius (n,) [m]; flag (n,)
+    (0 parked, 1 active, 3 active with its contact history cleared at the next step);
+    contacts (n,) contacts of the last step; wall_normal (nwall,) normal force on each wall geom
+    [N]; walls: their geom ids; header: the raw header.
+    """
+
+    instance: int
+    n: int
+    walls: np.ndarray
+    density: float
+    pos: np.ndarray
+    quat: np.ndarray
+    vel: np.ndarray
+    omega: np.ndarray
+    radius: np.ndarray
+    flag: np.ndarray
+    contacts: np.ndarray
+    wall_normal: np.ndarray
+    header: np.ndarray
+
+    @property
+    def mass(self) -> np.ndarray:
+        return 4.0 / 3.0 * math.pi * self.radius**3 * self.density
+
+    def frame_acceleration(self, constant=(0.0, 0.0, 0.0), amplitude=(0.0, 0.0, 0.0), omega: float = 0.0,
+                           phase: float = 0.0) -> None:
+        """Extra acceleration of every particle, a0 + a1 sin(omega t + phase) [m/s^2], world frame:
+        the inertial field of a trough frame in translation (a kinematic drive), beside gravity."""
+        self.header[0:3] = constant
+        self.header[3:6] = amplitude
+        self.header[6] = omega
+        self.header[7] = phase
+
+    def value(self, field: str):
+        return self.header[HEADER_FIELDS[field]]
+
+
+def plugin_slot() -> int:
+    """MuJoCo's registry slot of the engine (``mjModel.plugin`` holds it for each instance)."""
+    import mujoco
+
+    lib = ctypes.CDLL(str(next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
+                          or next(Path(mujoco.__file__).parent.glob("libmujoco*.dylib"))))
+    slot = ctypes.c_int(-1)
+    lib.mjp_getPlugin.restype = ctypes.c_void_p
+    if not lib.mjp_getPlugin(PLUGIN.encode(), ctypes.byref(slot)):
+        raise RuntimeError(f"{PLUGIN} is not registered")
+    return slot.value
+
+
+def instances(model) -> list[int]:
+    """The ids of the model's vibro.dem instances."""
+    if not model.nplugin:
+        return []
+    slot = plugin_slot()
+    return [i for i in range(model.nplugin) if model.plugin[i] == slot]
+
+
+def instance_of(model, body: int | None = None) -> int:
+    """The id of the (first) vibro.dem instance, or of the one attached to ``body``."""
+    for i in instances(model):
+        if body is None or model.body_plugin[body] == i:
+            return i
+    raise ValueError("no vibro.dem instance in the model" + (f" on body {body}" if body is not None else ""))
+
+
+def config(model, instance: int) -> dict[str, str]:
+    """The instance's config attributes as MuJoCo stores them (empty: not given)."""
+    start = model.plugin_attradr[instance]
+    end = model.plugin_attradr[instance + 1] if instance + 1 < model.nplugin else len(model.plugin_attr)
+    raw = bytes(np.asarray(model.plugin_attr[start:end], dtype=np.uint8)).split(b"\0")
+    return {key: value.decode() for key, value in zip(ATTRIBUTES, raw)}
+
+
+def config_number(model, instance: int, key: str, default: float) -> float:
+    text = config(model, instance)[key]
+    return float(text) if text else default
+
+
+def wall_geoms(model, body: int) -> np.ndarray:
+    """The walls the engine sees on ``body``: its colliding boxes and planes (as dem_engine.c)."""
+    import mujoco
+
+    start, count = model.body_geomadr[body], model.body_geomnum[body]
+    return np.array([g for g in range(start, start + count)
+                     if (model.geom_contype[g] or model.geom_conaffinity[g])
+                     and int(model.geom_type[g]) in (int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_PLANE))],
+                    dtype=int)
+
+
+def engine(model, data, instance: int | None = None) -> Engine:
+    """Views on an instance's state in ``data``."""
+    require_engine("vibro.dem")
+    instance = instance_of(model) if instance is None else instance
+    body = [k for k in range(model.nbody) if model.body_plugin[k] == instance][0]
+    walls = wall_geoms(model, body)
+    n = int(config_number(model, instance, "count", 0))
+    k = int(config_number(model, instance, "max_contacts", 16))
+    off = (ctypes.c_int * 16)()
+    _layout_function()(n, k, len(walls), off)
+    if off[15] != model.plugin_statenum[instance]:
+        raise RuntimeError(f"vibro.dem: state layout {off[15]} != {model.plugin_statenum[instance]} slots")
+    state = data.plugin_state[model.plugin_stateadr[instance]:model.plugin_stateadr[instance] + off[15]]
+    return Engine(
+        instance=instance, n=n, walls=walls, density=config_number(model, instance, "density", 2500.0),
+        pos=state[off[2]:off[3]].reshape(n, 3), quat=state[off[3]:off[4]].reshape(n, 4),
+        vel=state[off[4]:off[5]].reshape(n, 3), omega=state[off[5]:off[6]].reshape(n, 3),
+        radius=state[off[6]:off[7]], flag=state[off[7]:off[8]], contacts=state[off[8]:off[9]],
+        wall_normal=state[off[1]:off[2]], header=state[:off[0]])
+
+
+# -- time step -----------------------------------------------------------------------------------
+def rayleigh_time(radius: float, density: float, youngs: float, poisson: float) -> float:
+    """Rayleigh time of the smallest sphere, t_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766),
+    G = E / (2 (1 + nu)) (the usual DEM step criterion, as LIGGGHTS's check/timestep/gran)."""
+    shear = youngs / (2.0 * (1.0 + poisson))
+    return math.pi * radius * math.sqrt(density / shear) / (0.1631 * poisson + 0.8766)
+
+
+def hertz_time(radius: float, density: float, youngs: float, poisson: float, speed: float,
+               wall: bool = False) -> float:
+    """Duration of an elastic Hertz impact of two equal spheres (or one on an immovable wall of
+    the same material) at relative speed v: t = 2.868 (m*^2 / (R* E*^2 v))^(1/5)
+    (Johnson, Contact Mechanics, eq. 11.24, with 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2)."""
+    mass = 4.0 / 3.0 * math.pi * radius**3 * density
+    estar = youngs / (2.0 * (1.0 - poisson**2))
+    reff, meff = (radius, mass) if wall else (radius / 2.0, mass / 2.0)
+    return 2.868 * (meff**2 / (reff * estar**2 * speed)) ** 0.2
+
+
+#: The largest step as a share of the Rayleigh time (LIGGGHTS converges at 48 % on the
+#: vibrating bed: docs/validation.md) and the fewest steps per Hertz impact at the largest speed.
+RAYLEIGH_SHARE = 0.5
+STEPS_PER_IMPACT = 10
+
+
+def longest_timestep(radius: float, density: float, youngs: float, poisson: float, speed: float) -> float:
+    """The largest step the engine accepts: RAYLEIGH_SHARE of the Rayleigh time, and
+    STEPS_PER_IMPACT steps in a wall impact at ``speed`` (the shorter of the two)."""
+    return min(RAYLEIGH_SHARE * rayleigh_time(radius, density, youngs, poisson),
+               hertz_time(radius, density, youngs, poisson, speed, wall=True) / STEPS_PER_IMPACT)

@@ -1,0 +1,969 @@
+// vibro.dem: an explicit discrete-element engine for spheres, inside MuJoCo's step.
+//
+// A MuJoCo engine plugin with the passive capability, attached to the body whose colliding
+// geoms are the walls (the trough):
+//
+//   <extension><plugin plugin="vibro.dem"><instance name="load">
+//     <config key="count" value="1000"/> ...
+//   </instance></plugin></extension>
+//   <body name="trough"> <plugin instance="load"/> <geom type="box" .../> </body>
+//
+// Contact law: LIGGGHTS's `model hertz tangential history` (Hertz normal spring with the
+// restitution mapped to a damping, a Mindlin tangential spring with history, the Coulomb
+// limit), plus constant-directional-torque rolling resistance (LIGGGHTS's `cdt`):
+//   R* = ri rj / (ri + rj), m* = mi mj / (mi + mj),
+//   1/E* = (1 - nui^2)/Ei + (1 - nuj^2)/Ej,  1/G* = 2 (2 - nui)(1 + nui)/Ei + 2 (2 - nuj)(1 + nuj)/Ej,
+//   Sn = 2 E* sqrt(R* dn), kn = 4/3 E* sqrt(R* dn), kt = St = 8 G* sqrt(R* dn),
+//   beta = ln e / sqrt(ln^2 e + pi^2), gn = -2 sqrt(5/6) beta sqrt(Sn m*), gt = -2 sqrt(5/6) beta sqrt(St m*),
+//   Fn = kn dn - gn vn (no cut-off of the tensile end, as LIGGGHTS's default limitForce off),
+//   xi += vt dt (projected on the tangent plane), Ft = -(kt xi + gt vt), |Ft| <= mu |Fn|,
+//   rolling torque -mu_r kn dn R* w_r/|w_r|.
+//
+// Time stepping: `compute` (in MuJoCo's passive stage, at time t, where the trough's pose and
+// velocity are current) finds every contact and its force, adds the walls' reaction to
+// qfrc_passive, and keeps the new contact histories; `advance` (after MuJoCo's integration)
+// moves the particles by symplectic Euler with those forces and commits the histories. Calling
+// `compute` twice (an extra mj_forward) changes nothing.
+//
+// Plugin state (mjData.plugin_state, so mj_copyData / mj_getState carry it), doubles:
+//   header[HEADER]  frame acceleration a0 + a1 sin(omega t + phase) [m/s^2], steps, counters
+//   wall_normal[nwall]  normal force on each wall geom, last compute [N]
+//   then, per particle (structure of arrays): pos[3N], quat[4N], vel[3N], omega[3N], radius[N],
+//   flag[N] (0 parked, 1 active, 3 active with its contact history to be cleared),
+//   contacts[N] (contacts this step), and two banks of contact history, the current one named
+//   by header[H_BANK]: count[N], partner[K N] (j >= 0: particle j > i, -2 - w: wall w),
+//   shear[3 K N]. `compute` reads the current bank and writes the other; `advance` swaps them.
+// Contact lists, forces and cells are plugin data, rebuilt from the state when needed.
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <mujoco/mujoco.h>
+
+#define PLUGIN_NAME "vibro.dem"
+#define VIBRO_PI 3.14159265358979323846
+#define RAYLEIGH_SHARE 0.5  // largest step / Rayleigh time (dem.py: RAYLEIGH_SHARE)
+
+// header layout
+enum {
+  H_A0 = 0,            // constant frame acceleration (3)
+  H_A1 = 3,            // harmonic frame acceleration amplitude (3)
+  H_OMEGA = 6,         // its angular frequency [rad/s]
+  H_PHASE = 7,         // its phase [rad]
+  H_STEPS = 8,         // steps advanced
+  H_OVERFLOW = 9,      // contacts whose history found no free slot (whole run)
+  H_REBUILDS = 10,     // neighbour-list rebuilds (whole run)
+  H_MAX_OVERLAP = 11,  // largest overlap / radius of the last compute
+  H_NCONTACT = 12,     // contacts of the last compute
+  H_WALL_FORCE = 13,   // total force of the particles on the walls, last compute (3)
+  H_VERSION = 16,      // mjVERSION_HEADER the engine was compiled against
+  H_BANK = 17,         // which history bank is current (0 or 1)
+  HEADER = 20
+};
+
+static const char* kAttributes[] = {
+  "count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
+  "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
+  "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
+};
+#define NATTR ((int)(sizeof(kAttributes) / sizeof(kAttributes[0])))
+
+typedef struct {
+  double youngs, poisson, restitution, friction, rolling;
+} Material;
+
+typedef struct {
+  // configuration
+  int n, k;                 // particles, history slots per particle
+  double radius, spread, density, skin;
+  Material particle, wall_mat;
+  double fill[6];
+  double seed;
+  float color[4];
+  int body;                 // body the plugin is attached to
+  int nwall, *wall;         // its colliding geoms (boxes and planes)
+  // derived contact constants
+  double pp_estar, pp_gstar, pp_beta, pw_estar, pw_gstar, pw_beta;
+  // state layout (offsets into the instance's state)
+  int off_wall, off_pos, off_quat, off_vel, off_omega, off_radius, off_flag, off_contacts,
+      off_count[2], off_partner[2], off_shear[2], nstate;
+  // scratch, rebuilt from the state
+  double *force, *torque;                 // 3N each
+  int *nbr_start, *nbr;                   // CSR neighbour list (j > i)
+  int nbr_cap;
+  double *built_pos;                      // positions at the last build (3N)
+  int have_list;
+  int *cell_of, *cell_start, *cell_items;
+  int cell_cap;
+  double gravity[3];                      // frame + MuJoCo gravity used by the last compute
+  int computed;                           // a compute is waiting for its advance
+} Dem;
+
+// ---------------------------------------------------------------------------------------------
+// configuration
+
+static double attr_double(const mjModel* m, int instance, const char* key, double dflt) {
+  const char* s = mj_getPluginConfig(m, instance, key);
+  if (!s || !s[0]) return dflt;
+  char* end;
+  double v = strtod(s, &end);
+  return end == s ? NAN : v;
+}
+
+static int attr_vector(const mjModel* m, int instance, const char* key, double* out, int n) {
+  const char* s = mj_getPluginConfig(m, instance, key);
+  if (!s || !s[0]) return 0;
+  for (int i = 0; i < n; i++) {
+    char* end;
+    out[i] = strtod(s, &end);
+    if (end == s) return -1;
+    s = end;
+  }
+  return n;
+}
+
+static int read_count(const mjModel* m, int instance, int* n, int* k) {
+  double count = attr_double(m, instance, "count", NAN);
+  double slots = attr_double(m, instance, "max_contacts", 16);
+  if (!(count >= 1) || count != floor(count) || count > 1e8) {
+    mju_warning("%s: config count=%s must be a whole number >= 1", PLUGIN_NAME,
+                mj_getPluginConfig(m, instance, "count"));
+    return -1;
+  }
+  if (!(slots >= 1) || slots != floor(slots) || slots > 64) {
+    mju_warning("%s: config max_contacts=%g must be a whole number in 1..64", PLUGIN_NAME, slots);
+    return -1;
+  }
+  *n = (int)count;
+  *k = (int)slots;
+  return 0;
+}
+
+static void layout(Dem* s, int nwall) {
+  int n = s->n, k = s->k;
+  s->off_wall = HEADER;
+  s->off_pos = s->off_wall + nwall;
+  s->off_quat = s->off_pos + 3 * n;
+  s->off_vel = s->off_quat + 4 * n;
+  s->off_omega = s->off_vel + 3 * n;
+  s->off_radius = s->off_omega + 3 * n;
+  s->off_flag = s->off_radius + n;
+  s->off_contacts = s->off_flag + n;
+  int at = s->off_contacts + n;
+  for (int b = 0; b < 2; b++) {
+    s->off_count[b] = at;
+    s->off_partner[b] = at + n;
+    s->off_shear[b] = at + n + k * n;
+    at += n + 4 * k * n;
+  }
+  s->nstate = at;
+}
+
+static int attached_body(const mjModel* m, int instance) {
+  for (int b = 0; b < m->nbody; b++) {
+    if (m->body_plugin[b] == instance) return b;
+  }
+  return -1;
+}
+
+static int count_walls(const mjModel* m, int body, int* out) {
+  int count = 0;
+  for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; g++) {
+    if (!(m->geom_contype[g] || m->geom_conaffinity[g])) continue;
+    int type = m->geom_type[g];
+    if (type != mjGEOM_BOX && type != mjGEOM_PLANE) continue;
+    if (out) out[count] = g;
+    count++;
+  }
+  return count;
+}
+
+static int nstate(const mjModel* m, int instance) {
+  int n, k;
+  if (read_count(m, instance, &n, &k)) return 0;
+  int body = attached_body(m, instance);
+  int nwall = body >= 0 ? count_walls(m, body, NULL) : 0;
+  Dem s;
+  s.n = n;
+  s.k = k;
+  layout(&s, nwall);
+  return s.nstate;
+}
+
+static double effective_modulus(double e1, double nu1, double e2, double nu2) {
+  return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2);
+}
+
+static double effective_shear(double e1, double nu1, double e2, double nu2) {
+  return 1.0 / (2 * (2 - nu1) * (1 + nu1) / e1 + 2 * (2 - nu2) * (1 + nu2) / e2);
+}
+
+static double damping_beta(double e) {
+  if (e <= 0) return -1.0;
+  double l = log(e);
+  return l / sqrt(l * l + VIBRO_PI * VIBRO_PI);
+}
+
+static int read_material(const mjModel* m, int instance, const char* prefix, Material* mat,
+                         const Material* dflt) {
+  char key[64];
+  snprintf(key, sizeof(key), "%syoungs_modulus", prefix);
+  mat->youngs = attr_double(m, instance, key, dflt ? dflt->youngs : 1e7);
+  snprintf(key, sizeof(key), "%spoisson", prefix);
+  mat->poisson = attr_double(m, instance, key, dflt ? dflt->poisson : 0.3);
+  snprintf(key, sizeof(key), "%srestitution", prefix);
+  mat->restitution = attr_double(m, instance, key, dflt ? dflt->restitution : 0.5);
+  snprintf(key, sizeof(key), "%sfriction", prefix);
+  mat->friction = attr_double(m, instance, key, dflt ? dflt->friction : 0.5);
+  snprintf(key, sizeof(key), "%srolling_friction", prefix);
+  mat->rolling = attr_double(m, instance, key, dflt ? dflt->rolling : 0.0);
+  if (!(mat->youngs > 0)) {
+    mju_warning("%s: config %syoungs_modulus=%g must be > 0", PLUGIN_NAME, prefix, mat->youngs);
+    return -1;
+  }
+  if (!(mat->poisson > -1 && mat->poisson < 0.5)) {
+    mju_warning("%s: config %spoisson=%g must lie in (-1, 0.5)", PLUGIN_NAME, prefix, mat->poisson);
+    return -1;
+  }
+  if (!(mat->restitution >= 0 && mat->restitution <= 1)) {
+    mju_warning("%s: config %srestitution=%g must lie in [0, 1]", PLUGIN_NAME, prefix, mat->restitution);
+    return -1;
+  }
+  if (!(mat->friction >= 0) || !(mat->rolling >= 0)) {
+    mju_warning("%s: config %sfriction=%g and %srolling_friction=%g must be >= 0", PLUGIN_NAME, prefix,
+                mat->friction, prefix, mat->rolling);
+    return -1;
+  }
+  return 0;
+}
+
+static void* zalloc(size_t count, size_t size) {
+  return calloc(count ? count : 1, size);
+}
+
+static void release(Dem* s) {
+  if (!s) return;
+  free(s->wall);
+  free(s->force);
+  free(s->torque);
+  free(s->nbr_start);
+  free(s->nbr);
+  free(s->built_pos);
+  free(s->cell_of);
+  free(s->cell_start);
+  free(s->cell_items);
+  free(s);
+}
+
+static int allocate(Dem* s) {
+  int n = s->n, k = s->k;
+  s->force = zalloc(3 * (size_t)n, sizeof(double));
+  s->torque = zalloc(3 * (size_t)n, sizeof(double));
+  s->nbr_start = zalloc((size_t)n + 1, sizeof(int));
+  s->nbr_cap = 8 * n;
+  s->nbr = zalloc((size_t)s->nbr_cap, sizeof(int));
+  s->built_pos = zalloc(3 * (size_t)n, sizeof(double));
+  s->cell_of = zalloc((size_t)n, sizeof(int));
+  s->cell_items = zalloc((size_t)n, sizeof(int));
+  s->cell_cap = 0;
+  s->cell_start = NULL;
+  (void)k;
+  return (s->force && s->torque && s->nbr_start && s->nbr &&
+          s->built_pos && s->cell_of && s->cell_items) ? 0 : -1;
+}
+
+
+static Dem* configure(const mjModel* m, int instance) {
+  Dem* s = calloc(1, sizeof(Dem));
+  if (!s) return NULL;
+  if (read_count(m, instance, &s->n, &s->k)) goto fail;
+  if (m->opt.integrator == mjINT_RK4) {
+    mju_warning("%s: the RK4 integrator calls the passive stage four times a step; use Euler or "
+                "implicitfast", PLUGIN_NAME);
+    goto fail;
+  }
+  s->body = attached_body(m, instance);
+  if (s->body < 0) {
+    mju_warning("%s: instance %d is attached to no body: put <plugin instance=\"...\"/> in the trough's "
+                "<body>", PLUGIN_NAME, instance);
+    goto fail;
+  }
+  s->nwall = count_walls(m, s->body, NULL);
+  s->wall = zalloc((size_t)s->nwall, sizeof(int));
+  if (!s->wall) goto fail;
+  count_walls(m, s->body, s->wall);
+  s->radius = attr_double(m, instance, "radius", 0.002);
+  s->spread = attr_double(m, instance, "radius_spread", 0.0);
+  s->density = attr_double(m, instance, "density", 2500.0);
+  s->seed = attr_double(m, instance, "seed", 1.0);
+  if (!(s->radius > 0) || !(s->spread >= 0 && s->spread < 1) || !(s->density > 0)) {
+    mju_warning("%s: config radius=%g (> 0), radius_spread=%g (0..1) or density=%g (> 0) out of range",
+                PLUGIN_NAME, s->radius, s->spread, s->density);
+    goto fail;
+  }
+  s->skin = attr_double(m, instance, "skin", 0.4 * s->radius);
+  if (!(s->skin > 0)) {
+    mju_warning("%s: config skin=%g must be > 0", PLUGIN_NAME, s->skin);
+    goto fail;
+  }
+  if (read_material(m, instance, "", &s->particle, NULL)) goto fail;
+  if (read_material(m, instance, "wall_", &s->wall_mat, &s->particle)) goto fail;
+  double fill[6] = {-0.05, -0.02, 0.0, 0.05, 0.02, 0.05};
+  int got = attr_vector(m, instance, "fill", fill, 6);
+  if (got < 0) {
+    mju_warning("%s: config fill must be six numbers (x0 y0 z0 x1 y1 z1, body frame)", PLUGIN_NAME);
+    goto fail;
+  }
+  memcpy(s->fill, fill, sizeof(fill));
+  double color[4] = {0.85, 0.7, 0.4, 1.0};
+  if (attr_vector(m, instance, "color", color, 4) < 0) {
+    mju_warning("%s: config color must be four numbers (rgba)", PLUGIN_NAME);
+    goto fail;
+  }
+  for (int i = 0; i < 4; i++) s->color[i] = (float)color[i];
+  const Material* p = &s->particle;
+  const Material* w = &s->wall_mat;
+  s->pp_estar = effective_modulus(p->youngs, p->poisson, p->youngs, p->poisson);
+  s->pp_gstar = effective_shear(p->youngs, p->poisson, p->youngs, p->poisson);
+  s->pp_beta = damping_beta(p->restitution);
+  s->pw_estar = effective_modulus(p->youngs, p->poisson, w->youngs, w->poisson);
+  s->pw_gstar = effective_shear(p->youngs, p->poisson, w->youngs, w->poisson);
+  s->pw_beta = damping_beta(w->restitution);
+  // the largest step: half the Rayleigh time of the smallest sphere (LIGGGHTS converges at 48 %
+  // of it on a vibrating bed), t_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu))
+  double rmin = s->radius * (1 - s->spread);
+  double shear = p->youngs / (2 * (1 + p->poisson));
+  double rayleigh = VIBRO_PI * rmin * sqrt(s->density / shear) / (0.1631 * p->poisson + 0.8766);
+  if (m->opt.timestep > RAYLEIGH_SHARE * rayleigh) {
+    mju_warning("%s: timestep=%g s is too large for spheres of radius %g m (smallest), youngs_modulus=%g Pa, "
+                "poisson=%g, density=%g kg/m^3: the largest step is %.4g s (%g of the Rayleigh time %.4g s)",
+                PLUGIN_NAME, m->opt.timestep, rmin, p->youngs, p->poisson, s->density,
+                RAYLEIGH_SHARE * rayleigh, RAYLEIGH_SHARE, rayleigh);
+    goto fail;
+  }
+  layout(s, s->nwall);
+  if (allocate(s)) goto fail;
+  return s;
+fail:
+  release(s);
+  return NULL;
+}
+
+// ---------------------------------------------------------------------------------------------
+// small vector helpers
+
+static inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static inline void cross3(double* r, const double* a, const double* b) {
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static uint64_t splitmix(uint64_t* x) {
+  uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+static double uniform(uint64_t* x) { return (splitmix(x) >> 11) * (1.0 / 9007199254740992.0); }
+
+// ---------------------------------------------------------------------------------------------
+// callbacks: init, destroy, copy, reset
+
+static int init(const mjModel* m, mjData* d, int instance) {
+  Dem* s = configure(m, instance);
+  if (!s) return -1;
+  d->plugin_data[instance] = (uintptr_t)s;
+  return 0;
+}
+
+static void destroy(mjData* d, int instance) {
+  release((Dem*)d->plugin_data[instance]);
+  d->plugin_data[instance] = 0;
+}
+
+static void copy(mjData* dest, const mjModel* m, const mjData* src, int instance) {
+  // plugin data is rebuilt from the state: a fresh one for the copy
+  (void)src;
+  destroy(dest, instance);
+  init(m, dest, instance);
+}
+
+// A starting bed: the particles on a cubic lattice in the fill box (body frame at qpos0), radii
+// uniform in radius (1 +- spread) from the seed, at rest. Scenes that pour their own bed write
+// positions and radii into the state after reset.
+static void reset(const mjModel* m, mjtNum* state, void* data, int instance) {
+  Dem* s = (Dem*)data;
+  (void)instance;
+  if (!s) return;
+  int n = s->n, k = s->k;
+  memset(state, 0, sizeof(mjtNum) * s->nstate);
+  state[H_VERSION] = mjVERSION_HEADER;
+  double* pos = state + s->off_pos;
+  double* quat = state + s->off_quat;
+  double* radius = state + s->off_radius;
+  double* flag = state + s->off_flag;
+  uint64_t rng = (uint64_t)(s->seed * 1000003.0) + 12345;
+  double rmax = s->radius * (1 + s->spread);
+  double pitch = 2.05 * rmax;
+  const double* f = s->fill;
+  int nx = (int)fmax(1, floor((f[3] - f[0]) / pitch));
+  int ny = (int)fmax(1, floor((f[4] - f[1]) / pitch));
+  // body frame at the model's reference pose (body_pos, body_quat composed up to the world)
+  double bpos[3] = {0, 0, 0}, bquat[4] = {1, 0, 0, 0};
+  for (int b = s->body; b > 0; b = m->body_parentid[b]) {
+    double rotated[3], q[4];
+    mju_rotVecQuat(rotated, bpos, m->body_quat + 4 * b);
+    for (int a = 0; a < 3; a++) bpos[a] = rotated[a] + m->body_pos[3 * b + a];
+    mju_mulQuat(q, m->body_quat + 4 * b, bquat);
+    memcpy(bquat, q, sizeof(q));
+  }
+  double mat[9];
+  mju_quat2Mat(mat, bquat);
+  for (int i = 0; i < n; i++) {
+    int ix = i % nx, iy = (i / nx) % ny, iz = i / (nx * ny);
+    double local[3] = {f[0] + (ix + 0.5) * pitch, f[1] + (iy + 0.5) * pitch, f[2] + (iz + 0.5) * pitch};
+    double world[3];
+    mju_mulMatVec3(world, mat, local);
+    for (int a = 0; a < 3; a++) pos[3 * i + a] = world[a] + bpos[a];
+    quat[4 * i] = 1.0;
+    radius[i] = s->radius * (1 + s->spread * (2 * uniform(&rng) - 1));
+    flag[i] = 1.0;
+  }
+  (void)k;
+  s->have_list = 0;
+  s->computed = 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// neighbour list: cells of side 2 rmax + skin, pairs j > i closer than ri + rj + skin
+
+static double max_radius(const Dem* s, const double* radius, const double* flag) {
+  double r = 0;
+  for (int i = 0; i < s->n; i++) {
+    if (flag[i] != 0 && radius[i] > r) r = radius[i];
+  }
+  return r;
+}
+
+static int list_is_valid(const Dem* s, const double* pos, const double* flag) {
+  if (!s->have_list) return 0;
+  double limit = 0.25 * s->skin * s->skin;  // moved half the skin
+  for (int i = 0; i < s->n; i++) {
+    if (flag[i] == 0) continue;
+    double dx = pos[3 * i] - s->built_pos[3 * i], dy = pos[3 * i + 1] - s->built_pos[3 * i + 1],
+           dz = pos[3 * i + 2] - s->built_pos[3 * i + 2];
+    if (dx * dx + dy * dy + dz * dz > limit) return 0;
+  }
+  return 1;
+}
+
+static int build_list(Dem* s, const double* pos, const double* radius, const double* flag) {
+  int n = s->n;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  int active = 0;
+  for (int i = 0; i < n; i++) {
+    if (flag[i] == 0) continue;
+    active++;
+    for (int a = 0; a < 3; a++) {
+      double x = pos[3 * i + a];
+      if (!isfinite(x)) return -1;
+      if (x < lo[a]) lo[a] = x;
+      if (x > hi[a]) hi[a] = x;
+    }
+  }
+  memcpy(s->built_pos, pos, sizeof(double) * 3 * n);
+  s->have_list = 1;
+  if (!active) {
+    memset(s->nbr_start, 0, sizeof(int) * (n + 1));
+    return 0;
+  }
+  double cell = 2 * max_radius(s, radius, flag) + s->skin;
+  long dims[3];
+  for (;;) {
+    long total = 1;
+    for (int a = 0; a < 3; a++) {
+      dims[a] = (long)floor((hi[a] - lo[a]) / cell) + 1;
+      total *= dims[a];
+    }
+    if (total <= 4L * active + 64) break;
+    cell *= 1.5;  // a sparse cloud: fewer, larger cells
+  }
+  long ncell = dims[0] * dims[1] * dims[2];
+  if (ncell + 1 > s->cell_cap) {
+    free(s->cell_start);
+    s->cell_cap = (int)(ncell + 1);
+    s->cell_start = malloc(sizeof(int) * s->cell_cap);
+    if (!s->cell_start) return -2;
+  }
+  memset(s->cell_start, 0, sizeof(int) * (ncell + 1));
+  for (int i = 0; i < n; i++) {
+    if (flag[i] == 0) {
+      s->cell_of[i] = -1;
+      continue;
+    }
+    long c[3];
+    for (int a = 0; a < 3; a++) {
+      c[a] = (long)((pos[3 * i + a] - lo[a]) / cell);
+      if (c[a] >= dims[a]) c[a] = dims[a] - 1;
+    }
+    int id = (int)((c[2] * dims[1] + c[1]) * dims[0] + c[0]);
+    s->cell_of[i] = id;
+    s->cell_start[id + 1]++;
+  }
+  for (long c = 0; c < ncell; c++) s->cell_start[c + 1] += s->cell_start[c];
+  // fill cells in id order (each cell's items ascending)
+  int* cursor = malloc(sizeof(int) * ncell);
+  if (!cursor) return -2;
+  memcpy(cursor, s->cell_start, sizeof(int) * ncell);
+  for (int i = 0; i < n; i++) {
+    if (s->cell_of[i] >= 0) s->cell_items[cursor[s->cell_of[i]]++] = i;
+  }
+  free(cursor);
+  int count = 0;
+  for (int i = 0; i < n; i++) {
+    s->nbr_start[i] = count;
+    if (s->cell_of[i] < 0) continue;
+    int id = s->cell_of[i];
+    long cx = id % dims[0], cy = (id / dims[0]) % dims[1], cz = id / (dims[0] * dims[1]);
+    const double* xi = pos + 3 * i;
+    int first = count;
+    for (long z = cz - 1; z <= cz + 1; z++) {
+      if (z < 0 || z >= dims[2]) continue;
+      for (long y = cy - 1; y <= cy + 1; y++) {
+        if (y < 0 || y >= dims[1]) continue;
+        for (long x = cx - 1; x <= cx + 1; x++) {
+          if (x < 0 || x >= dims[0]) continue;
+          long c = (z * dims[1] + y) * dims[0] + x;
+          for (int q = s->cell_start[c]; q < s->cell_start[c + 1]; q++) {
+            int j = s->cell_items[q];
+            if (j <= i) continue;
+            double dx = pos[3 * j] - xi[0], dy = pos[3 * j + 1] - xi[1], dz = pos[3 * j + 2] - xi[2];
+            double reach = radius[i] + radius[j] + s->skin;
+            if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+            if (count >= s->nbr_cap) {
+              int cap = 2 * s->nbr_cap;
+              int* grown = realloc(s->nbr, sizeof(int) * cap);
+              if (!grown) return -2;
+              s->nbr = grown;
+              s->nbr_cap = cap;
+            }
+            // insertion keeps i's list ascending in j: the force sums do not depend on when
+            // the list was built
+            int at = count++;
+            while (at > first && s->nbr[at - 1] > j) {
+              s->nbr[at] = s->nbr[at - 1];
+              at--;
+            }
+            s->nbr[at] = j;
+          }
+        }
+      }
+    }
+  }
+  s->nbr_start[n] = count;
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// contact force
+
+typedef struct {
+  double estar, gstar, beta, friction, rolling;
+} Law;
+
+// Force on particle i (contact normal n from the partner to i, overlap dn > 0, relative
+// velocity of i's surface against the partner's at the contact vrel, relative angular velocity
+// wrel, effective radius and mass). shear: the contact's elastic tangential displacement, in
+// and out. Returns the normal force (signed); writes the force on i and the rolling torque on i.
+static double contact(const Law* law, double dt, const double* n, double dn, const double* vrel,
+                      const double* wrel, double reff, double meff, double* shear, double* force,
+                      double* rolling_torque) {
+  const double sqrt_five_sixths = 0.91287092917527685576;
+  double sqrtval = sqrt(reff * dn);
+  double sn = 2 * law->estar * sqrtval;
+  double st = 8 * law->gstar * sqrtval;
+  double kn = 4.0 / 3.0 * law->estar * sqrtval;
+  double kt = st;
+  double gn = -2 * sqrt_five_sixths * law->beta * sqrt(sn * meff);
+  double gt = -2 * sqrt_five_sixths * law->beta * sqrt(st * meff);
+  double vn = dot3(vrel, n);
+  double fn = kn * dn - gn * vn;
+  double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
+  // history: increment, then remove what left the tangent plane
+  for (int a = 0; a < 3; a++) shear[a] += vt[a] * dt;
+  double shrmag = sqrt(dot3(shear, shear));
+  double rsht = dot3(shear, n);
+  for (int a = 0; a < 3; a++) shear[a] -= rsht * n[a];
+  double ft[3];
+  for (int a = 0; a < 3; a++) ft[a] = -(kt * shear[a] + gt * vt[a]);
+  double limit = law->friction * fabs(fn);
+  double elastic = kt * shrmag;
+  if (elastic > limit) {  // sliding: the elastic part is capped at the Coulomb limit
+    if (shrmag > 0) {
+      double ratio = limit / elastic;
+      for (int a = 0; a < 3; a++) {
+        ft[a] *= ratio;
+        shear[a] = -ft[a] / kt;
+      }
+    } else {
+      ft[0] = ft[1] = ft[2] = 0;
+    }
+  }
+  for (int a = 0; a < 3; a++) force[a] = fn * n[a] + ft[a];
+  rolling_torque[0] = rolling_torque[1] = rolling_torque[2] = 0;
+  if (law->rolling > 0) {
+    double wmag = sqrt(dot3(wrel, wrel));
+    if (wmag > 0) {
+      double scale = -law->rolling * kn * dn * reff / wmag;
+      for (int a = 0; a < 3; a++) rolling_torque[a] = scale * wrel[a];
+    }
+  }
+  return fn;
+}
+
+// the history of a contact in the current bank: index of partner p among particle i's slots,
+// -1 for a new contact
+static inline int find_slot(const double* count, const double* partner, int k, int i, double p) {
+  const double* slots = partner + (size_t)k * i;
+  int used = (int)count[i];
+  for (int q = 0; q < used; q++) {
+    if (slots[q] == p) return q;
+  }
+  return -1;
+}
+
+// store a contact's new history in the next bank; 0: stored, 1: no free slot
+static inline int keep_history(int k, double* count, double* partner, double* shear_bank, int i, double p,
+                               const double* shear) {
+  int used = (int)count[i];
+  if (used >= k) return 1;
+  size_t q = (size_t)k * i + used;
+  count[i] = used + 1;
+  partner[q] = p;
+  shear_bank[3 * q] = shear[0];
+  shear_bank[3 * q + 1] = shear[1];
+  shear_bank[3 * q + 2] = shear[2];
+  return 0;
+}
+
+// closest point of a wall geom to centre c: normal (from the wall to c, unit) and signed
+// distance; returns 0 when c is farther than `reach` from the wall (tested axis by axis)
+static inline int wall_distance(const mjModel* m, const mjData* d, int g, const double* c, double reach,
+                                double* normal, double* distance) {
+  const double* gp = d->geom_xpos + 3 * g;
+  const double* R = d->geom_xmat + 9 * g;  // columns: the geom's axes in the world
+  double r[3] = {c[0] - gp[0], c[1] - gp[1], c[2] - gp[2]};
+  double nl[3] = {0, 0, 0};
+  if (m->geom_type[g] == mjGEOM_PLANE) {
+    double z = R[2] * r[0] + R[5] * r[1] + R[8] * r[2];
+    if (z >= reach) return 0;
+    nl[2] = 1;
+    *distance = z;
+  } else {
+    const double* h = m->geom_size + 3 * g;
+    double local[3], diff[3], dist2 = 0;
+    for (int a = 0; a < 3; a++) {
+      local[a] = R[a] * r[0] + R[3 + a] * r[1] + R[6 + a] * r[2];
+      double out = fabs(local[a]) - h[a];
+      if (out >= reach) return 0;
+      diff[a] = out > 0 ? (local[a] > 0 ? out : -out) : 0;
+      dist2 += diff[a] * diff[a];
+    }
+    if (dist2 == 0) {  // centre inside the box: out through the nearest face
+      int axis = 0;
+      double best = h[0] - fabs(local[0]);
+      for (int a = 1; a < 3; a++) {
+        double depth = h[a] - fabs(local[a]);
+        if (depth < best) {
+          best = depth;
+          axis = a;
+        }
+      }
+      nl[axis] = local[axis] >= 0 ? 1 : -1;
+      *distance = -best;
+    } else {
+      if (dist2 >= reach * reach) return 0;
+      double dist = sqrt(dist2);
+      for (int a = 0; a < 3; a++) nl[a] = diff[a] / dist;
+      *distance = dist;
+    }
+  }
+  for (int a = 0; a < 3; a++) normal[a] = R[3 * a] * nl[0] + R[3 * a + 1] * nl[1] + R[3 * a + 2] * nl[2];
+  return 1;
+}
+
+static void compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
+  (void)capability_bit;
+  Dem* s = (Dem*)d->plugin_data[instance];
+  if (!s) return;
+  mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  int n = s->n, k = s->k;
+  double dt = m->opt.timestep;
+  const double* pos = state + s->off_pos;
+  const double* vel = state + s->off_vel;
+  const double* omega = state + s->off_omega;
+  const double* radius = state + s->off_radius;
+  const double* flag = state + s->off_flag;
+  double* contacts = state + s->off_contacts;
+  int bank = state[H_BANK] != 0;
+  const double* count_old = state + s->off_count[bank];
+  const double* partner = state + s->off_partner[bank];
+  const double* shear_old = state + s->off_shear[bank];
+  double* count_new = state + s->off_count[!bank];
+  double* partner_new = state + s->off_partner[!bank];
+  double* shear_new = state + s->off_shear[!bank];
+  double* wall_normal = state + s->off_wall;
+
+  double wave = sin(state[H_OMEGA] * d->time + state[H_PHASE]);
+  for (int a = 0; a < 3; a++) s->gravity[a] = m->opt.gravity[a] + state[H_A0 + a] + state[H_A1 + a] * wave;
+
+  if (!list_is_valid(s, pos, flag)) {
+    if (build_list(s, pos, radius, flag)) {
+      mju_warning("%s: a particle's position is not finite at t = %g s", PLUGIN_NAME, d->time);
+      s->have_list = 0;
+      s->computed = 0;
+      return;
+    }
+    state[H_REBUILDS] += 1;
+  }
+  memset(s->force, 0, sizeof(double) * 3 * n);
+  memset(s->torque, 0, sizeof(double) * 3 * n);
+  memset(contacts, 0, sizeof(double) * n);
+  memset(wall_normal, 0, sizeof(double) * s->nwall);
+  memset(count_new, 0, sizeof(double) * n);
+  double overflow = 0, max_overlap = 0, ncontact = 0;
+  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
+  Law pp = {s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling};
+  Law pw = {s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling};
+
+  // particle-particle
+  for (int i = 0; i < n; i++) {
+    if (flag[i] == 0) continue;
+    const double* xi = pos + 3 * i;
+    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
+    for (int q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++) {
+      int j = s->nbr[q];
+      if (flag[j] == 0) continue;
+      const double* xj = pos + 3 * j;
+      double rj = radius[j];
+      double dx[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      double dist2 = dot3(dx, dx), reach = ri + rj;
+      if (dist2 >= reach * reach || dist2 == 0) continue;
+      double dist = sqrt(dist2), dn = reach - dist;
+      double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
+      // surface velocities at the contact: v + w x (-r n) for i, v + w x (r n) for j
+      double wi[3], wj[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]},
+             cj[3] = {rj * nrm[0], rj * nrm[1], rj * nrm[2]};
+      cross3(wi, omega + 3 * i, ci);
+      cross3(wj, omega + 3 * j, cj);
+      double vrel[3], wrel[3];
+      for (int a = 0; a < 3; a++) {
+        vrel[a] = vel[3 * i + a] + wi[a] - vel[3 * j + a] - wj[a];
+        wrel[a] = omega[3 * i + a] - omega[3 * j + a];
+      }
+      double mj = four_thirds_pi * rj * rj * rj * s->density;
+      double reff = ri * rj / reach, meff = mi * mj / (mi + mj);
+      double shear[3] = {0, 0, 0};
+      int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(count_old, partner, k, i, (double)j);
+      if (slot >= 0) memcpy(shear, shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
+      double f[3], tr[3];
+      contact(&pp, dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
+      overflow += keep_history(k, count_new, partner_new, shear_new, i, (double)j, shear);
+      double ft[3] = {f[0] - dot3(f, nrm) * nrm[0], f[1] - dot3(f, nrm) * nrm[1], f[2] - dot3(f, nrm) * nrm[2]};
+      double nxft[3];
+      cross3(nxft, nrm, ft);
+      for (int a = 0; a < 3; a++) {
+        s->force[3 * i + a] += f[a];
+        s->force[3 * j + a] -= f[a];
+        s->torque[3 * i + a] += -ri * nxft[a] + tr[a];
+        s->torque[3 * j + a] += -rj * nxft[a] - tr[a];
+      }
+      contacts[i] += 1;
+      contacts[j] += 1;
+      ncontact += 1;
+      double rel = dn / (ri < rj ? ri : rj);
+      if (rel > max_overlap) max_overlap = rel;
+    }
+  }
+
+  // particle-wall: the walls move with the body
+  double bvel[6];
+  mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, bvel, 0);  // (angular, linear) at xpos, world axes
+  const double* bx = d->xpos + 3 * s->body;
+  double total_force[3] = {0, 0, 0}, total_torque[3] = {0, 0, 0};
+  for (int i = 0; i < n; i++) {
+    if (flag[i] == 0) continue;
+    const double* xi = pos + 3 * i;
+    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
+    for (int w = 0; w < s->nwall; w++) {
+      int g = s->wall[w];
+      double nrm[3], distance;
+      if (!wall_distance(m, d, g, xi, ri, nrm, &distance)) continue;
+      double dn = ri - distance;
+      if (dn <= 0) continue;
+      double point[3] = {xi[0] - distance * nrm[0], xi[1] - distance * nrm[1], xi[2] - distance * nrm[2]};
+      double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
+      double wall_v[3], wi[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]};
+      cross3(wall_v, bvel, arm);
+      cross3(wi, omega + 3 * i, ci);
+      double vrel[3], wrel[3];
+      for (int a = 0; a < 3; a++) {
+        vrel[a] = vel[3 * i + a] + wi[a] - (bvel[3 + a] + wall_v[a]);
+        wrel[a] = omega[3 * i + a] - bvel[a];
+      }
+      double shear[3] = {0, 0, 0};
+      double id = -2.0 - w;
+      int slot = flag[i] == 3 ? -1 : find_slot(count_old, partner, k, i, id);
+      if (slot >= 0) memcpy(shear, shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
+      double f[3], tr[3];
+      double fn = contact(&pw, dt, nrm, dn, vrel, wrel, ri, mi, shear, f, tr);
+      overflow += keep_history(k, count_new, partner_new, shear_new, i, id, shear);
+      double ft[3] = {f[0] - fn * nrm[0], f[1] - fn * nrm[1], f[2] - fn * nrm[2]};
+      double nxft[3];
+      cross3(nxft, nrm, ft);
+      for (int a = 0; a < 3; a++) {
+        s->force[3 * i + a] += f[a];
+        s->torque[3 * i + a] += -ri * nxft[a] + tr[a];
+      }
+      // the reaction on the wall: -f at the contact point, and -tr
+      double t[3];
+      cross3(t, arm, f);
+      for (int a = 0; a < 3; a++) {
+        total_force[a] -= f[a];
+        total_torque[a] -= t[a] + tr[a];
+      }
+      wall_normal[w] += fn;
+      contacts[i] += 1;
+      ncontact += 1;
+      if (dn / ri > max_overlap) max_overlap = dn / ri;
+    }
+  }
+  for (int a = 0; a < 3; a++) state[H_WALL_FORCE + a] = total_force[a];
+  state[H_OVERFLOW] += overflow;
+  state[H_MAX_OVERLAP] = max_overlap;
+  state[H_NCONTACT] = ncontact;
+  if (m->body_dofnum[s->body] > 0 || m->body_weldid[s->body] != 0) {
+    mj_applyFT(m, d, total_force, total_torque, bx, s->body, d->qfrc_passive);
+  }
+  s->computed = 1;
+}
+
+static void advance(const mjModel* m, mjData* d, int instance) {
+  Dem* s = (Dem*)d->plugin_data[instance];
+  if (!s || !s->computed) return;
+  mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  int n = s->n;
+  double dt = m->opt.timestep;
+  double* pos = state + s->off_pos;
+  double* quat = state + s->off_quat;
+  double* vel = state + s->off_vel;
+  double* omega = state + s->off_omega;
+  const double* radius = state + s->off_radius;
+  double* flag = state + s->off_flag;
+  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
+  for (int i = 0; i < n; i++) {
+    if (flag[i] == 0) continue;
+    double r = radius[i], mass = four_thirds_pi * r * r * r * s->density, inertia = 0.4 * mass * r * r;
+    double wmag2 = 0;
+    for (int a = 0; a < 3; a++) {
+      vel[3 * i + a] += (s->force[3 * i + a] / mass + s->gravity[a]) * dt;
+      omega[3 * i + a] += s->torque[3 * i + a] / inertia * dt;
+      pos[3 * i + a] += vel[3 * i + a] * dt;
+      wmag2 += omega[3 * i + a] * omega[3 * i + a];
+    }
+    if (wmag2 > 0) {  // q <- q + dt/2 (0, w) q (world axes), normalized
+      const double* w = omega + 3 * i;
+      double* q = quat + 4 * i;
+      double h = 0.5 * dt;
+      double q0 = q[0] - h * (w[0] * q[1] + w[1] * q[2] + w[2] * q[3]);
+      double q1 = q[1] + h * (w[0] * q[0] + w[1] * q[3] - w[2] * q[2]);
+      double q2 = q[2] + h * (w[1] * q[0] + w[2] * q[1] - w[0] * q[3]);
+      double q3 = q[3] + h * (w[2] * q[0] + w[0] * q[2] - w[1] * q[1]);
+      double norm = 1.0 / sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3);
+      q[0] = q0 * norm;
+      q[1] = q1 * norm;
+      q[2] = q2 * norm;
+      q[3] = q3 * norm;
+    }
+    if (flag[i] == 3) flag[i] = 1;
+  }
+  state[H_BANK] = state[H_BANK] != 0 ? 0 : 1;
+  state[H_STEPS] += 1;
+  s->computed = 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// viewer: one sphere per active particle, as many as the scene has room for
+
+static void visualize(const mjModel* m, mjData* d, const mjvOption* opt, mjvScene* scn, int instance) {
+  (void)opt;
+  Dem* s = (Dem*)d->plugin_data[instance];
+  if (!s) return;
+  const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  const double* pos = state + s->off_pos;
+  const double* quat = state + s->off_quat;
+  const double* radius = state + s->off_radius;
+  const double* flag = state + s->off_flag;
+  for (int i = 0; i < s->n && scn->ngeom < scn->maxgeom; i++) {
+    if (flag[i] == 0) continue;
+    double size[3] = {radius[i], radius[i], radius[i]}, mat[9];
+    mju_quat2Mat(mat, quat + 4 * i);
+    mjvGeom* g = scn->geoms + scn->ngeom++;
+    mjv_initGeom(g, mjGEOM_SPHERE, size, pos + 3 * i, mat, s->color);
+    g->category = mjCAT_DYNAMIC;
+    g->objtype = mjOBJ_UNKNOWN;
+    g->objid = -1;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// registration
+
+mjPLUGIN_LIB_INIT(vibro_dem) {
+  mjpPlugin plugin;
+  mjp_defaultPlugin(&plugin);
+  plugin.name = PLUGIN_NAME;
+  plugin.capabilityflags = mjPLUGIN_PASSIVE;
+  plugin.nattribute = NATTR;
+  plugin.attributes = kAttributes;
+  plugin.nstate = nstate;
+  plugin.init = init;
+  plugin.destroy = destroy;
+  plugin.copy = copy;
+  plugin.reset = reset;
+  plugin.compute = compute;
+  plugin.advance = advance;
+  plugin.visualize = visualize;
+  mjp_registerPlugin(&plugin);
+}
+
+// The layout of the state, for the Python side: offsets of each block for a given instance.
+int vibro_dem_layout(int n, int k, int nwall, int* out) {
+  Dem s;
+  s.n = n;
+  s.k = k;
+  layout(&s, nwall);
+  out[0] = HEADER;
+  out[1] = s.off_wall;
+  out[2] = s.off_pos;
+  out[3] = s.off_quat;
+  out[4] = s.off_vel;
+  out[5] = s.off_omega;
+  out[6] = s.off_radius;
+  out[7] = s.off_flag;
+  out[8] = s.off_contacts;
+  out[9] = s.off_count[0];
+  out[10] = s.off_partner[0];
+  out[11] = s.off_shear[0];
+  out[12] = s.off_count[1];
+  out[13] = s.off_partner[1];
+  out[14] = s.off_shear[1];
+  out[15] = s.nstate;
+  return mjVERSION_HEADER;
+}

@@ -16,7 +16,9 @@
 //   Sn = 2 E* sqrt(R* dn), kn = 4/3 E* sqrt(R* dn), kt = St = 8 G* sqrt(R* dn),
 //   beta = ln e / sqrt(ln^2 e + pi^2), gn = -2 sqrt(5/6) beta sqrt(Sn m*), gt = -2 sqrt(5/6) beta sqrt(St m*),
 //   Fn = kn dn - gn vn (no cut-off of the tensile end, as LIGGGHTS's default limitForce off),
-//   xi += vt dt (projected on the tangent plane), Ft = -(kt xi + gt vt), |Ft| <= mu |Fn|,
+//   xi += vt dt (projected on the tangent plane), Ft = -(kt xi + gt vt) while kt |xi| <= mu |Fn|,
+//   else Ft = -mu |Fn| xi / |xi| (sliding, xi rescaled to it); unlike LIGGGHTS, which adds the
+//   dashpot after its Coulomb check, |Ft| never exceeds mu |Fn|,
 //   rolling torque -mu_r kn dn R* w_r/|w_r|.
 //
 // Time stepping: `compute` (in MuJoCo's passive stage, at time t, where the trough's pose and
@@ -601,10 +603,10 @@ static double contact(const Law* law, double dt, const double* n, double dn, con
   double rsht = dot3(shear, n);
   for (int a = 0; a < 3; a++) shear[a] -= rsht * n[a];
   double ft[3];
-  for (int a = 0; a < 3; a++) ft[a] = -(kt * shear[a] + gt * vt[a]);
+  for (int a = 0; a < 3; a++) ft[a] = -kt * shear[a];
   double limit = law->friction * fabs(fn);
   double elastic = kt * shrmag;
-  if (elastic > limit) {  // sliding: the elastic part is capped at the Coulomb limit
+  if (elastic > limit) {  // sliding: the spring force is capped at the Coulomb limit, no damping
     if (shrmag > 0) {
       double ratio = limit / elastic;
       for (int a = 0; a < 3; a++) {
@@ -613,6 +615,13 @@ static double contact(const Law* law, double dt, const double* n, double dn, con
       }
     } else {
       ft[0] = ft[1] = ft[2] = 0;
+    }
+  } else {  // sticking: spring and dashpot, together within the Coulomb limit
+    for (int a = 0; a < 3; a++) ft[a] -= gt * vt[a];
+    double total = sqrt(dot3(ft, ft));
+    if (total > limit) {
+      double ratio = limit / total;
+      for (int a = 0; a < 3; a++) ft[a] *= ratio;
     }
   }
   for (int a = 0; a < 3; a++) force[a] = fn * n[a] + ft[a];

@@ -100,6 +100,9 @@ typedef struct {
   int have_list;
   int *cell_of, *cell_start, *cell_items;
   int cell_cap;
+  uint32_t* wall_mask;                    // per particle: walls within radius + skin at the last build
+  int have_wall_mask;
+  double wall_built_pos[3], wall_built_quat[4], wall_extent;  // the body's pose then; reach of its walls
   double gravity[3];                      // frame + MuJoCo gravity used by the last compute
   int computed;                           // a compute is waiting for its advance
 } Dem;
@@ -257,6 +260,7 @@ static void release(Dem* s) {
   free(s->cell_of);
   free(s->cell_start);
   free(s->cell_items);
+  free(s->wall_mask);
   free(s);
 }
 
@@ -270,11 +274,12 @@ static int allocate(Dem* s) {
   s->built_pos = zalloc(3 * (size_t)n, sizeof(double));
   s->cell_of = zalloc((size_t)n, sizeof(int));
   s->cell_items = zalloc((size_t)n, sizeof(int));
+  s->wall_mask = zalloc((size_t)n, sizeof(uint32_t));
   s->cell_cap = 0;
   s->cell_start = NULL;
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
-          s->built_pos && s->cell_of && s->cell_items) ? 0 : -1;
+          s->built_pos && s->cell_of && s->cell_items && s->wall_mask) ? 0 : -1;
 }
 
 
@@ -439,6 +444,7 @@ static void reset(const mjModel* m, mjtNum* state, void* data, int instance) {
   }
   (void)k;
   s->have_list = 0;
+  s->have_wall_mask = 0;
   s->computed = 0;
 }
 
@@ -453,16 +459,29 @@ static double max_radius(const Dem* s, const double* radius, const double* flag)
   return r;
 }
 
-static int list_is_valid(const Dem* s, const double* pos, const double* flag) {
-  if (!s->have_list) return 0;
-  double limit = 0.25 * s->skin * s->skin;  // moved half the skin
+// the largest displacement of an active particle since the last build (infinite: no list)
+static double largest_displacement(const Dem* s, const double* pos, const double* flag) {
+  if (!s->have_list) return INFINITY;
+  double largest = 0;
   for (int i = 0; i < s->n; i++) {
     if (flag[i] == 0) continue;
     double dx = pos[3 * i] - s->built_pos[3 * i], dy = pos[3 * i + 1] - s->built_pos[3 * i + 1],
            dz = pos[3 * i + 2] - s->built_pos[3 * i + 2];
-    if (dx * dx + dy * dy + dz * dz > limit) return 0;
+    double d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 > largest) largest = d2;
   }
-  return 1;
+  return sqrt(largest);
+}
+
+// how far the body's walls may have moved since their masks were built, near any particle
+static double wall_displacement(const Dem* s, const mjData* d) {
+  const double* x = d->xpos + 3 * s->body;
+  const double* q = d->xquat + 4 * s->body;
+  const double* q0 = s->wall_built_quat;
+  double dx = x[0] - s->wall_built_pos[0], dy = x[1] - s->wall_built_pos[1], dz = x[2] - s->wall_built_pos[2];
+  double c = fabs(q[0] * q0[0] + q[1] * q0[1] + q[2] * q0[2] + q[3] * q0[3]);
+  double angle = c >= 1 ? 0 : 2 * acos(c);
+  return sqrt(dx * dx + dy * dy + dz * dz) + angle * s->wall_extent;
 }
 
 static int build_list(Dem* s, const double* pos, const double* radius, const double* flag) {
@@ -707,6 +726,29 @@ static inline int wall_distance(const mjModel* m, const mjData* d, int g, const 
   return 1;
 }
 
+// walls within radius + skin of each particle (only with at most 32 walls: else all are tested)
+static void build_wall_masks(Dem* s, const mjModel* m, const mjData* d, const double* pos, const double* radius,
+                             const double* flag) {
+  const double* x = d->xpos + 3 * s->body;
+  double extent = 0;
+  for (int i = 0; i < s->n; i++) {
+    if (flag[i] == 0) continue;
+    uint32_t mask = 0;
+    for (int w = 0; w < s->nwall && w < 32; w++) {
+      double nrm[3], distance;
+      if (wall_distance(m, d, s->wall[w], pos + 3 * i, radius[i] + s->skin, nrm, &distance)) mask |= 1u << w;
+    }
+    s->wall_mask[i] = mask;
+    double ex = pos[3 * i] - x[0], ey = pos[3 * i + 1] - x[1], ez = pos[3 * i + 2] - x[2];
+    double e2 = ex * ex + ey * ey + ez * ez;
+    if (e2 > extent) extent = e2;
+  }
+  memcpy(s->wall_built_pos, x, sizeof(double) * 3);
+  memcpy(s->wall_built_quat, d->xquat + 4 * s->body, sizeof(double) * 4);
+  s->wall_extent = sqrt(extent) + s->skin;
+  s->have_wall_mask = 1;
+}
+
 static void compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
   (void)capability_bit;
   Dem* s = (Dem*)d->plugin_data[instance];
@@ -732,7 +774,10 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   double wave = sin(state[H_OMEGA] * d->time + state[H_PHASE]);
   for (int a = 0; a < 3; a++) s->gravity[a] = m->opt.gravity[a] + state[H_A0 + a] + state[H_A1 + a] * wave;
 
-  if (!list_is_valid(s, pos, flag)) {
+  // lists are valid while nothing has moved half the skin since they were built: particles
+  // against particles, and (for the walls) particles plus the walls themselves
+  double moved = largest_displacement(s, pos, flag);
+  if (moved > 0.5 * s->skin) {
     if (build_list(s, pos, radius, flag)) {
       mju_warning("%s: a particle's position is not finite at t = %g s", PLUGIN_NAME, d->time);
       s->have_list = 0;
@@ -740,6 +785,12 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
       return;
     }
     state[H_REBUILDS] += 1;
+    moved = 0;
+    s->have_wall_mask = 0;
+  }
+  int use_masks = s->nwall <= 32;
+  if (use_masks && (!s->have_wall_mask || moved + wall_displacement(s, d) > 0.5 * s->skin)) {
+    build_wall_masks(s, m, d, pos, radius, flag);
   }
   memset(s->force, 0, sizeof(double) * 3 * n);
   memset(s->torque, 0, sizeof(double) * 3 * n);
@@ -810,7 +861,9 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
     if (flag[i] == 0) continue;
     const double* xi = pos + 3 * i;
     double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
+    uint32_t mask = use_masks ? s->wall_mask[i] : 0xffffffffu;
     for (int w = 0; w < s->nwall; w++) {
+      if (w < 32 && !(mask >> w & 1u)) continue;
       int g = s->wall[w];
       double nrm[3], distance;
       if (!wall_distance(m, d, g, xi, ri, nrm, &distance)) continue;

@@ -1,0 +1,191 @@
+"""Speed and memory of the native particle engine (vibro.dem) on the peer's vibrating bed.
+
+The case of bench/peers/README.md: spheres r = 2 mm +-10 %, 2500 kg/m^3, E = 1e7 Pa, nu = 0.3,
+mu = 0.5, e = 0.5, a trough 50 mm wide and 0.1 m long per 1000 particles (the same bed depth for
+every N; closed by end walls here, periodic in LIGGGHTS), moved at 50 Hz, beta = 30 deg,
+throw number 2 (hopping), in the trough's frame (the drive as an inertial field, as the peer's
+deck does). Both codes run at 48 % of the Rayleigh time of the smallest sphere, LIGGGHTS's
+largest converged step (docs/validation.md, "The bed against LIGGGHTS").
+
+Each N runs in its own process (its peak memory is its own): pour on a lattice, settle 0.2 s
+undriven (not timed), then `seconds` of driven bed in one mj_step(nstep) call, timed. LIGGGHTS
+runs the same bed in the same invocation where it is installed (skipped with a message where
+not). The MuJoCo-contact engine's figures on the same case come from
+bench/results/transport_speed.json (bench/transport_speed.py), for the ratio.
+
+    python bench/dem_speed.py [--counts 1000 5000 20000 100000] [--seconds 0.2] [--no-peer]
+
+Writes bench/results/dem_speed.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "bench" / "peers"))
+
+RADIUS, SPREAD, DENSITY, YOUNGS, POISSON = 0.002, 0.1, 2500.0, 1e7, 0.3
+FRICTION, RESTITUTION = 0.5, 0.5
+WIDTH, FREQUENCY, BETA_DEG, GAMMA = 0.05, 50.0, 30.0, 2.0
+RAYLEIGH_FRACTION = 0.48
+SETTLE_S = 0.2
+
+
+def timestep() -> float:
+    import liggghts_peer
+
+    # the peer's own choice: the smallest of its five radius bins, a whole number of steps a period
+    return liggghts_peer.choose_timestep(RADIUS * (1 - 0.8 * SPREAD), YOUNGS, FREQUENCY, POISSON, DENSITY,
+                                         RAYLEIGH_FRACTION)[0]
+
+
+def scene_xml(count: int, dt: float) -> str:
+    length = 0.1 * max(1.0, count / 1000.0)
+    wall = 0.005
+    depth = count / 1000.0 * 0.03 + 0.05          # room for the hopping bed
+    config = {"count": count, "radius": RADIUS, "radius_spread": SPREAD, "density": DENSITY,
+              "youngs_modulus": YOUNGS, "poisson": POISSON, "friction": FRICTION, "restitution": RESTITUTION,
+              "fill": f"0 {-WIDTH / 2} 0 {length} {WIDTH / 2} {depth}", "seed": 1}
+    entries = "".join(f'<config key="{k}" value="{v}"/>' for k, v in config.items())
+    boxes = [(f"{length / 2} {WIDTH / 2} {wall}", f"{length / 2} 0 {-wall}"),
+             (f"{length / 2} {wall} {depth}", f"{length / 2} {WIDTH / 2 + wall} {depth}"),
+             (f"{length / 2} {wall} {depth}", f"{length / 2} {-WIDTH / 2 - wall} {depth}"),
+             (f"{wall} {WIDTH / 2} {depth}", f"{-wall} 0 {depth}"),
+             (f"{wall} {WIDTH / 2} {depth}", f"{length + wall} 0 {depth}")]
+    geoms = "".join(f'<geom type="box" size="{s}" pos="{p}"/>' for s, p in boxes)
+    return f"""<mujoco model="dem_speed"><option timestep="{dt}" integrator="Euler"/>
+      <extension><plugin plugin="vibro.dem"><instance name="load">{entries}</instance></plugin></extension>
+      <worldbody><body name="trough"><plugin instance="load"/>{geoms}</body></worldbody></mujoco>"""
+
+
+def run_one(count: int, seconds: float) -> dict:
+    """One N in this process: settle, drive, time."""
+    import mujoco
+    import numpy as np
+
+    from vibro.plugins.load import dem
+
+    dt = timestep()
+    model = mujoco.MjModel.from_xml_string(scene_xml(count, dt))
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    start = time.perf_counter()
+    mujoco.mj_step(model, data, nstep=round(SETTLE_S / dt))
+    settle_wall = time.perf_counter() - start
+    omega = 2 * math.pi * FREQUENCY
+    beta = math.radians(BETA_DEG)
+    amplitude = GAMMA * 9.81 / (omega**2 * math.sin(beta))
+    direction = np.array([math.cos(beta), 0.0, math.sin(beta)])
+    # the trough's frame: inertial field +A w^2 sin(w (t - t0)) d
+    bed.frame_acceleration(amplitude=amplitude * omega**2 * direction, omega=omega, phase=-omega * data.time)
+    steps = round(seconds / dt)
+    rebuilds0 = bed.value("rebuilds")
+    start_cpu, start = time.process_time(), time.perf_counter()
+    mujoco.mj_step(model, data, nstep=steps)
+    wall = time.perf_counter() - start
+    cpu = time.process_time() - start_cpu
+    return {
+        "n": count, "timestep_s": dt, "timestep_over_rayleigh": dt / dem.rayleigh_time(RADIUS * (1 - SPREAD), DENSITY,
+                                                                                      YOUNGS, POISSON),
+        "steps": steps, "simulated_s": steps * dt, "wall_s": wall, "cpu_s": cpu,
+        "sim_s_per_wall_s": steps * dt / wall, "particle_steps_per_s": count * steps / wall,
+        "us_per_step": wall / steps * 1e6, "settle_wall_s": settle_wall,
+        "neighbour_rebuilds_per_step": (bed.value("rebuilds") - rebuilds0) / steps,
+        "contacts_per_particle": float(bed.value("contacts")) / count,
+        "history_overflows": float(bed.value("overflow")), "largest_overlap_over_radius": float(bed.value("max_overlap")),
+        "plugin_state_mb": model.npluginstate * 8 / 1e6,
+        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+    }
+
+
+def run_peer(count: int, seconds: float) -> dict | None:
+    import liggghts_peer
+
+    if not liggghts_peer.available():
+        print("LIGGGHTS not installed (apt-get install liggghts): peer skipped", file=sys.stderr)
+        return None
+    out = liggghts_peer.run_case(n=count, case="hopping", duration_s=seconds, average_s=seconds / 2,
+                                 radius_spread=SPREAD, rayleigh_fraction=RAYLEIGH_FRACTION)
+    return {key: out.get(key) for key in ("n", "timestep_s", "steps", "simulated_s", "wall_s", "sim_s_per_wall_s",
+                                          "particle_steps_per_s", "transport_velocity_mm_s", "liggghts_version")}
+
+
+def mujoco_contacts_before() -> dict:
+    """The MuJoCo-contact engine on the same bed (bench/results/transport_speed.json), by N."""
+    path = ROOT / "bench" / "results" / "transport_speed.json"
+    if not path.is_file():
+        return {}
+    saved = json.loads(path.read_text())
+    rows = {}
+    for row in saved.get("vibro", saved.get("runs", [])) if isinstance(saved, dict) else []:
+        if isinstance(row, dict) and "n" in row and "sim_s_per_wall_s" in row:
+            rows.setdefault(str(row["n"]), row["sim_s_per_wall_s"])
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--counts", type=int, nargs="+", default=[1000, 5000, 20000, 100000])
+    parser.add_argument("--seconds", type=float, default=0.2, help="driven time timed for N <= 5000 [s]")
+    parser.add_argument("--large-seconds", type=float, default=0.04, help="driven time timed for N > 5000 [s]")
+    parser.add_argument("--no-peer", action="store_true")
+    parser.add_argument("--one", type=int, help=argparse.SUPPRESS)
+    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_speed.json"))
+    args = parser.parse_args(argv)
+    if args.one:
+        print(json.dumps(run_one(args.one, args.seconds)))
+        return 0
+    import mujoco
+    import numpy
+
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    rows, peers = [], []
+    for count in args.counts:
+        seconds = args.seconds if count <= 5000 else args.large_seconds
+        done = subprocess.run([sys.executable, __file__, "--one", str(count), "--seconds", str(seconds)],
+                              capture_output=True, text=True, env=env, check=True)
+        row = json.loads(done.stdout.strip().splitlines()[-1])
+        rows.append(row)
+        print(f"vibro.dem n={count}: {row['sim_s_per_wall_s']:.3f} sim s / wall s, {row['particle_steps_per_s']:.3g} "
+              f"particle-steps/s, {row['us_per_step']:.0f} us/step, peak {row['peak_rss_mb']:.0f} MB", flush=True)
+        if not args.no_peer and count <= 5000:
+            peer = run_peer(count, max(seconds, 0.3))
+            if peer:
+                peers.append(peer)
+                print(f"LIGGGHTS  n={count}: {peer['sim_s_per_wall_s']:.3f} sim s / wall s "
+                      f"(ratio {row['sim_s_per_wall_s'] / peer['sim_s_per_wall_s']:.2f})", flush=True)
+    base = rows[0]["particle_steps_per_s"]
+    out = {
+        "machine": {"platform": platform.platform(), "processor": platform.processor(), "cpus": os.cpu_count(),
+                    "python": platform.python_version()},
+        "versions": {"mujoco": mujoco.__version__, "numpy": numpy.__version__},
+        "case": {"radius_m": RADIUS, "radius_spread": SPREAD, "density": DENSITY, "youngs_modulus": YOUNGS,
+                 "poisson": POISSON, "friction": FRICTION, "restitution": RESTITUTION, "width_m": WIDTH,
+                 "frequency_hz": FREQUENCY, "beta_deg": BETA_DEG, "throw_number": GAMMA,
+                 "rayleigh_fraction": RAYLEIGH_FRACTION, "threads": 1},
+        "vibro_dem": rows,
+        "liggghts": peers,
+        "ratios": {
+            "vs_liggghts": {str(p["n"]): r["sim_s_per_wall_s"] / p["sim_s_per_wall_s"]
+                            for p in peers for r in rows if r["n"] == p["n"]},
+            "particle_steps_vs_first_n": {str(r["n"]): r["particle_steps_per_s"] / base for r in rows},
+        },
+        "mujoco_contacts_sim_s_per_wall_s": mujoco_contacts_before(),
+    }
+    Path(args.out).write_text(json.dumps(out, indent=1))
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -3,7 +3,8 @@
 The trough is a rigid body moving in translation, s(t) = A sin(w t) along the direction at
 beta to its bottom (in its x-z plane). The scene keeps the trough fixed and the load is
 simulated in the trough's frame: each free body gets the inertial force -m a(t), with
-a(t) = -A w^2 sin(w t) (cos beta, 0, sin beta) in trough axes. For a translating rigid trough
+a(t) = -A w^2 sin(w t) (cos beta, 0, sin beta) in trough axes (the particles of the native
+engine vibro.dem get it as the engine's frame acceleration, inside its step). For a translating rigid trough
 this is exact (the frame is uniformly accelerated), velocities are relative to the trough,
 and contacts with the fixed trough cost less than with a moving body. Parts of the trough that
 move relative to it on their own joints (the tiles of an elastic bottom, a hinged plate) get the
@@ -73,6 +74,13 @@ class KinematicDrive(ForceModel):
         frame = data.xmat[self.trough_id].reshape(3, 3)                      # trough axes in world
         self.direction = frame @ np.array([self.cos_beta, 0.0, self.sin_beta])
         self.s = 0.0
+        # particles of the native engine get the same field, A w^2 sin(w t) d, inside its step
+        from vibro.plugins.load import dem
+
+        for instance in dem.instances(self.model):
+            engine = dem.engine(self.model, data, instance)
+            engine.frame_acceleration(amplitude=self.p["amplitude_m"] * self.omega**2 * self.direction,
+                                      omega=self.omega)
 
     def acceleration(self, t: float) -> float:
         """Trough acceleration along the motion direction at time t [m/s^2]."""

@@ -1,8 +1,14 @@
 """Bulk load as discrete particles on a trough: fill, feed and the probes of transport.
 
-The load is ``count`` free bodies named ``load/p0000``... added to the scene from physical
-values (radius and spread, density, friction and restitution particle-particle and
-particle-wall, rolling resistance; mapped to MuJoCo by :mod:`vibro.plugins.load.contact_law`).
+The load is ``count`` particles added to the scene from physical values (radius and spread,
+density, friction and restitution particle-particle and particle-wall, rolling resistance), on
+one of two engines (``engine``):
+
+- ``mujoco``: free bodies named ``load/p0000``... in MuJoCo's own contacts (any convex shape),
+  the values mapped to MuJoCo by :mod:`vibro.plugins.load.contact_law`;
+- ``dem``: spheres in the native discrete-element engine ``vibro.dem`` (:mod:`vibro.plugins.load.dem`,
+  Hertz-Mindlin as LIGGGHTS, with Young's modulus and Poisson's ratio), one plugin instance
+  attached to the trough body, whose boxes and planes are its walls.
 
 Trough frame: the bottom geom (a box) gives it -- x along the box from its inlet end
 (-x face) to the discharge end (+x face), z normal to its top face, origin on that face
@@ -41,6 +47,7 @@ from vibro.errors import SceneError
 from vibro.core.params import Param
 
 SHAPES = ("sphere", "box", "clump", "grain")
+ENGINES = ("mujoco", "dem")
 FEEDS = ("recirculate", "periodic", "batch")
 GRAIN_SHAPES = 8          # distinct convex grains in a load of shape "grain"
 LATTICE_FILL = 0.6        # share of the pour lattice's sites that hold a particle
@@ -83,6 +90,18 @@ class BulkLoad(ForceModel):
         Param("sections", "-", "equal sections along the trough of the profile along its length", 3.0,
               minimum=1.0),
         Param("bottom", "-", "box geom whose top face is the trough bottom", "trough_bottom", text=True),
+        Param("engine", "-", "contact engine: MuJoCo's contacts or the native DEM (spheres)", "mujoco",
+              choices=ENGINES),
+        Param("youngs_modulus_pa", "Pa", "Young's modulus of the particles (engine dem)", 1e7, minimum=0.0,
+              exclusive=True),
+        Param("poisson_ratio", "-", "Poisson's ratio of the particles (engine dem), below 0.5", 0.3, minimum=-1.0,
+              exclusive=True),
+        Param("wall_youngs_modulus_pa", "Pa", "Young's modulus of the trough (engine dem); 0: the particles'", 0.0,
+              minimum=0.0),
+        Param("wall_poisson_ratio", "-", "Poisson's ratio of the trough (engine dem); 0: the particles'", 0.0,
+              minimum=-1.0, exclusive=True),
+        Param("impact_speed_m_s", "m/s", "largest impact speed the time step must resolve (engine dem)", 0.5,
+              minimum=0.0, exclusive=True),
     )
     SIGNALS = (("velocity_m_s", "m/s"), ("flight_particle_steps", "-"), ("normal_force_n", "N"),
                ("passed_mass_kg", "kg"), ("reentered", "-"))
@@ -98,6 +117,10 @@ class BulkLoad(ForceModel):
             raise SceneError(f"{self.source}: {self.name!r}: bottom={p['bottom']!r} must name a box geom "
                              "(the trough bottom)")
         timestep = _timestep(spec)
+        self.engine = p["engine"]
+        if self.engine == "dem":
+            self._configure_engine(spec, bottom, timestep)
+            return
         contact_time = p["contact_time_s"] or contact_law.default_contact_time(timestep)
         for key in ("restitution", "wall_restitution"):
             if p[key] >= 1.0:
@@ -130,6 +153,64 @@ class BulkLoad(ForceModel):
         if spec.memory < 0:   # contacts and constraint rows, plus the broadphase's ngeom^2 scratch
             spec.memory = ARENA_BASE + ARENA_PER_PARTICLE * self.n + 4 * (self.n + 64) ** 2
         self.cache_key = hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}".encode()).hexdigest()
+
+    def _configure_engine(self, spec: mujoco.MjSpec, bottom, timestep: float) -> None:
+        """The native engine: one vibro.dem instance on the trough body (its boxes and planes are
+        the walls), configured from the physical values; the poured positions and the radii go into
+        its state at reset."""
+        from vibro.plugins.load import dem
+
+        p = self.p
+        where = f"{self.source}: {self.name!r}"
+        if p["shape"] != "sphere":
+            raise SceneError(f"{where}: engine=dem takes shape=sphere, not {p['shape']!r} (load.engine=mujoco "
+                             "for boxes, clumps and grains)")
+        dem.require_engine(where)
+        for key in ("restitution", "wall_restitution"):
+            if p[key] > 1.0:
+                raise SceneError(f"{where}: {key}={p[key]:g} must be <= 1")
+        for key in ("poisson_ratio", "wall_poisson_ratio"):
+            if p[key] >= 0.5:
+                raise SceneError(f"{where}: {key}={p[key]:g} must be below 0.5")
+        if p["radius_spread"] >= 1.0:
+            raise SceneError(f"{where}: radius_spread={p['radius_spread']:g} must be below 1")
+        body = _trough_body_of(spec, bottom)
+        moving_parts = [g.name for child in body.bodies for g in child.find_all(mujoco.mjtObj.mjOBJ_GEOM)
+                        if g.contype or g.conaffinity]
+        if moving_parts:
+            raise SceneError(f"{where}: engine=dem sees the walls of one body only; {moving_parts[0]!r} moves on its "
+                             "own joint (an elastic or hinged bottom): use load.engine=mujoco")
+        self.radii = self._radii()
+        youngs, poisson = p["youngs_modulus_pa"], p["poisson_ratio"]
+        wall_youngs = p["wall_youngs_modulus_pa"] or youngs
+        wall_poisson = p["wall_poisson_ratio"] or poisson
+        r_min = p["radius_m"] * (1.0 - p["radius_spread"])        # the smallest radius the seed can give
+        longest = min(dem.longest_timestep(r_min, p["density_kg_m3"], youngs, poisson, p["impact_speed_m_s"]),
+                      dem.longest_timestep(r_min, p["density_kg_m3"], wall_youngs, wall_poisson, p["impact_speed_m_s"]))
+        if timestep > longest:
+            raise SceneError(
+                f"{where}: engine=dem with youngs_modulus_pa={youngs:g}, radius_m={p['radius_m']:g} (smallest "
+                f"{r_min:.4g} m) needs a time step <= {longest:.4g} s, not {timestep:g} s (half the Rayleigh time, "
+                f"and {dem.STEPS_PER_IMPACT} steps in an impact at impact_speed_m_s={p['impact_speed_m_s']:g}): "
+                "set sim.timestep_s")
+        origin, frame, length, width = _bottom_frame(spec, bottom)
+        self.length, self.width = length, width
+        self.poured = origin + self._pour(length, width) @ frame.T
+        spec.activate_plugin(dem.PLUGIN)
+        instance = spec.add_plugin(name=f"{self.name}/engine", plugin_name=dem.PLUGIN, active=True)
+        instance.config = {
+            "count": str(self.n), "radius": repr(p["radius_m"]), "radius_spread": repr(p["radius_spread"]),
+            "density": repr(p["density_kg_m3"]), "youngs_modulus": repr(youngs), "poisson": repr(poisson),
+            "restitution": repr(p["restitution"]), "friction": repr(p["friction"]),
+            "rolling_friction": repr(p["rolling_friction"]), "wall_youngs_modulus": repr(wall_youngs),
+            "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
+            "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
+            "seed": str(int(p["seed"])),
+        }
+        body.plugin.name = instance.name
+        body.plugin.active = True
+        self.cache_key = hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/"
+                                      f"{self.poured.tobytes().hex()}{self.radii.tobytes().hex()}".encode()).hexdigest()
 
     def _radii(self) -> np.ndarray:
         rng = np.random.default_rng(int(self.p["seed"]))
@@ -218,6 +299,31 @@ class BulkLoad(ForceModel):
     # -- run ---------------------------------------------------------------------------------
     def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         p = self.p
+        self.model, self.data = model, data
+        self.bottom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, p["bottom"])
+        self.bottom_half = model.geom_size[self.bottom].copy()
+        if self.engine == "dem":
+            self._bind_engine(model, data)
+        else:
+            self._bind_bodies(model, data)
+        self.top = self.radii * (_BOX_HALF if p["shape"] == "box" else 1.0)   # centre to bottom face at rest
+        self._top_min = float(self.top.min())
+        self.section = self.length - p["section_m"]
+        self.snapshot_every = max(1, round(1.0 / (p["snapshot_hz"] * model.opt.timestep)))
+        self._vel6 = np.zeros(6)
+        self.moving_trough = model.body_weldid[model.geom_bodyid[self.bottom]] != 0  # not welded to the world
+
+    def _bind_engine(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        from vibro.plugins.load import dem
+
+        self.dem = dem.engine(model, data, dem.instance_of(model, int(model.geom_bodyid[self.bottom])))
+        self.positions, self.velocities = self.dem.pos, self.dem.vel
+        self.mass = 4.0 / 3.0 * math.pi * self.radii**3 * self.p["density_kg_m3"]
+        self.total_mass = float(self.mass.sum())
+        self.bottom_walls = np.flatnonzero(self.dem.walls == self.bottom)
+
+    def _bind_bodies(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        p = self.p
         first = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "load/p0000")
         self.first_body = first
         self.bodies = np.arange(first, first + self.n)
@@ -229,10 +335,9 @@ class BulkLoad(ForceModel):
         q0, v0 = int(self.qadr[0]), int(self.vadr[0])
         self.qpos = data.qpos[q0:q0 + 7 * self.n].reshape(self.n, 7)
         self.qvel = data.qvel[v0:v0 + 6 * self.n].reshape(self.n, 6)
+        self.positions, self.velocities = self.qpos[:, :3], self.qvel[:, :3]
         self.mass = model.body_mass[self.bodies].copy()
         self.total_mass = float(self.mass.sum())
-        self.bottom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, p["bottom"])
-        self.bottom_half = model.geom_size[self.bottom].copy()
         # the bottom's contact geoms: the box, or the tiles of an elastic bottom ("<bottom>_tile...")
         names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or "" for g in range(model.ngeom)]
         self.bottom_geoms = np.array([g for g, n in enumerate(names)
@@ -245,18 +350,14 @@ class BulkLoad(ForceModel):
         self._touch_slot = np.where(geoms >= 0, geoms, self.n)   # geom -> particle, other geoms -> slot n
         self._is_bottom = np.zeros(model.ngeom, dtype=bool)
         self._is_bottom[self.bottom_geoms] = True
-        self.top = self.radii * (_BOX_HALF if p["shape"] == "box" else 1.0)   # centre to bottom face at rest
-        self._top_min = float(self.top.min())
-        self.section = self.length - p["section_m"]
-        self.snapshot_every = max(1, round(1.0 / (p["snapshot_hz"] * model.opt.timestep)))
-        self.model, self.data = model, data
         self.elliptic = model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
-        self._vel6 = np.zeros(6)
-        self.moving_trough = model.body_weldid[model.geom_bodyid[self.bottom]] != 0  # not welded to the world
 
     def reset(self, data: mujoco.MjData) -> None:
-        self.model.body_gravcomp[self.bodies] = 0.0   # a batch run parks the particles that left
-        self._settle(data)
+        if self.engine == "dem":
+            self._settle_engine(data)
+        else:
+            self.model.body_gravcomp[self.bodies] = 0.0   # a batch run parks the particles that left
+            self._settle(data)
         self.offset = np.zeros(self.n)            # along-trough travel added by re-entries [m]
         self.passed = 0.0
         self.reentered = 0
@@ -320,6 +421,51 @@ class BulkLoad(ForceModel):
                     break
         return data.qpos.copy()
 
+    def _settle_engine(self, data: mujoco.MjData) -> None:
+        """The native engine's bed: the poured positions and radii written into its state, dropped
+        with the machine held at its initial pose and no frame acceleration until it rests
+        (cached on disk, as the MuJoCo bed); the run then starts from the settled bed at rest."""
+        model, bed = self.model, self.dem
+        path = _cache_dir() / f"settled-dem-{self.cache_key}-{model.opt.timestep:.3e}-{self.p['settle_s']:g}.npz"
+        drive = bed.header[0:8].copy()                # the frame acceleration another model set
+        full = mujoco.mjtState.mjSTATE_INTEGRATION
+        keep = np.empty(mujoco.mj_stateSize(model, full))
+        mujoco.mj_getState(model, data, keep, full)
+        saved = None
+        if path.is_file():
+            saved = np.load(path)
+            if saved["pos"].shape != bed.pos.shape:
+                saved = None
+        if saved is None:
+            bed.radius[:] = self.radii
+            bed.pos[:] = self.poured
+            bed.quat[:] = [1.0, 0.0, 0.0, 0.0]
+            bed.vel[:] = bed.omega[:] = 0.0
+            bed.flag[:] = 3.0
+            bed.header[0:8] = 0.0
+            machine, machine_v = data.qpos.copy(), data.qvel.copy()
+            steps = int(self.p["settle_s"] / model.opt.timestep)
+            check = max(1, int(0.01 / model.opt.timestep))
+            for i in range(0, steps, check):
+                mujoco.mj_step(model, data, nstep=min(check, steps - i))
+                data.qpos[:], data.qvel[:] = machine, machine_v
+                if (i + check) * model.opt.timestep > 0.1 and np.abs(bed.vel).max() < SETTLED_SPEED:
+                    break
+            saved = {"pos": bed.pos.copy(), "quat": bed.quat.copy()}
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                np.savez(path, **saved)
+            except OSError:
+                pass  # no cache is no error
+        mujoco.mj_resetData(model, data)
+        mujoco.mj_setState(model, data, keep, full)
+        bed.radius[:] = self.radii
+        bed.pos[:], bed.quat[:] = saved["pos"], saved["quat"]
+        bed.vel[:] = bed.omega[:] = 0.0
+        bed.flag[:] = 3.0                             # active, no contact history
+        bed.header[0:8] = drive
+        mujoco.mj_forward(model, data)
+
     def _frame(self, data) -> tuple[np.ndarray, np.ndarray]:
         """Origin and axes (columns) of the trough frame in the world, now."""
         axes = data.geom_xmat[self.bottom].reshape(3, 3)
@@ -329,9 +475,9 @@ class BulkLoad(ForceModel):
     def _relative(self, data) -> tuple[np.ndarray, np.ndarray, tuple]:
         """Particle positions and velocities in the trough frame (velocities relative to it)."""
         origin, axes = self._frame(data)
-        pos = self.qpos[:, :3]
+        pos = self.positions
         x = (pos - origin) @ axes
-        vel = self.qvel[:, :3]
+        vel = self.velocities
         if self.moving_trough:
             mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_GEOM, self.bottom, self._vel6, 0)
             omega, v = self._vel6[:3], self._vel6[3:]
@@ -365,9 +511,9 @@ class BulkLoad(ForceModel):
             self.snap_x.append((along + self.offset).astype(np.float32))
             self.snap_z.append(np.where(live, x[:, 2], np.nan).astype(np.float32))
             self.snap_local.append(along.astype(np.float32))
-            self.snap_vz.append(self.qvel[:, 2].astype(np.float32))   # world vertical velocity
+            self.snap_vz.append(self.velocities[:, 2].astype(np.float32))   # world vertical velocity
             # world positions and velocity along the trough, for rerun
-            self.frames.append((data.time, self.qpos[:, :3].astype(np.float32), v[:, 0].astype(np.float32)))
+            self.frames.append((data.time, self.positions.astype(np.float32), v[:, 0].astype(np.float32)))
         self.steps += 1
 
     def _outside(self, x: np.ndarray) -> np.ndarray:
@@ -385,6 +531,11 @@ class BulkLoad(ForceModel):
 
     def observe(self, data: mujoco.MjData) -> None:
         """Contact probes after the solve: share of particles touching nothing, bottom force."""
+        if self.engine == "dem":
+            self._landings(self.dem.contacts > 0)
+            normal = float(self.dem.wall_normal[self.bottom_walls].sum())
+            self.values = (self.velocity, float(self.flight_steps), normal, self.passed, float(self.reentered))
+            return
         normal = 0.0
         if data.ncon:
             contact = data.contact
@@ -392,19 +543,22 @@ class BulkLoad(ForceModel):
             touch = self._touch
             touch[:] = False
             touch[self._touch_slot[pairs]] = True
-            touch = touch[:-1]
-            gap = self.steps - 1 - self.last_contact
-            flew = touch & (gap > TOUCH_STEPS) & (self.rise > FLIGHT_RISE * self.top)
-            if flew.any():
-                self.flight_steps += int(gap[flew].sum())   # whole flights, counted on landing
-            np.putmask(self.last_contact, touch, self.steps)
-            np.putmask(self.rise, touch, 0.0)
-            np.putmask(self.contact_height, touch, self.height)
+            self._landings(touch[:-1])
             bottom = self._is_bottom[pairs]
             on_bottom = (bottom[:, 0] | bottom[:, 1]) & (contact.efc_address >= 0)
             if on_bottom.any():
                 normal = self._normal_force(data, np.flatnonzero(on_bottom))
         self.values = (self.velocity, float(self.flight_steps), normal, self.passed, float(self.reentered))
+
+    def _landings(self, touch: np.ndarray) -> None:
+        """Count the flights that end in a contact now (particles ``touch``)."""
+        gap = self.steps - 1 - self.last_contact
+        flew = touch & (gap > TOUCH_STEPS) & (self.rise > FLIGHT_RISE * self.top)
+        if flew.any():
+            self.flight_steps += int(gap[flew].sum())   # whole flights, counted on landing
+        np.putmask(self.last_contact, touch, self.steps)
+        np.putmask(self.rise, touch, 0.0)
+        np.putmask(self.contact_height, touch, self.height)
 
     def _normal_force(self, data, rows: np.ndarray) -> float:
         """Sum of the normal forces of the given contacts (pyramidal: sum of the edge forces)."""
@@ -429,9 +583,12 @@ class BulkLoad(ForceModel):
         for i in which:
             if feed == "batch":
                 self.parked[i] = True
-                self.qpos[i, :3] = [PARK_DISTANCE + 3 * self.top[i] * i, PARK_DISTANCE, PARK_DISTANCE]
-                self.qvel[i] = 0.0
-                self.model.body_gravcomp[self.bodies[i]] = 1.0
+                self.positions[i] = [PARK_DISTANCE + 3 * self.top[i] * i, PARK_DISTANCE, PARK_DISTANCE]
+                self._stop(i)
+                if self.engine == "dem":
+                    self.dem.flag[i] = 0.0                  # out of the engine
+                else:
+                    self.model.body_gravcomp[self.bodies[i]] = 1.0
                 continue
             if feed == "periodic":
                 shift = -self.length if x[i, 0] > 0 else self.length
@@ -448,12 +605,21 @@ class BulkLoad(ForceModel):
             travel = x[i, 0] - target[0]
             x[i] = target                       # later placements in this step see this one
             self.offset[i] += travel
-            self.qpos[i, :3] = origin + axes @ target
+            self.positions[i] = origin + axes @ target
+            if self.engine == "dem":
+                self.dem.flag[i] = 3.0                      # its contacts are new ones
             if not keep_velocity:
-                self.qvel[i] = 0.0
+                self._stop(i)
                 if self.moving_trough:
-                    self.qvel[i, :3] = self._vel6[3:]
+                    self.velocities[i] = self._vel6[3:]
             self.reentered += 1
+
+    def _stop(self, i: int) -> None:
+        """Particle i at rest, turning included."""
+        if self.engine == "dem":
+            self.dem.vel[i] = self.dem.omega[i] = 0.0
+        else:
+            self.qvel[i] = 0.0
 
     def _free_height(self, i: int, target: np.ndarray, x: np.ndarray) -> float:
         """Lowest height from ``target``'s up, at its (x, y), where particle i overlaps no other
@@ -476,7 +642,7 @@ class BulkLoad(ForceModel):
 
     def summary(self) -> dict:
         return {"load_count": self.n, "load_mass_kg": self.total_mass, "load_shape": self.p["shape"],
-                "load_feed": self.p["feed"], "particles_reentered": self.reentered}
+                "load_feed": self.p["feed"], "load_engine": self.engine, "particles_reentered": self.reentered}
 
 
 # -- shapes ------------------------------------------------------------------------------------

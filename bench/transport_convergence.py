@@ -38,10 +38,10 @@ CASES = {"hopping": 2.0, "sliding": 0.8}
 
 
 def run(gamma: float, seconds: float, timestep: float | None = None, seed: int = 1,
-        contact_time: float | None = None) -> dict:
-    """One bed run; ``timestep`` / ``contact_time`` None: the scene's."""
+        contact_time: float | None = None, assignments: list[str] | None = None) -> dict:
+    """One bed run; ``timestep`` / ``contact_time`` None: the scene's; more ``--set`` assignments."""
     amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, np.radians(30.0))
-    extra = [f"drive.amplitude_m={amplitude}", f"load.seed={seed}"]
+    extra = [f"drive.amplitude_m={amplitude}", f"load.seed={seed}"] + (assignments or [])
     extra += [f"sim.timestep_s={timestep}"] if timestep else []
     extra += [f"load.contact_time_s={contact_time}"] if contact_time else []
     scene = load(SCENE, bed(1000, extra))

@@ -100,6 +100,8 @@ class BulkLoad(ForceModel):
               minimum=0.0),
         Param("wall_poisson_ratio", "-", "Poisson's ratio of the trough (engine dem); 0: the particles'", 0.0,
               minimum=-1.0, exclusive=True),
+        Param("tangential_cap", "-", "engine dem: Coulomb limit on the whole tangential force, or on its spring "
+              "only (LIGGGHTS)", "total", choices=("total", "spring")),
         Param("impact_speed_m_s", "m/s", "largest impact speed the time step must resolve (engine dem)", 0.5,
               minimum=0.0, exclusive=True),
     )
@@ -196,6 +198,9 @@ class BulkLoad(ForceModel):
         origin, frame, length, width = _bottom_frame(spec, bottom)
         self.length, self.width = length, width
         self.poured = origin + self._pour(length, width) @ frame.T
+        # the periodic feed on a trough that does not move: the engine's own periodic boundary
+        # along the trough (contacts across the seam, as LIGGGHTS's), no re-feeding in Python
+        self.periodic = p["feed"] == "periodic" and body.name != "world" and _is_static(spec, body)
         spec.activate_plugin(dem.PLUGIN)
         instance = spec.add_plugin(name=f"{self.name}/engine", plugin_name=dem.PLUGIN, active=True)
         instance.config = {
@@ -205,8 +210,11 @@ class BulkLoad(ForceModel):
             "rolling_friction": repr(p["rolling_friction"]), "wall_youngs_modulus": repr(wall_youngs),
             "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
             "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
-            "seed": str(int(p["seed"])),
+            "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"],
         }
+        if self.periodic:
+            instance.config = dict(instance.config, periodic=" ".join(
+                repr(float(v)) for v in [*origin, *frame[:, 0], length]))
         body.plugin.name = instance.name
         body.plugin.active = True
         self.cache_key = hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/"
@@ -487,6 +495,14 @@ class BulkLoad(ForceModel):
     def apply(self, data: mujoco.MjData) -> None:
         x, v, frame = self._relative(data)
         along = x[:, 0]
+        if getattr(self, "periodic", False):           # wrapped by the engine: keep the travel
+            jump = along - self.previous_x
+            wrapped = np.abs(jump) > self.length / 2
+            if wrapped.any():
+                shift = np.where(wrapped, -np.sign(jump) * self.length, 0.0)
+                self.offset += shift
+                self.reentered += int(wrapped.sum())
+                self.previous_x = self.previous_x - shift    # the previous position on the same image
         crossed = (self.previous_x < self.section) != (along < self.section)
         if crossed.any():
             forward = np.sign(along - self.previous_x)
@@ -707,6 +723,15 @@ def _timestep(spec: mujoco.MjSpec) -> float:
         if numeric.name == params.custom_name("sim", "timestep_s") and numeric.data[0] > 0:
             return float(numeric.data[0])
     return float(spec.option.timestep)
+
+
+def _is_static(spec: mujoco.MjSpec, body) -> bool:
+    """True when no joint moves ``body`` (nor a body it hangs from)."""
+    while body is not None and body.name != "world" and body != spec.worldbody:
+        if body.joints:
+            return False
+        body = body.parent
+    return True
 
 
 def _trough_body_of(spec: mujoco.MjSpec, geom) -> mujoco.MjsBody:

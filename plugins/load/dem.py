@@ -26,7 +26,8 @@ HEADER_FIELDS = {  # header slots of the state (dem_engine.c, enum H_*)
 }
 ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
               "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
-              "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color")
+              "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
+              "tangential_cap", "periodic")
 _registered = False
 
 

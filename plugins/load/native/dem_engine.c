@@ -17,9 +17,14 @@
 //   beta = ln e / sqrt(ln^2 e + pi^2), gn = -2 sqrt(5/6) beta sqrt(Sn m*), gt = -2 sqrt(5/6) beta sqrt(St m*),
 //   Fn = kn dn - gn vn (no cut-off of the tensile end, as LIGGGHTS's default limitForce off),
 //   xi += vt dt (projected on the tangent plane), Ft = -(kt xi + gt vt) while kt |xi| <= mu |Fn|,
-//   else Ft = -mu |Fn| xi / |xi| (sliding, xi rescaled to it); unlike LIGGGHTS, which adds the
-//   dashpot after its Coulomb check, |Ft| never exceeds mu |Fn|,
+//   else Ft = -mu |Fn| xi / |xi| (sliding, xi rescaled to it); |Ft| never exceeds mu |Fn|
+//   (config tangential_cap=total), or, as LIGGGHTS does, the dashpot comes on top of a sticking
+//   spring (tangential_cap=spring),
 //   rolling torque -mu_r kn dn R* w_r/|w_r|.
+//
+// Optionally periodic along one axis (config periodic = origin, axis, length, world frame): a
+// particle leaving the period re-enters at its other end, and contacts see across the seam
+// (nearest image), as LIGGGHTS's `boundary p`.
 //
 // Time stepping: `compute` (in MuJoCo's passive stage, at time t, where the trough's pose and
 // velocity are current) finds every contact and its force, adds the walls' reaction to
@@ -70,6 +75,7 @@ static const char* kAttributes[] = {
   "count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
   "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
   "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
+  "tangential_cap", "periodic",
 };
 #define NATTR ((int)(sizeof(kAttributes) / sizeof(kAttributes[0])))
 
@@ -84,7 +90,10 @@ typedef struct {
   Material particle, wall_mat;
   double fill[6];
   double seed;
+  int periodic;                           // periodic along axis pbasis[0:3] through porigin, length plen
+  double porigin[3], pbasis[9], plen;     // pbasis: three orthonormal axes (rows), the first the period's
   float color[4];
+  int cap_spring_only;
   int body;                 // body the plugin is attached to
   int nwall, *wall;         // its colliding geoms (boxes and planes)
   // derived contact constants
@@ -97,6 +106,7 @@ typedef struct {
   int *nbr_start, *nbr;                   // CSR neighbour list (j > i)
   int nbr_cap;
   double *built_pos;                      // positions at the last build (3N)
+  double *coord;                          // cell coordinates of the last build (3N)
   int have_list;
   int *cell_of, *cell_start, *cell_items;
   int cell_cap;
@@ -257,6 +267,7 @@ static void release(Dem* s) {
   free(s->nbr_start);
   free(s->nbr);
   free(s->built_pos);
+  free(s->coord);
   free(s->cell_of);
   free(s->cell_start);
   free(s->cell_items);
@@ -272,6 +283,7 @@ static int allocate(Dem* s) {
   s->nbr_cap = 8 * n;
   s->nbr = zalloc((size_t)s->nbr_cap, sizeof(int));
   s->built_pos = zalloc(3 * (size_t)n, sizeof(double));
+  s->coord = zalloc(3 * (size_t)n, sizeof(double));
   s->cell_of = zalloc((size_t)n, sizeof(int));
   s->cell_items = zalloc((size_t)n, sizeof(int));
   s->wall_mask = zalloc((size_t)n, sizeof(uint32_t));
@@ -279,7 +291,7 @@ static int allocate(Dem* s) {
   s->cell_start = NULL;
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
-          s->built_pos && s->cell_of && s->cell_items && s->wall_mask) ? 0 : -1;
+          s->built_pos && s->coord && s->cell_of && s->cell_items && s->wall_mask) ? 0 : -1;
 }
 
 
@@ -331,6 +343,44 @@ static Dem* configure(const mjModel* m, int instance) {
     goto fail;
   }
   for (int i = 0; i < 4; i++) s->color[i] = (float)color[i];
+  const char* cap = mj_getPluginConfig(m, instance, "tangential_cap");
+  if (cap && cap[0] && strcmp(cap, "total") && strcmp(cap, "spring")) {
+    mju_warning("%s: config tangential_cap=%s must be total (|Ft| <= mu |Fn|) or spring (LIGGGHTS)", PLUGIN_NAME, cap);
+    goto fail;
+  }
+  s->cap_spring_only = cap && !strcmp(cap, "spring");
+  double period[7];
+  int given = attr_vector(m, instance, "periodic", period, 7);
+  if (given < 0 || (given > 0 && !(period[6] > 0))) {
+    mju_warning("%s: config periodic must be seven numbers: origin (3), axis (3), length > 0 (world frame)",
+                PLUGIN_NAME);
+    goto fail;
+  }
+  if (given > 0) {
+    double* a = s->pbasis;
+    double norm = sqrt(period[3] * period[3] + period[4] * period[4] + period[5] * period[5]);
+    if (!(norm > 0)) {
+      mju_warning("%s: config periodic: the axis is zero", PLUGIN_NAME);
+      goto fail;
+    }
+    for (int k = 0; k < 3; k++) {
+      s->porigin[k] = period[k];
+      a[k] = period[3 + k] / norm;
+    }
+    // two axes across the period's: b perpendicular to a, c = a x b
+    double helper[3] = {fabs(a[0]) < 0.9 ? 1.0 : 0.0, fabs(a[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+    double* b = s->pbasis + 3;
+    double along = helper[0] * a[0] + helper[1] * a[1] + helper[2] * a[2];
+    for (int k = 0; k < 3; k++) b[k] = helper[k] - along * a[k];
+    double bn = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    for (int k = 0; k < 3; k++) b[k] /= bn;
+    double* c = s->pbasis + 6;
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+    s->plen = period[6];
+    s->periodic = 1;
+  }
   const Material* p = &s->particle;
   const Material* w = &s->wall_mat;
   s->pp_estar = effective_modulus(p->youngs, p->poisson, p->youngs, p->poisson);
@@ -368,6 +418,27 @@ static inline void cross3(double* r, const double* a, const double* b) {
   r[0] = a[1] * b[2] - a[2] * b[1];
   r[1] = a[2] * b[0] - a[0] * b[2];
   r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+// the nearest image of a separation vector d across the period
+static inline void min_image(const Dem* s, double* d) {
+  if (!s->periodic) return;
+  const double* a = s->pbasis;
+  double along = d[0] * a[0] + d[1] * a[1] + d[2] * a[2];
+  double shift = s->plen * nearbyint(along / s->plen);
+  if (shift != 0) {
+    for (int k = 0; k < 3; k++) d[k] -= shift * a[k];
+  }
+}
+
+// a position brought back into the period [0, L) along its axis
+static inline void wrap(const Dem* s, double* p) {
+  if (!s->periodic) return;
+  const double* a = s->pbasis;
+  double along = (p[0] - s->porigin[0]) * a[0] + (p[1] - s->porigin[1]) * a[1] + (p[2] - s->porigin[2]) * a[2];
+  if (along >= 0 && along < s->plen) return;
+  double shift = s->plen * floor(along / s->plen);
+  for (int k = 0; k < 3; k++) p[k] -= shift * a[k];
 }
 
 static uint64_t splitmix(uint64_t* x) {
@@ -465,9 +536,10 @@ static double largest_displacement(const Dem* s, const double* pos, const double
   double largest = 0;
   for (int i = 0; i < s->n; i++) {
     if (flag[i] == 0) continue;
-    double dx = pos[3 * i] - s->built_pos[3 * i], dy = pos[3 * i + 1] - s->built_pos[3 * i + 1],
-           dz = pos[3 * i + 2] - s->built_pos[3 * i + 2];
-    double d2 = dx * dx + dy * dy + dz * dz;
+    double d[3] = {pos[3 * i] - s->built_pos[3 * i], pos[3 * i + 1] - s->built_pos[3 * i + 1],
+                   pos[3 * i + 2] - s->built_pos[3 * i + 2]};
+    min_image(s, d);
+    double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (d2 > largest) largest = d2;
   }
   return sqrt(largest);
@@ -488,15 +560,28 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
   int n = s->n;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   int active = 0;
+  double* u = s->coord;  // cell coordinates: the world's, or the period's frame (first one wrapped)
   for (int i = 0; i < n; i++) {
     if (flag[i] == 0) continue;
     active++;
+    const double* p = pos + 3 * i;
+    if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2])) return -1;
+    if (s->periodic) {
+      double r[3] = {p[0] - s->porigin[0], p[1] - s->porigin[1], p[2] - s->porigin[2]};
+      for (int a = 0; a < 3; a++) u[3 * i + a] = dot3(s->pbasis + 3 * a, r);
+      u[3 * i] -= s->plen * floor(u[3 * i] / s->plen);
+    } else {
+      memcpy(u + 3 * i, p, sizeof(double) * 3);
+    }
     for (int a = 0; a < 3; a++) {
-      double x = pos[3 * i + a];
-      if (!isfinite(x)) return -1;
+      double x = u[3 * i + a];
       if (x < lo[a]) lo[a] = x;
       if (x > hi[a]) hi[a] = x;
     }
+  }
+  if (s->periodic) {
+    lo[0] = 0;
+    hi[0] = s->plen;
   }
   memcpy(s->built_pos, pos, sizeof(double) * 3 * n);
   s->have_list = 1;
@@ -506,12 +591,19 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
   }
   double cell = 2 * max_radius(s, radius, flag) + s->skin;
   long dims[3];
+  double width[3];
   for (;;) {
     long total = 1;
     for (int a = 0; a < 3; a++) {
       dims[a] = (long)floor((hi[a] - lo[a]) / cell) + 1;
-      total *= dims[a];
+      width[a] = cell;
     }
+    if (s->periodic) {  // whole cells over the period; under three, one column (no double images)
+      dims[0] = (long)floor(s->plen / cell);
+      if (dims[0] < 3) dims[0] = 1;
+      width[0] = s->plen / dims[0];
+    }
+    for (int a = 0; a < 3; a++) total *= dims[a];
     if (total <= 4L * active + 64) break;
     cell *= 1.5;  // a sparse cloud: fewer, larger cells
   }
@@ -530,8 +622,9 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     }
     long c[3];
     for (int a = 0; a < 3; a++) {
-      c[a] = (long)((pos[3 * i + a] - lo[a]) / cell);
+      c[a] = (long)((u[3 * i + a] - lo[a]) / width[a]);
       if (c[a] >= dims[a]) c[a] = dims[a] - 1;
+      if (c[a] < 0) c[a] = 0;
     }
     int id = (int)((c[2] * dims[1] + c[1]) * dims[0] + c[0]);
     s->cell_of[i] = id;
@@ -558,15 +651,19 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
       if (z < 0 || z >= dims[2]) continue;
       for (long y = cy - 1; y <= cy + 1; y++) {
         if (y < 0 || y >= dims[1]) continue;
-        for (long x = cx - 1; x <= cx + 1; x++) {
+        int wraps = s->periodic && dims[0] >= 3;
+        long xfrom = dims[0] == 1 ? cx : cx - 1, xto = dims[0] == 1 ? cx : cx + 1;
+        for (long xc = xfrom; xc <= xto; xc++) {
+          long x = wraps ? (xc + dims[0]) % dims[0] : xc;
           if (x < 0 || x >= dims[0]) continue;
           long c = (z * dims[1] + y) * dims[0] + x;
           for (int q = s->cell_start[c]; q < s->cell_start[c + 1]; q++) {
             int j = s->cell_items[q];
             if (j <= i) continue;
-            double dx = pos[3 * j] - xi[0], dy = pos[3 * j + 1] - xi[1], dz = pos[3 * j + 2] - xi[2];
+            double d[3] = {pos[3 * j] - xi[0], pos[3 * j + 1] - xi[1], pos[3 * j + 2] - xi[2]};
+            min_image(s, d);
             double reach = radius[i] + radius[j] + s->skin;
-            if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+            if (dot3(d, d) >= reach * reach) continue;
             if (count >= s->nbr_cap) {
               int cap = 2 * s->nbr_cap;
               int* grown = realloc(s->nbr, sizeof(int) * cap);
@@ -596,6 +693,7 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
 
 typedef struct {
   double estar, gstar, beta, friction, rolling;
+  int cap_spring_only;  // LIGGGHTS: the Coulomb limit caps the spring, the dashpot comes on top
 } Law;
 
 // Force on particle i (contact normal n from the partner to i, overlap dn > 0, relative
@@ -638,7 +736,7 @@ static double contact(const Law* law, double dt, const double* n, double dn, con
   } else {  // sticking: spring and dashpot, together within the Coulomb limit
     for (int a = 0; a < 3; a++) ft[a] -= gt * vt[a];
     double total = sqrt(dot3(ft, ft));
-    if (total > limit) {
+    if (total > limit && !law->cap_spring_only) {
       double ratio = limit / total;
       for (int a = 0; a < 3; a++) ft[a] *= ratio;
     }
@@ -799,8 +897,8 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   memset(count_new, 0, sizeof(double) * n);
   double overflow = 0, max_overlap = 0, ncontact = 0;
   const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
-  Law pp = {s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling};
-  Law pw = {s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling};
+  Law pp = {s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling, s->cap_spring_only};
+  Law pw = {s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling, s->cap_spring_only};
 
   // particle-particle
   for (int i = 0; i < n; i++) {
@@ -813,6 +911,7 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
       const double* xj = pos + 3 * j;
       double rj = radius[j];
       double dx[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      min_image(s, dx);
       double dist2 = dot3(dx, dx), reach = ri + rj;
       if (dist2 >= reach * reach || dist2 == 0) continue;
       double dist = sqrt(dist2), dn = reach - dist;
@@ -939,6 +1038,7 @@ static void advance(const mjModel* m, mjData* d, int instance) {
       pos[3 * i + a] += vel[3 * i + a] * dt;
       wmag2 += omega[3 * i + a] * omega[3 * i + a];
     }
+    wrap(s, pos + 3 * i);
     if (wmag2 > 0) {  // q <- q + dt/2 (0, w) q (world axes), normalized
       const double* w = omega + 3 * i;
       double* q = quat + 4 * i;

@@ -1,0 +1,110 @@
+"""The bulk load on the native engine (load.engine=dem): the same fill, feeds and probes as on
+MuJoCo's contacts, and its errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vibro.errors import SceneError
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+from vibro.analysis.summary import simulate
+from vibro.plugins.load import dem
+
+from conftest import ROOT
+
+KINEMATIC = ROOT / "scenes" / "trough_kinematic.xml"
+DEM = ["load.engine=dem", "sim.timestep_s=7.4074074e-5", "load.count=150", "load.fill_length_m=0.06",
+       "trough.length_m=0.08", "load.settle_s=0.2"]
+
+
+@pytest.fixture(autouse=True)
+def own_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("VIBRO_CACHE", str(tmp_path))
+
+
+def test_hopping_bed_moves_forward_and_presses_with_its_weight():
+    scene = load(KINEMATIC, DEM)
+    summary, _ = simulate(scene, 0.5)
+    figures = summary["load"]
+    # reference: the mass is density x volume of the spheres drawn
+    radii = scene.force("load").radii
+    assert figures["load_mass_kg"] == pytest.approx(float(np.sum(2500 * 4 / 3 * np.pi * radii**3)), rel=1e-9)
+    assert figures["load_engine"] == "dem"
+    # reference: over whole periods the bottom carries the load's weight (Newton; the side walls
+    # carry no vertical force without friction... they have some: 5 %)
+    assert figures["normal_force_n"] == pytest.approx(figures["load_weight_normal_n"], rel=0.05)
+    assert figures["transport_velocity_mm_s"] > 20.0          # Gamma 2: hopping forward
+    assert figures["airborne_fraction"] > 0.1
+
+
+def test_periodic_trough_wraps_and_keeps_the_travel():
+    scene = load(KINEMATIC, DEM + ["load.feed=periodic", "trough.back_wall=0", "load.fill_length_m=0"])
+    model = scene.force("load")
+    assert model.periodic
+    assert dem.config(scene.model, dem.instance_of(scene.model))["periodic"]
+    sim = Simulation(scene)
+    record = sim.run(0.6)
+    assert model.reentered > 0                                # particles crossed the seam
+    # two estimators of the bed's mean velocity: the travel of every particle (its position
+    # plus what the wraps added) over the time, and the mean of the velocity signal; they agree
+    # only if no wrap lost or added a trough length
+    t = np.array(model.snap_time)
+    travel = (model.snap_x[-1] - model.snap_x[0]).astype(float).mean() / (t[-1] - t[0])
+    steps = (record.time >= t[0]) & (record.time < t[-1])
+    assert travel == pytest.approx(float(record["load.velocity_m_s"][steps].mean()), rel=0.02)
+    assert travel > 0.02
+
+
+def test_batch_feed_parks_what_leaves_out_of_the_engine():
+    scene = load(KINEMATIC, DEM + ["load.feed=batch", "trough.length_m=0.05", "load.fill_length_m=0.04"])
+    summary, record = simulate(scene, 0.6)
+    model = scene.force("load")
+    parked = model.parked
+    assert parked.any()
+    assert np.all(model.dem.flag[parked] == 0)                # out of the engine: no contacts, no motion
+    # mass balance: the net mass through the section is the mass downstream of it (past it,
+    # or gone) at the end less that at the start, within one particle (one on the section)
+    x, _, _ = model._relative(model.data)
+    after = parked | (x[:, 0] > model.section)
+    before = np.asarray(model.snap_local[0]) > model.section
+    assert record["load.passed_mass_kg"][-1] == pytest.approx(model.mass[after].sum() - model.mass[before].sum(),
+                                                              abs=float(model.mass.max()))
+
+
+def test_settled_start_is_the_same_cached_or_not(tmp_path):
+    first = Simulation(load(KINEMATIC, DEM))
+    assert any(p.name.startswith("settled-dem-") for p in tmp_path.iterdir())
+    second = Simulation(load(KINEMATIC, DEM))
+    np.testing.assert_array_equal(first.data.plugin_state, second.data.plugin_state)
+
+
+@pytest.mark.parametrize("assignments, words", [
+    (["load.shape=box"], ["trough_kinematic.xml", "'load'", "engine=dem takes shape=sphere", "'box'"]),
+    (["sim.timestep_s=2e-4"], ["trough_kinematic.xml", "'load'", "needs a time step <=", "not 0.0002 s",
+                               "sim.timestep_s"]),
+    (["load.poisson_ratio=0.5"], ["'load'", "poisson_ratio=0.5", "below 0.5"]),
+    (["load.tangential_cap=both"], ["load.tangential_cap", "both"]),
+])
+def test_bad_engine_input_names_the_file_the_element_and_the_value(assignments, words):
+    with pytest.raises(SceneError) as error:
+        load(KINEMATIC, DEM + assignments)
+    for word in words:
+        assert word in str(error.value)
+
+
+def test_moving_bottom_parts_need_mujoco_contacts():
+    with pytest.raises(SceneError, match="engine=dem sees the walls of one body only"):
+        load(ROOT / "scenes" / "elastic_bottom.xml", ["load.engine=dem", "sim.timestep_s=5e-5"])
+
+
+def test_loaded_feeder_trough_carries_the_bed():
+    # the engine's reaction wrench goes onto the moving trough: over whole periods the bottom
+    # takes the bed's weight (Newton), and the machine still runs at its supply frequency
+    scene = load(ROOT / "scenes" / "em_feeder_50hz_loaded.xml", ["load.engine=dem", "sim.timestep_s=1e-4",
+                                                                  "load.count=150", "load.settle_s=0.2"])
+    summary, _ = simulate(scene, 0.4)
+    figures = summary["load"]
+    assert figures["normal_force_n"] == pytest.approx(figures["load_weight_normal_n"], rel=0.03)
+    assert summary["dominant_frequency_hz"] == pytest.approx(50.0, rel=0.01)

@@ -202,8 +202,12 @@ class BulkLoad(ForceModel):
         # along the trough (contacts across the seam, as LIGGGHTS's), no re-feeding in Python
         self.periodic = p["feed"] == "periodic" and body.name != "world" and _is_static(spec, body)
         spec.activate_plugin(dem.PLUGIN)
-        instance = spec.add_plugin(name=f"{self.name}/engine", plugin_name=dem.PLUGIN, active=True)
-        instance.config = {
+        instance = _declared_engine(spec, body)     # a scene may declare it the MuJoCo way
+        if instance is None:
+            instance = spec.add_plugin(name=f"{self.name}/engine", plugin_name=dem.PLUGIN, active=True)
+            body.plugin.name = instance.name
+            body.plugin.active = True
+        instance.config = {**instance.config, **{
             "count": str(self.n), "radius": repr(p["radius_m"]), "radius_spread": repr(p["radius_spread"]),
             "density": repr(p["density_kg_m3"]), "youngs_modulus": repr(youngs), "poisson": repr(poisson),
             "restitution": repr(p["restitution"]), "friction": repr(p["friction"]),
@@ -211,12 +215,10 @@ class BulkLoad(ForceModel):
             "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
             "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
             "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"],
-        }
+        }}
         if self.periodic:
             instance.config = dict(instance.config, periodic=" ".join(
                 repr(float(v)) for v in [*origin, *frame[:, 0], length]))
-        body.plugin.name = instance.name
-        body.plugin.active = True
         self.cache_key = hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/"
                                       f"{self.poured.tobytes().hex()}{self.radii.tobytes().hex()}".encode()).hexdigest()
 
@@ -723,6 +725,20 @@ def _timestep(spec: mujoco.MjSpec) -> float:
         if numeric.name == params.custom_name("sim", "timestep_s") and numeric.data[0] > 0:
             return float(numeric.data[0])
     return float(spec.option.timestep)
+
+
+def _declared_engine(spec: mujoco.MjSpec, body):
+    """The vibro.dem instance the scene attached to ``body`` (``<plugin instance=.../>``), or None.
+    Its config keys the bulk load does not set (skin, max_contacts, color, fill) stay."""
+    from vibro.plugins.load import dem
+
+    name = body.plugin.name
+    if not name:
+        return None
+    for instance in spec.plugins:
+        if instance.name == name and instance.plugin_name == dem.PLUGIN:
+            return instance
+    return None
 
 
 def _is_static(spec: mujoco.MjSpec, body) -> bool:

@@ -1,0 +1,78 @@
+<!--
+  The transport study of trough_kinematic.xml on the native particle engine: the same trough
+  (300 x 50 mm, 50 mm walls), drive (A = 0.4 mm, 50 Hz, beta = 30 deg, Gamma = 2.0) and bed
+  (1000 spheres r = 2 mm +-10 %, 2500 kg/m^3, mu = 0.5, e = 0.5, recirculated), the contacts
+  those of LIGGGHTS's `model hertz tangential history` with E = 1e7 Pa, nu = 0.3 (the engine
+  vibro.dem, declared below and attached to the trough body; load.engine=dem).
+
+  Time step 1/13500 s: 270 steps a 50 Hz period, 48 % of the Rayleigh time of the smallest
+  sphere, where the bed's transport velocity is converged and agrees with LIGGGHTS
+  (docs/validation.md, "The native particle engine").
+
+  vibro pours and settles the bed and measures it (bulk_load); opened in any MuJoCo tool
+  (`python -m mujoco.viewer`), the engine starts from a lattice in the fill box and the bed
+  falls onto the trough.
+-->
+<mujoco model="trough_dem">
+  <compiler angle="degree" autolimits="true"/>
+  <option timestep="7.4074074074e-05" integrator="Euler" gravity="0 0 -9.81"/>
+  <include file="../mjcf/feeder_defaults.xml"/>
+
+  <extension>
+    <plugin plugin="vibro.dem">
+      <instance name="load_engine">
+        <config key="count" value="1000"/>
+        <config key="radius" value="0.002"/>
+        <config key="radius_spread" value="0.1"/>
+        <config key="density" value="2500"/>
+        <config key="youngs_modulus" value="1e7"/>
+        <config key="poisson" value="0.3"/>
+        <config key="restitution" value="0.5"/>
+        <config key="friction" value="0.5"/>
+        <config key="fill" value="0.002 -0.023 0.002 0.1 0.023 0.04"/>
+      </instance>
+    </plugin>
+  </extension>
+
+  <custom>
+    <text name="vibro.trough.plugin" data="open_trough"/>
+    <numeric name="vibro.trough.length_m" data="0.3"/>
+    <numeric name="vibro.trough.width_m" data="0.05"/>
+    <numeric name="vibro.trough.wall_height_m" data="0.05"/>
+
+    <text name="vibro.drive.plugin" data="kinematic_drive"/>
+    <numeric name="vibro.drive.amplitude_m" data="0.0004"/>
+    <numeric name="vibro.drive.frequency_hz" data="50"/>
+    <numeric name="vibro.drive.angle_deg" data="30"/>
+    <numeric name="vibro.drive.tilt_deg" data="0"/>
+
+    <text name="vibro.load.plugin" data="bulk_load"/>
+    <numeric name="vibro.load.count" data="1000"/>
+    <numeric name="vibro.load.radius_m" data="0.002"/>
+    <numeric name="vibro.load.radius_spread" data="0.1"/>
+    <numeric name="vibro.load.density_kg_m3" data="2500"/>
+    <numeric name="vibro.load.friction" data="0.5"/>
+    <numeric name="vibro.load.wall_friction" data="0.5"/>
+    <numeric name="vibro.load.restitution" data="0.5"/>
+    <numeric name="vibro.load.wall_restitution" data="0.5"/>
+    <numeric name="vibro.load.fill_length_m" data="0.1"/>
+    <text name="vibro.load.engine" data="dem"/>
+    <numeric name="vibro.load.youngs_modulus_pa" data="1e7"/>
+    <numeric name="vibro.load.poisson_ratio" data="0.3"/>
+    <text name="vibro.load.feed" data="recirculate"/>
+
+    <text name="vibro.machine.exciter" data="drive"/>
+    <numeric name="vibro.sim.duration_s" data="1"/>
+  </custom>
+
+  <worldbody>
+    <light pos="0.15 -0.5 0.8" dir="0 0.5 -1"/>
+    <body name="trough" pos="0 0 0.1">
+      <plugin instance="load_engine"/>
+      <geom name="trough_bottom" class="surface" type="box" size="0.15 0.025 0.0025" pos="0.15 0 -0.0025"/>
+      <geom name="trough_wall_left" class="surface" type="box" size="0.15 0.0025 0.025" pos="0.15 0.0275 0.025"/>
+      <geom name="trough_wall_right" class="surface" type="box" size="0.15 0.0025 0.025" pos="0.15 -0.0275 0.025"/>
+      <geom name="trough_back_wall" class="surface" type="box" size="0.0025 0.025 0.025" pos="-0.0025 0 0.025"/>
+    </body>
+  </worldbody>
+</mujoco>

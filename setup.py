@@ -34,8 +34,17 @@ class BuildNative(build_ext):
             ext.library_dirs.append(str(package))
             ext.extra_link_args.append(f"-l:{libraries[-1].name}")
         ext.define_macros.append(("VIBRO_MUJOCO_VERSION", f'"{mujoco.__version__}"'))
+        plain = (list(ext.extra_compile_args), list(ext.extra_link_args))
+        ext.extra_compile_args.append("-fopenmp")   # threads within a step (config threads)
+        ext.extra_link_args.append("-fopenmp")
         try:
             super().build_extension(ext)
+            return
+        except Exception:  # a compiler without OpenMP: build it single-threaded
+            ext.extra_compile_args, ext.extra_link_args = plain
+        try:
+            super().build_extension(ext)
+            print("vibro: the native particle engine was built without OpenMP (one thread)")
         except Exception as error:  # CompileError, LinkError, a missing compiler executable
             raise SystemExit(NO_COMPILER.format(error=error)) from None
 

@@ -49,13 +49,13 @@ def timestep() -> float:
                                          RAYLEIGH_FRACTION)[0]
 
 
-def scene_xml(count: int, dt: float) -> str:
+def scene_xml(count: int, dt: float, threads: int = 1) -> str:
     length = 0.1 * max(1.0, count / 1000.0)
     wall = 0.005
     depth = count / 1000.0 * 0.03 + 0.05          # room for the hopping bed
     config = {"count": count, "radius": RADIUS, "radius_spread": SPREAD, "density": DENSITY,
               "youngs_modulus": YOUNGS, "poisson": POISSON, "friction": FRICTION, "restitution": RESTITUTION,
-              "fill": f"0 {-WIDTH / 2} 0 {length} {WIDTH / 2} {depth}", "seed": 1}
+              "fill": f"0 {-WIDTH / 2} 0 {length} {WIDTH / 2} {depth}", "seed": 1, "threads": threads}
     entries = "".join(f'<config key="{k}" value="{v}"/>' for k, v in config.items())
     boxes = [(f"{length / 2} {WIDTH / 2} {wall}", f"{length / 2} 0 {-wall}"),
              (f"{length / 2} {wall} {depth}", f"{length / 2} {WIDTH / 2 + wall} {depth}"),
@@ -68,7 +68,7 @@ def scene_xml(count: int, dt: float) -> str:
       <worldbody><body name="trough"><plugin instance="load"/>{geoms}</body></worldbody></mujoco>"""
 
 
-def run_one(count: int, seconds: float) -> dict:
+def run_one(count: int, seconds: float, threads: int = 1) -> dict:
     """One N in this process: settle, drive, time."""
     import mujoco
     import numpy as np
@@ -76,7 +76,7 @@ def run_one(count: int, seconds: float) -> dict:
     from vibro.plugins.load import dem
 
     dt = timestep()
-    model = mujoco.MjModel.from_xml_string(scene_xml(count, dt))
+    model = mujoco.MjModel.from_xml_string(scene_xml(count, dt, threads))
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)
     start = time.perf_counter()
@@ -95,7 +95,7 @@ def run_one(count: int, seconds: float) -> dict:
     wall = time.perf_counter() - start
     cpu = time.process_time() - start_cpu
     return {
-        "n": count, "timestep_s": dt, "timestep_over_rayleigh": dt / dem.rayleigh_time(RADIUS * (1 - SPREAD), DENSITY,
+        "n": count, "threads": threads, "timestep_s": dt, "timestep_over_rayleigh": dt / dem.rayleigh_time(RADIUS * (1 - SPREAD), DENSITY,
                                                                                       YOUNGS, POISSON),
         "steps": steps, "simulated_s": steps * dt, "wall_s": wall, "cpu_s": cpu,
         "sim_s_per_wall_s": steps * dt / wall, "particle_steps_per_s": count * steps / wall,
@@ -139,22 +139,29 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=0.2, help="driven time timed for N <= 5000 [s]")
     parser.add_argument("--large-seconds", type=float, default=0.04, help="driven time timed for N > 5000 [s]")
     parser.add_argument("--no-peer", action="store_true")
+    parser.add_argument("--threads", type=int, default=2, help="also time this many threads at --thread-count")
+    parser.add_argument("--thread-count", type=int, default=20000, help="N of the thread comparison")
     parser.add_argument("--one", type=int, help=argparse.SUPPRESS)
+    parser.add_argument("--one-threads", type=int, default=1, help=argparse.SUPPRESS)
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_speed.json"))
     args = parser.parse_args(argv)
     if args.one:
-        print(json.dumps(run_one(args.one, args.seconds)))
+        print(json.dumps(run_one(args.one, args.seconds, args.one_threads)))
         return 0
     import mujoco
     import numpy
 
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
-    rows, peers = [], []
+    rows, peers, threaded = [], [], []
+
+    def measure(count: int, seconds: float, threads: int = 1) -> dict:
+        done = subprocess.run([sys.executable, __file__, "--one", str(count), "--seconds", str(seconds),
+                               "--one-threads", str(threads)], capture_output=True, text=True, env=env, check=True)
+        return json.loads(done.stdout.strip().splitlines()[-1])
+
     for count in args.counts:
         seconds = args.seconds if count <= 5000 else args.large_seconds
-        done = subprocess.run([sys.executable, __file__, "--one", str(count), "--seconds", str(seconds)],
-                              capture_output=True, text=True, env=env, check=True)
-        row = json.loads(done.stdout.strip().splitlines()[-1])
+        row = measure(count, seconds)
         rows.append(row)
         print(f"vibro.dem n={count}: {row['sim_s_per_wall_s']:.3f} sim s / wall s, {row['particle_steps_per_s']:.3g} "
               f"particle-steps/s, {row['us_per_step']:.0f} us/step, peak {row['peak_rss_mb']:.0f} MB", flush=True)
@@ -164,6 +171,13 @@ def main(argv: list[str] | None = None) -> int:
                 peers.append(peer)
                 print(f"LIGGGHTS  n={count}: {peer['sim_s_per_wall_s']:.3f} sim s / wall s "
                       f"(ratio {row['sim_s_per_wall_s'] / peer['sim_s_per_wall_s']:.2f})", flush=True)
+    if args.threads > 1:
+        seconds = args.seconds if args.thread_count <= 5000 else args.large_seconds
+        one = next((r for r in rows if r["n"] == args.thread_count), None) or measure(args.thread_count, seconds)
+        many = measure(args.thread_count, seconds, args.threads)
+        threaded = [one, many]
+        print(f"vibro.dem n={args.thread_count}: {args.threads} threads {many['sim_s_per_wall_s'] / one['sim_s_per_wall_s']:.2f}"
+              " times one thread", flush=True)
     base = rows[0]["particle_steps_per_s"]
     out = {
         "machine": {"platform": platform.platform(), "processor": platform.processor(), "cpus": os.cpu_count(),
@@ -175,10 +189,12 @@ def main(argv: list[str] | None = None) -> int:
                  "rayleigh_fraction": RAYLEIGH_FRACTION, "threads": 1},
         "vibro_dem": rows,
         "liggghts": peers,
+        "threads": threaded,
         "ratios": {
             "vs_liggghts": {str(p["n"]): r["sim_s_per_wall_s"] / p["sim_s_per_wall_s"]
                             for p in peers for r in rows if r["n"] == p["n"]},
             "particle_steps_vs_first_n": {str(r["n"]): r["particle_steps_per_s"] / base for r in rows},
+            "threads_vs_one": (threaded[1]["sim_s_per_wall_s"] / threaded[0]["sim_s_per_wall_s"]) if threaded else None,
         },
         "mujoco_contacts_sim_s_per_wall_s": mujoco_contacts_before(),
     }

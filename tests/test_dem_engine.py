@@ -317,3 +317,26 @@ def test_bed_shows_in_the_viewer_scene():
     spheres = [g for g in scn.geoms[:scn.ngeom] if g.type == mujoco.mjtGeom.mjGEOM_SPHERE]
     assert len(spheres) == bed.n
     assert np.allclose(sorted(g.pos[2] for g in spheres), np.sort(bed.pos[:, 2]), atol=1e-6)
+
+
+def test_two_threads_repeat_and_agree_with_one():
+    # threads split the particles between them and add their sums in a fixed order: a run
+    # repeats bit for bit at a given thread count, and differs from one thread by rounding only
+    def run(threads: int, steps: int):
+        model = scene(300, '<geom type="plane" size="1 1 1"/>' +
+                      '<geom type="box" size="0.001 0.02 0.03" pos="-0.021 0 0.03"/>'
+                      '<geom type="box" size="0.001 0.02 0.03" pos="0.021 0 0.03"/>',
+                      {"fill": "-0.02 -0.01 0 0.02 0.01 0.06", "radius_spread": 0.1, "threads": threads},
+                      timestep=2e-5, gravity=f"0 0 {-G}")
+        data = mujoco.MjData(model)
+        bed = dem.engine(model, data)
+        bed.vel[:] = np.random.default_rng(4).normal(0, 0.05, bed.vel.shape)
+        mujoco.mj_step(model, data, nstep=steps)
+        return data.plugin_state.copy(), bed
+
+    first, bed = run(2, 3000)
+    second, _ = run(2, 3000)
+    assert bed.value("contacts") > 100                   # many contacts, not a gas
+    assert np.array_equal(first, second)
+    one, _ = run(1, 3000)
+    assert np.allclose(one, first, rtol=1e-6, atol=1e-9)

@@ -102,6 +102,8 @@ class BulkLoad(ForceModel):
               minimum=-1.0, exclusive=True),
         Param("tangential_cap", "-", "engine dem: Coulomb limit on the whole tangential force, or on its spring "
               "only (LIGGGHTS)", "total", choices=("total", "spring")),
+        Param("threads", "-", "engine dem: threads of a step (OpenMP; a run repeats for a given count)", 1.0,
+              minimum=1.0),
         Param("impact_speed_m_s", "m/s", "largest impact speed the time step must resolve (engine dem)", 0.5,
               minimum=0.0, exclusive=True),
     )
@@ -214,7 +216,7 @@ class BulkLoad(ForceModel):
             "rolling_friction": repr(p["rolling_friction"]), "wall_youngs_modulus": repr(wall_youngs),
             "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
             "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
-            "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"],
+            "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"], "threads": str(int(p["threads"])),
         }}
         if self.periodic:
             instance.config = dict(instance.config, periodic=" ".join(

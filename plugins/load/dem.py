@@ -27,7 +27,7 @@ HEADER_FIELDS = {  # header slots of the state (dem_engine.c, enum H_*)
 ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
               "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
               "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
-              "tangential_cap", "periodic")
+              "tangential_cap", "periodic", "threads")
 _registered = False
 
 

@@ -49,9 +49,13 @@
 #include <string.h>
 
 #include <mujoco/mujoco.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #define PLUGIN_NAME "vibro.dem"
 #define VIBRO_PI 3.14159265358979323846
+#define MAX_THREADS 64
 #define RAYLEIGH_SHARE 0.5  // largest step / Rayleigh time (dem.py: RAYLEIGH_SHARE)
 
 // header layout
@@ -75,7 +79,7 @@ static const char* kAttributes[] = {
   "count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
   "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
   "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
-  "tangential_cap", "periodic",
+  "tangential_cap", "periodic", "threads",
 };
 #define NATTR ((int)(sizeof(kAttributes) / sizeof(kAttributes[0])))
 
@@ -94,6 +98,8 @@ typedef struct {
   double porigin[3], pbasis[9], plen;     // pbasis: three orthonormal axes (rows), the first the period's
   float color[4];
   int cap_spring_only;
+  int threads;                            // OpenMP threads of a step (results repeat for a given count)
+  double *thread_force, *thread_wall;     // the other threads' sums: (3 + 3 + 1) N and nwall each
   int body;                 // body the plugin is attached to
   int nwall, *wall;         // its colliding geoms (boxes and planes)
   // derived contact constants
@@ -272,6 +278,8 @@ static void release(Dem* s) {
   free(s->cell_start);
   free(s->cell_items);
   free(s->wall_mask);
+  free(s->thread_force);
+  free(s->thread_wall);
   free(s);
 }
 
@@ -287,11 +295,14 @@ static int allocate(Dem* s) {
   s->cell_of = zalloc((size_t)n, sizeof(int));
   s->cell_items = zalloc((size_t)n, sizeof(int));
   s->wall_mask = zalloc((size_t)n, sizeof(uint32_t));
+  s->thread_force = zalloc(7 * (size_t)n * (s->threads - 1), sizeof(double));
+  s->thread_wall = zalloc((size_t)(s->nwall ? s->nwall : 1) * s->threads, sizeof(double));
   s->cell_cap = 0;
   s->cell_start = NULL;
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
-          s->built_pos && s->coord && s->cell_of && s->cell_items && s->wall_mask) ? 0 : -1;
+          s->built_pos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force &&
+          s->thread_wall) ? 0 : -1;
 }
 
 
@@ -349,6 +360,16 @@ static Dem* configure(const mjModel* m, int instance) {
     goto fail;
   }
   s->cap_spring_only = cap && !strcmp(cap, "spring");
+  double threads = attr_double(m, instance, "threads", 1);
+  if (!(threads >= 1 && threads <= MAX_THREADS) || threads != floor(threads)) {
+    mju_warning("%s: config threads=%g must be a whole number in 1..%d", PLUGIN_NAME, threads, MAX_THREADS);
+    goto fail;
+  }
+#ifdef _OPENMP
+  s->threads = (int)threads;
+#else
+  s->threads = 1;  // compiled without OpenMP
+#endif
   double period[7];
   int given = attr_vector(m, instance, "periodic", period, 7);
   if (given < 0 || (given > 0 && !(period[6] > 0))) {
@@ -534,6 +555,9 @@ static double max_radius(const Dem* s, const double* radius, const double* flag)
 static double largest_displacement(const Dem* s, const double* pos, const double* flag) {
   if (!s->have_list) return INFINITY;
   double largest = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(s->threads) if (s->threads > 1)
+#endif
   for (int i = 0; i < s->n; i++) {
     if (flag[i] == 0) continue;
     double d[3] = {pos[3 * i] - s->built_pos[3 * i], pos[3 * i + 1] - s->built_pos[3 * i + 1],
@@ -554,6 +578,47 @@ static double wall_displacement(const Dem* s, const mjData* d) {
   double c = fabs(q[0] * q0[0] + q[1] * q0[1] + q[2] * q0[2] + q[3] * q0[3]);
   double angle = c >= 1 ? 0 : 2 * acos(c);
   return sqrt(dx * dx + dy * dy + dz * dz) + angle * s->wall_extent;
+}
+
+// the partners j > i of particle i closer than ri + rj + skin, ascending in j (so the force
+// sums do not depend on when the list was built), written to out (NULL: only counted)
+static int neighbours(const Dem* s, int i, const double* pos, const double* radius, const long* dims, int* out) {
+  if (s->cell_of[i] < 0) return 0;
+  int id = s->cell_of[i];
+  long cx = id % dims[0], cy = (id / dims[0]) % dims[1], cz = id / (dims[0] * dims[1]);
+  const double* xi = pos + 3 * i;
+  int count = 0;
+  int wraps = s->periodic && dims[0] >= 3;
+  long xfrom = dims[0] == 1 ? cx : cx - 1, xto = dims[0] == 1 ? cx : cx + 1;
+  for (long z = cz - 1; z <= cz + 1; z++) {
+    if (z < 0 || z >= dims[2]) continue;
+    for (long y = cy - 1; y <= cy + 1; y++) {
+      if (y < 0 || y >= dims[1]) continue;
+      for (long xc = xfrom; xc <= xto; xc++) {
+        long x = wraps ? (xc + dims[0]) % dims[0] : xc;
+        if (x < 0 || x >= dims[0]) continue;
+        long c = (z * dims[1] + y) * dims[0] + x;
+        for (int q = s->cell_start[c]; q < s->cell_start[c + 1]; q++) {
+          int j = s->cell_items[q];
+          if (j <= i) continue;
+          double d[3] = {pos[3 * j] - xi[0], pos[3 * j + 1] - xi[1], pos[3 * j + 2] - xi[2]};
+          min_image(s, d);
+          double reach = radius[i] + radius[j] + s->skin;
+          if (dot3(d, d) >= reach * reach) continue;
+          if (out) {
+            int at = count;
+            while (at > 0 && out[at - 1] > j) {
+              out[at] = out[at - 1];
+              at--;
+            }
+            out[at] = j;
+          }
+          count++;
+        }
+      }
+    }
+  }
+  return count;
 }
 
 static int build_list(Dem* s, const double* pos, const double* radius, const double* flag) {
@@ -639,52 +704,24 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     if (s->cell_of[i] >= 0) s->cell_items[cursor[s->cell_of[i]]++] = i;
   }
   free(cursor);
-  int count = 0;
-  for (int i = 0; i < n; i++) {
-    s->nbr_start[i] = count;
-    if (s->cell_of[i] < 0) continue;
-    int id = s->cell_of[i];
-    long cx = id % dims[0], cy = (id / dims[0]) % dims[1], cz = id / (dims[0] * dims[1]);
-    const double* xi = pos + 3 * i;
-    int first = count;
-    for (long z = cz - 1; z <= cz + 1; z++) {
-      if (z < 0 || z >= dims[2]) continue;
-      for (long y = cy - 1; y <= cy + 1; y++) {
-        if (y < 0 || y >= dims[1]) continue;
-        int wraps = s->periodic && dims[0] >= 3;
-        long xfrom = dims[0] == 1 ? cx : cx - 1, xto = dims[0] == 1 ? cx : cx + 1;
-        for (long xc = xfrom; xc <= xto; xc++) {
-          long x = wraps ? (xc + dims[0]) % dims[0] : xc;
-          if (x < 0 || x >= dims[0]) continue;
-          long c = (z * dims[1] + y) * dims[0] + x;
-          for (int q = s->cell_start[c]; q < s->cell_start[c + 1]; q++) {
-            int j = s->cell_items[q];
-            if (j <= i) continue;
-            double d[3] = {pos[3 * j] - xi[0], pos[3 * j + 1] - xi[1], pos[3 * j + 2] - xi[2]};
-            min_image(s, d);
-            double reach = radius[i] + radius[j] + s->skin;
-            if (dot3(d, d) >= reach * reach) continue;
-            if (count >= s->nbr_cap) {
-              int cap = 2 * s->nbr_cap;
-              int* grown = realloc(s->nbr, sizeof(int) * cap);
-              if (!grown) return -2;
-              s->nbr = grown;
-              s->nbr_cap = cap;
-            }
-            // insertion keeps i's list ascending in j: the force sums do not depend on when
-            // the list was built
-            int at = count++;
-            while (at > first && s->nbr[at - 1] > j) {
-              s->nbr[at] = s->nbr[at - 1];
-              at--;
-            }
-            s->nbr[at] = j;
-          }
-        }
-      }
-    }
+  // two passes over the particles, in parallel: count each one's partners, then write them
+  s->nbr_start[0] = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1)
+#endif
+  for (int i = 0; i < n; i++) s->nbr_start[i + 1] = neighbours(s, i, pos, radius, dims, NULL);
+  for (int i = 0; i < n; i++) s->nbr_start[i + 1] += s->nbr_start[i];
+  if (s->nbr_start[n] > s->nbr_cap) {
+    int cap = s->nbr_start[n] + s->nbr_start[n] / 4 + 16;
+    int* grown = realloc(s->nbr, sizeof(int) * cap);
+    if (!grown) return -2;
+    s->nbr = grown;
+    s->nbr_cap = cap;
   }
-  s->nbr_start[n] = count;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1)
+#endif
+  for (int i = 0; i < n; i++) neighbours(s, i, pos, radius, dims, s->nbr + s->nbr_start[i]);
   return 0;
 }
 
@@ -829,6 +866,9 @@ static void build_wall_masks(Dem* s, const mjModel* m, const mjData* d, const do
                              const double* flag) {
   const double* x = d->xpos + 3 * s->body;
   double extent = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(max : extent) num_threads(s->threads) if (s->threads > 1)
+#endif
   for (int i = 0; i < s->n; i++) {
     if (flag[i] == 0) continue;
     uint32_t mask = 0;
@@ -845,6 +885,139 @@ static void build_wall_masks(Dem* s, const mjModel* m, const mjData* d, const do
   memcpy(s->wall_built_quat, d->xquat + 4 * s->body, sizeof(double) * 4);
   s->wall_extent = sqrt(extent) + s->skin;
   s->have_wall_mask = 1;
+}
+
+typedef struct {
+  const Dem* s;
+  const mjModel* m;
+  const mjData* d;
+  double dt;
+  const double *pos, *vel, *omega, *radius, *flag, *count_old, *partner, *shear_old;
+  double *count_new, *partner_new, *shear_new;
+  int use_masks;
+  Law pp, pw;
+  double body_vel[6], body_pos[3];
+  void* unused;
+} Pass;
+
+typedef struct {
+  double overflow, max_overlap, contacts;
+  double reaction[6];   // force and torque about the body's origin of the particles on the walls
+  double* wall_normal;  // per wall
+} Tally;
+
+// particle-particle contacts of the particles i0..i1 (with their partners j > i)
+static void pair_pass(const Pass* c, int i0, int i1, double* force, double* torque, double* touching, Tally* tally) {
+  const Dem* s = c->s;
+  const double *pos = c->pos, *vel = c->vel, *omega = c->omega, *radius = c->radius, *flag = c->flag;
+  int k = s->k;
+  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
+  for (int i = i0; i < i1; i++) {
+    if (flag[i] == 0) continue;
+    const double* xi = pos + 3 * i;
+    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
+    for (int q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++) {
+      int j = s->nbr[q];
+      if (flag[j] == 0) continue;
+      const double* xj = pos + 3 * j;
+      double rj = radius[j];
+      double dx[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      min_image(s, dx);
+      double dist2 = dot3(dx, dx), reach = ri + rj;
+      if (dist2 >= reach * reach || dist2 == 0) continue;
+      double dist = sqrt(dist2), dn = reach - dist;
+      double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
+      // surface velocities at the contact: v + w x (-r n) for i, v + w x (r n) for j
+      double wi[3], wj[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]},
+             cj[3] = {rj * nrm[0], rj * nrm[1], rj * nrm[2]};
+      cross3(wi, omega + 3 * i, ci);
+      cross3(wj, omega + 3 * j, cj);
+      double vrel[3], wrel[3];
+      for (int a = 0; a < 3; a++) {
+        vrel[a] = vel[3 * i + a] + wi[a] - vel[3 * j + a] - wj[a];
+        wrel[a] = omega[3 * i + a] - omega[3 * j + a];
+      }
+      double mj = four_thirds_pi * rj * rj * rj * s->density;
+      double reff = ri * rj / reach, meff = mi * mj / (mi + mj);
+      double shear[3] = {0, 0, 0};
+      int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(c->count_old, c->partner, k, i, (double)j);
+      if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
+      double f[3], tr[3];
+      double fn = contact(&c->pp, c->dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
+      tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, (double)j, shear);
+      double ft[3] = {f[0] - fn * nrm[0], f[1] - fn * nrm[1], f[2] - fn * nrm[2]};
+      double nxft[3];
+      cross3(nxft, nrm, ft);
+      for (int a = 0; a < 3; a++) {
+        force[3 * i + a] += f[a];
+        force[3 * j + a] -= f[a];
+        torque[3 * i + a] += -ri * nxft[a] + tr[a];
+        torque[3 * j + a] += -rj * nxft[a] - tr[a];
+      }
+      touching[i] += 1;
+      touching[j] += 1;
+      tally->contacts += 1;
+      double rel = dn / (ri < rj ? ri : rj);
+      if (rel > tally->max_overlap) tally->max_overlap = rel;
+    }
+  }
+}
+
+// particle-wall contacts of the particles i0..i1: the walls move with the body
+static void wall_pass(const Pass* c, int i0, int i1, double* force, double* torque, double* touching, Tally* tally) {
+  const Dem* s = c->s;
+  const double *pos = c->pos, *vel = c->vel, *omega = c->omega, *radius = c->radius, *flag = c->flag;
+  const double *bvel = c->body_vel, *bx = c->body_pos;
+  int k = s->k;
+  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
+  for (int i = i0; i < i1; i++) {
+    if (flag[i] == 0) continue;
+    const double* xi = pos + 3 * i;
+    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
+    uint32_t mask = c->use_masks ? s->wall_mask[i] : 0xffffffffu;
+    for (int w = 0; w < s->nwall; w++) {
+      if (w < 32 && !(mask >> w & 1u)) continue;
+      double nrm[3], distance;
+      if (!wall_distance(c->m, c->d, s->wall[w], xi, ri, nrm, &distance)) continue;
+      double dn = ri - distance;
+      if (dn <= 0) continue;
+      double point[3] = {xi[0] - distance * nrm[0], xi[1] - distance * nrm[1], xi[2] - distance * nrm[2]};
+      double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
+      double wall_v[3], wi[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]};
+      cross3(wall_v, bvel, arm);
+      cross3(wi, omega + 3 * i, ci);
+      double vrel[3], wrel[3];
+      for (int a = 0; a < 3; a++) {
+        vrel[a] = vel[3 * i + a] + wi[a] - (bvel[3 + a] + wall_v[a]);
+        wrel[a] = omega[3 * i + a] - bvel[a];
+      }
+      double shear[3] = {0, 0, 0};
+      double id = -2.0 - w;
+      int slot = flag[i] == 3 ? -1 : find_slot(c->count_old, c->partner, k, i, id);
+      if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
+      double f[3], tr[3];
+      double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ri, mi, shear, f, tr);
+      tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, id, shear);
+      double ft[3] = {f[0] - fn * nrm[0], f[1] - fn * nrm[1], f[2] - fn * nrm[2]};
+      double nxft[3];
+      cross3(nxft, nrm, ft);
+      for (int a = 0; a < 3; a++) {
+        force[3 * i + a] += f[a];
+        torque[3 * i + a] += -ri * nxft[a] + tr[a];
+      }
+      // the reaction on the wall: -f at the contact point, and -tr
+      double t[3];
+      cross3(t, arm, f);
+      for (int a = 0; a < 3; a++) {
+        tally->reaction[a] -= f[a];
+        tally->reaction[3 + a] -= t[a] + tr[a];
+      }
+      tally->wall_normal[w] += fn;
+      touching[i] += 1;
+      tally->contacts += 1;
+      if (dn / ri > tally->max_overlap) tally->max_overlap = dn / ri;
+    }
+  }
 }
 
 static void compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
@@ -890,121 +1063,66 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   if (use_masks && (!s->have_wall_mask || moved + wall_displacement(s, d) > 0.5 * s->skin)) {
     build_wall_masks(s, m, d, pos, radius, flag);
   }
-  memset(s->force, 0, sizeof(double) * 3 * n);
-  memset(s->torque, 0, sizeof(double) * 3 * n);
-  memset(contacts, 0, sizeof(double) * n);
   memset(wall_normal, 0, sizeof(double) * s->nwall);
   memset(count_new, 0, sizeof(double) * n);
+  Pass pass = {s, m, d, dt, pos, vel, omega, radius, flag, count_old, partner, shear_old, count_new, partner_new,
+               shear_new, use_masks,
+               {s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling, s->cap_spring_only},
+               {s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling, s->cap_spring_only},
+               {0}, {0}, NULL};
+  mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, pass.body_vel, 0);  // (angular, linear) at xpos, world axes
+  memcpy(pass.body_pos, d->xpos + 3 * s->body, sizeof(double) * 3);
+  int threads = s->threads;
+  Tally tally[MAX_THREADS];
+  memset(tally, 0, sizeof(tally));
+#ifdef _OPENMP
+#pragma omp parallel num_threads(threads) if (threads > 1)
+#endif
+  {
+#ifdef _OPENMP
+    int t = omp_get_thread_num();
+#else
+    int t = 0;
+#endif
+    int i0 = (int)((long)n * t / threads), i1 = (int)((long)n * (t + 1) / threads);
+    // thread 0 sums into the step's own arrays, the others into theirs, added in thread order
+    double* force = t ? s->thread_force + 7 * (size_t)n * (t - 1) : s->force;
+    double* torque = t ? force + 3 * (size_t)n : s->torque;
+    double* touching = t ? force + 6 * (size_t)n : contacts;
+    memset(force, 0, sizeof(double) * 3 * n);
+    memset(torque, 0, sizeof(double) * 3 * n);
+    memset(touching, 0, sizeof(double) * n);
+    tally[t].wall_normal = s->thread_wall + (size_t)s->nwall * t;
+    memset(tally[t].wall_normal, 0, sizeof(double) * s->nwall);
+    pair_pass(&pass, i0, i1, force, torque, touching, &tally[t]);
+#ifdef _OPENMP
+#pragma omp barrier
+#endif
+    for (int u = 1; u < threads; u++) {  // reduce the particles i0..i1 over the other threads' sums
+      const double* other = s->thread_force + 7 * (size_t)n * (u - 1);
+      for (int i = i0; i < i1; i++) {
+        for (int a = 0; a < 3; a++) {
+          s->force[3 * i + a] += other[3 * i + a];
+          s->torque[3 * i + a] += other[3 * (size_t)n + 3 * i + a];
+        }
+        contacts[i] += other[6 * (size_t)n + i];
+      }
+    }
+    wall_pass(&pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
+  }
   double overflow = 0, max_overlap = 0, ncontact = 0;
-  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
-  Law pp = {s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling, s->cap_spring_only};
-  Law pw = {s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling, s->cap_spring_only};
-
-  // particle-particle
-  for (int i = 0; i < n; i++) {
-    if (flag[i] == 0) continue;
-    const double* xi = pos + 3 * i;
-    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
-    for (int q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++) {
-      int j = s->nbr[q];
-      if (flag[j] == 0) continue;
-      const double* xj = pos + 3 * j;
-      double rj = radius[j];
-      double dx[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      min_image(s, dx);
-      double dist2 = dot3(dx, dx), reach = ri + rj;
-      if (dist2 >= reach * reach || dist2 == 0) continue;
-      double dist = sqrt(dist2), dn = reach - dist;
-      double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
-      // surface velocities at the contact: v + w x (-r n) for i, v + w x (r n) for j
-      double wi[3], wj[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]},
-             cj[3] = {rj * nrm[0], rj * nrm[1], rj * nrm[2]};
-      cross3(wi, omega + 3 * i, ci);
-      cross3(wj, omega + 3 * j, cj);
-      double vrel[3], wrel[3];
-      for (int a = 0; a < 3; a++) {
-        vrel[a] = vel[3 * i + a] + wi[a] - vel[3 * j + a] - wj[a];
-        wrel[a] = omega[3 * i + a] - omega[3 * j + a];
-      }
-      double mj = four_thirds_pi * rj * rj * rj * s->density;
-      double reff = ri * rj / reach, meff = mi * mj / (mi + mj);
-      double shear[3] = {0, 0, 0};
-      int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(count_old, partner, k, i, (double)j);
-      if (slot >= 0) memcpy(shear, shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
-      double f[3], tr[3];
-      contact(&pp, dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
-      overflow += keep_history(k, count_new, partner_new, shear_new, i, (double)j, shear);
-      double ft[3] = {f[0] - dot3(f, nrm) * nrm[0], f[1] - dot3(f, nrm) * nrm[1], f[2] - dot3(f, nrm) * nrm[2]};
-      double nxft[3];
-      cross3(nxft, nrm, ft);
-      for (int a = 0; a < 3; a++) {
-        s->force[3 * i + a] += f[a];
-        s->force[3 * j + a] -= f[a];
-        s->torque[3 * i + a] += -ri * nxft[a] + tr[a];
-        s->torque[3 * j + a] += -rj * nxft[a] - tr[a];
-      }
-      contacts[i] += 1;
-      contacts[j] += 1;
-      ncontact += 1;
-      double rel = dn / (ri < rj ? ri : rj);
-      if (rel > max_overlap) max_overlap = rel;
-    }
-  }
-
-  // particle-wall: the walls move with the body
-  double bvel[6];
-  mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, bvel, 0);  // (angular, linear) at xpos, world axes
-  const double* bx = d->xpos + 3 * s->body;
   double total_force[3] = {0, 0, 0}, total_torque[3] = {0, 0, 0};
-  for (int i = 0; i < n; i++) {
-    if (flag[i] == 0) continue;
-    const double* xi = pos + 3 * i;
-    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
-    uint32_t mask = use_masks ? s->wall_mask[i] : 0xffffffffu;
-    for (int w = 0; w < s->nwall; w++) {
-      if (w < 32 && !(mask >> w & 1u)) continue;
-      int g = s->wall[w];
-      double nrm[3], distance;
-      if (!wall_distance(m, d, g, xi, ri, nrm, &distance)) continue;
-      double dn = ri - distance;
-      if (dn <= 0) continue;
-      double point[3] = {xi[0] - distance * nrm[0], xi[1] - distance * nrm[1], xi[2] - distance * nrm[2]};
-      double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
-      double wall_v[3], wi[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]};
-      cross3(wall_v, bvel, arm);
-      cross3(wi, omega + 3 * i, ci);
-      double vrel[3], wrel[3];
-      for (int a = 0; a < 3; a++) {
-        vrel[a] = vel[3 * i + a] + wi[a] - (bvel[3 + a] + wall_v[a]);
-        wrel[a] = omega[3 * i + a] - bvel[a];
-      }
-      double shear[3] = {0, 0, 0};
-      double id = -2.0 - w;
-      int slot = flag[i] == 3 ? -1 : find_slot(count_old, partner, k, i, id);
-      if (slot >= 0) memcpy(shear, shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
-      double f[3], tr[3];
-      double fn = contact(&pw, dt, nrm, dn, vrel, wrel, ri, mi, shear, f, tr);
-      overflow += keep_history(k, count_new, partner_new, shear_new, i, id, shear);
-      double ft[3] = {f[0] - fn * nrm[0], f[1] - fn * nrm[1], f[2] - fn * nrm[2]};
-      double nxft[3];
-      cross3(nxft, nrm, ft);
-      for (int a = 0; a < 3; a++) {
-        s->force[3 * i + a] += f[a];
-        s->torque[3 * i + a] += -ri * nxft[a] + tr[a];
-      }
-      // the reaction on the wall: -f at the contact point, and -tr
-      double t[3];
-      cross3(t, arm, f);
-      for (int a = 0; a < 3; a++) {
-        total_force[a] -= f[a];
-        total_torque[a] -= t[a] + tr[a];
-      }
-      wall_normal[w] += fn;
-      contacts[i] += 1;
-      ncontact += 1;
-      if (dn / ri > max_overlap) max_overlap = dn / ri;
+  for (int t = 0; t < threads; t++) {
+    overflow += tally[t].overflow;
+    ncontact += tally[t].contacts;
+    if (tally[t].max_overlap > max_overlap) max_overlap = tally[t].max_overlap;
+    for (int a = 0; a < 3; a++) {
+      total_force[a] += tally[t].reaction[a];
+      total_torque[a] += tally[t].reaction[3 + a];
     }
+    for (int w = 0; w < s->nwall; w++) wall_normal[w] += tally[t].wall_normal[w];
   }
+  const double* bx = pass.body_pos;
   for (int a = 0; a < 3; a++) state[H_WALL_FORCE + a] = total_force[a];
   state[H_OVERFLOW] += overflow;
   state[H_MAX_OVERLAP] = max_overlap;
@@ -1028,6 +1146,9 @@ static void advance(const mjModel* m, mjData* d, int instance) {
   const double* radius = state + s->off_radius;
   double* flag = state + s->off_flag;
   const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1)
+#endif
   for (int i = 0; i < n; i++) {
     if (flag[i] == 0) continue;
     double r = radius[i], mass = four_thirds_pi * r * r * r * s->density, inertia = 0.4 * mass * r * r;

@@ -581,8 +581,10 @@ static double wall_displacement(const Dem* s, const mjData* d) {
 }
 
 // the partners j > i of particle i closer than ri + rj + skin, ascending in j (so the force
-// sums do not depend on when the list was built), written to out (NULL: only counted)
-static int neighbours(const Dem* s, int i, const double* pos, const double* radius, const long* dims, int* out) {
+// sums do not depend on when the list was built), the first `room` written to out (NULL: only
+// counted); returns how many there are
+static int neighbours(const Dem* s, int i, const double* pos, const double* radius, const long* dims, int* out,
+                      int room) {
   if (s->cell_of[i] < 0) return 0;
   int id = s->cell_of[i];
   long cx = id % dims[0], cy = (id / dims[0]) % dims[1], cz = id / (dims[0] * dims[1]);
@@ -605,7 +607,7 @@ static int neighbours(const Dem* s, int i, const double* pos, const double* radi
           min_image(s, d);
           double reach = radius[i] + radius[j] + s->skin;
           if (dot3(d, d) >= reach * reach) continue;
-          if (out) {
+          if (out && count < room) {
             int at = count;
             while (at > 0 && out[at - 1] > j) {
               out[at] = out[at - 1];
@@ -704,12 +706,28 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     if (s->cell_of[i] >= 0) s->cell_items[cursor[s->cell_of[i]]++] = i;
   }
   free(cursor);
-  // two passes over the particles, in parallel: count each one's partners, then write them
   s->nbr_start[0] = 0;
+  if (s->threads == 1) {  // one pass, the list grown when a particle's partners do not fit
+    for (int i = 0; i < n; i++) {
+      int start = s->nbr_start[i];
+      int found = neighbours(s, i, pos, radius, dims, s->nbr + start, s->nbr_cap - start);
+      if (start + found > s->nbr_cap) {
+        int cap = 2 * (start + found) + 64;
+        int* grown = realloc(s->nbr, sizeof(int) * cap);
+        if (!grown) return -2;
+        s->nbr = grown;
+        s->nbr_cap = cap;
+        neighbours(s, i, pos, radius, dims, s->nbr + start, s->nbr_cap - start);
+      }
+      s->nbr_start[i + 1] = start + found;
+    }
+    return 0;
+  }
+  // two passes in parallel: count each particle's partners, then write them
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1)
+#pragma omp parallel for schedule(static) num_threads(s->threads)
 #endif
-  for (int i = 0; i < n; i++) s->nbr_start[i + 1] = neighbours(s, i, pos, radius, dims, NULL);
+  for (int i = 0; i < n; i++) s->nbr_start[i + 1] = neighbours(s, i, pos, radius, dims, NULL, 0);
   for (int i = 0; i < n; i++) s->nbr_start[i + 1] += s->nbr_start[i];
   if (s->nbr_start[n] > s->nbr_cap) {
     int cap = s->nbr_start[n] + s->nbr_start[n] / 4 + 16;
@@ -719,9 +737,11 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     s->nbr_cap = cap;
   }
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1)
+#pragma omp parallel for schedule(static) num_threads(s->threads)
 #endif
-  for (int i = 0; i < n; i++) neighbours(s, i, pos, radius, dims, s->nbr + s->nbr_start[i]);
+  for (int i = 0; i < n; i++) {
+    neighbours(s, i, pos, radius, dims, s->nbr + s->nbr_start[i], s->nbr_start[i + 1] - s->nbr_start[i]);
+  }
   return 0;
 }
 
@@ -907,9 +927,11 @@ typedef struct {
 } Tally;
 
 // particle-particle contacts of the particles i0..i1 (with their partners j > i)
-static void pair_pass(const Pass* c, int i0, int i1, double* force, double* torque, double* touching, Tally* tally) {
+static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
+                      double* restrict touching, Tally* tally) {
   const Dem* s = c->s;
-  const double *pos = c->pos, *vel = c->vel, *omega = c->omega, *radius = c->radius, *flag = c->flag;
+  const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
+               *restrict radius = c->radius, *restrict flag = c->flag;
   int k = s->k;
   const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
   for (int i = i0; i < i1; i++) {
@@ -964,9 +986,11 @@ static void pair_pass(const Pass* c, int i0, int i1, double* force, double* torq
 }
 
 // particle-wall contacts of the particles i0..i1: the walls move with the body
-static void wall_pass(const Pass* c, int i0, int i1, double* force, double* torque, double* touching, Tally* tally) {
+static void wall_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
+                      double* restrict touching, Tally* tally) {
   const Dem* s = c->s;
-  const double *pos = c->pos, *vel = c->vel, *omega = c->omega, *radius = c->radius, *flag = c->flag;
+  const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
+               *restrict radius = c->radius, *restrict flag = c->flag;
   const double *bvel = c->body_vel, *bx = c->body_pos;
   int k = s->k;
   const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
@@ -1018,6 +1042,37 @@ static void wall_pass(const Pass* c, int i0, int i1, double* force, double* torq
       if (dn / ri > tally->max_overlap) tally->max_overlap = dn / ri;
     }
   }
+}
+
+// one thread's share of a step: its particles' pair contacts, the other threads' sums added to
+// its particles, then its particles' wall contacts
+static void step_share(Dem* s, const Pass* pass, double* contacts, Tally* tally, int t, int threads) {
+  int n = s->n;
+  int i0 = (int)((long)n * t / threads), i1 = (int)((long)n * (t + 1) / threads);
+  // thread 0 sums into the step's own arrays, the others into theirs, added in thread order
+  double* force = t ? s->thread_force + 7 * (size_t)n * (t - 1) : s->force;
+  double* torque = t ? force + 3 * (size_t)n : s->torque;
+  double* touching = t ? force + 6 * (size_t)n : contacts;
+  memset(force, 0, sizeof(double) * 3 * n);
+  memset(torque, 0, sizeof(double) * 3 * n);
+  memset(touching, 0, sizeof(double) * n);
+  tally[t].wall_normal = s->thread_wall + (size_t)s->nwall * t;
+  memset(tally[t].wall_normal, 0, sizeof(double) * s->nwall);
+  pair_pass(pass, i0, i1, force, torque, touching, &tally[t]);
+#ifdef _OPENMP
+#pragma omp barrier
+#endif
+  for (int u = 1; u < threads; u++) {  // reduce the particles i0..i1 over the other threads' sums
+    const double* other = s->thread_force + 7 * (size_t)n * (u - 1);
+    for (int i = i0; i < i1; i++) {
+      for (int a = 0; a < 3; a++) {
+        s->force[3 * i + a] += other[3 * i + a];
+        s->torque[3 * i + a] += other[3 * (size_t)n + 3 * i + a];
+      }
+      contacts[i] += other[6 * (size_t)n + i];
+    }
+  }
+  wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
 }
 
 static void compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
@@ -1075,40 +1130,13 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   int threads = s->threads;
   Tally tally[MAX_THREADS];
   memset(tally, 0, sizeof(tally));
+  if (threads == 1) {
+    step_share(s, &pass, contacts, tally, 0, 1);
+  } else {
 #ifdef _OPENMP
-#pragma omp parallel num_threads(threads) if (threads > 1)
+#pragma omp parallel num_threads(threads)
+    step_share(s, &pass, contacts, tally, omp_get_thread_num(), threads);
 #endif
-  {
-#ifdef _OPENMP
-    int t = omp_get_thread_num();
-#else
-    int t = 0;
-#endif
-    int i0 = (int)((long)n * t / threads), i1 = (int)((long)n * (t + 1) / threads);
-    // thread 0 sums into the step's own arrays, the others into theirs, added in thread order
-    double* force = t ? s->thread_force + 7 * (size_t)n * (t - 1) : s->force;
-    double* torque = t ? force + 3 * (size_t)n : s->torque;
-    double* touching = t ? force + 6 * (size_t)n : contacts;
-    memset(force, 0, sizeof(double) * 3 * n);
-    memset(torque, 0, sizeof(double) * 3 * n);
-    memset(touching, 0, sizeof(double) * n);
-    tally[t].wall_normal = s->thread_wall + (size_t)s->nwall * t;
-    memset(tally[t].wall_normal, 0, sizeof(double) * s->nwall);
-    pair_pass(&pass, i0, i1, force, torque, touching, &tally[t]);
-#ifdef _OPENMP
-#pragma omp barrier
-#endif
-    for (int u = 1; u < threads; u++) {  // reduce the particles i0..i1 over the other threads' sums
-      const double* other = s->thread_force + 7 * (size_t)n * (u - 1);
-      for (int i = i0; i < i1; i++) {
-        for (int a = 0; a < 3; a++) {
-          s->force[3 * i + a] += other[3 * i + a];
-          s->torque[3 * i + a] += other[3 * (size_t)n + 3 * i + a];
-        }
-        contacts[i] += other[6 * (size_t)n + i];
-      }
-    }
-    wall_pass(&pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
   }
   double overflow = 0, max_overlap = 0, ncontact = 0;
   double total_force[3] = {0, 0, 0}, total_torque[3] = {0, 0, 0};

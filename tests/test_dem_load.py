@@ -46,7 +46,8 @@ def test_periodic_trough_wraps_and_keeps_the_travel():
     assert dem.config(scene.model, dem.instance_of(scene.model))["periodic"]
     sim = Simulation(scene)
     record = sim.run(0.6)
-    assert model.reentered > 0                                # particles crossed the seam
+    assert model.summary()["particles_reentered"] > 0         # particles crossed the seam
+    assert model.reentered == 0                               # the engine wrapped them, not Python
     # two estimators of the bed's mean velocity: the travel of every particle (its position
     # plus what the wraps added) over the time, and the mean of the velocity signal; they agree
     # only if no wrap lost or added a trough length

@@ -59,6 +59,8 @@ ARENA_BASE = 16 << 20        # [bytes] mjData arena: base ...
 ARENA_PER_PARTICLE = 16 << 10  # ... plus this per particle (contacts and constraint rows of a dense bed)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
 SETTLE_VERSION = 3        # part of the settled-bed cache key: raise it when the settling changes
+# header slots of the native engine's probes (dem_engine.c, H_P_*)
+HEADER_VELOCITY, HEADER_OUTSIDE, HEADER_PASSED, HEADER_FLIGHT, HEADER_WRAPS = 18, 19, 20, 21, 22
 
 
 @register("bulk_load")
@@ -217,6 +219,10 @@ class BulkLoad(ForceModel):
             "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
             "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
             "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"], "threads": str(int(p["threads"])),
+            # the probes, computed by the engine: the bottom, the section, a flight
+            "probe_geom": bottom.name,
+            "probe": f"{length - p['section_m']!r} {FELL_OFF!r} {TOUCH_STEPS} {FLIGHT_RISE!r} "
+                     f"{1 if p['feed'] == 'periodic' else 0}",
         }}
         if self.periodic:
             instance.config = dict(instance.config, periodic=" ".join(
@@ -388,6 +394,11 @@ class BulkLoad(ForceModel):
         self.initial_frame = (frame[0].copy(), frame[1].copy())
         self.values = (0.0, 0.0, 0.0, 0.0, 0.0)
         self.velocity = 0.0
+        if self.engine == "dem":                      # the engine's probes start from here
+            bed = self.dem
+            bed.along[:], bed.touch_height[:] = x[:, 0], x[:, 2]
+            bed.travel[:] = bed.last_touch[:] = bed.rise[:] = 0.0
+            bed.header[HEADER_VELOCITY:HEADER_WRAPS + 1] = 0.0
 
     def _settle(self, data: mujoco.MjData) -> None:
         """Drop the poured bed with no excitation until it rests (cached on disk). The run
@@ -497,16 +508,11 @@ class BulkLoad(ForceModel):
         return x, vel @ axes, (origin, axes)
 
     def apply(self, data: mujoco.MjData) -> None:
+        if self.engine == "dem":
+            self._apply_engine(data)
+            return
         x, v, frame = self._relative(data)
         along = x[:, 0]
-        if getattr(self, "periodic", False):           # wrapped by the engine: keep the travel
-            jump = along - self.previous_x
-            wrapped = np.abs(jump) > self.length / 2
-            if wrapped.any():
-                shift = np.where(wrapped, -np.sign(jump) * self.length, 0.0)
-                self.offset += shift
-                self.reentered += int(wrapped.sum())
-                self.previous_x = self.previous_x - shift    # the previous position on the same image
         crossed = (self.previous_x < self.section) != (along < self.section)
         if crossed.any():
             forward = np.sign(along - self.previous_x)
@@ -526,15 +532,34 @@ class BulkLoad(ForceModel):
         else:
             self.velocity = float(v[:, 0].mean())
         if self.steps % self.snapshot_every == 0:
-            live = ~self.parked
-            self.snap_time.append(data.time)
-            self.snap_x.append((along + self.offset).astype(np.float32))
-            self.snap_z.append(np.where(live, x[:, 2], np.nan).astype(np.float32))
-            self.snap_local.append(along.astype(np.float32))
-            self.snap_vz.append(self.velocities[:, 2].astype(np.float32))   # world vertical velocity
-            # world positions and velocity along the trough, for rerun
-            self.frames.append((data.time, self.positions.astype(np.float32), v[:, 0].astype(np.float32)))
+            self._snapshot(data, x, v, along + self.offset)
         self.steps += 1
+
+    def _apply_engine(self, data: mujoco.MjData) -> None:
+        """The native engine measures every step itself (mean velocity, section, flights, what
+        left the trough); Python acts only when a particle is to be fed back, and at snapshots."""
+        bed = self.dem
+        if bed.header[HEADER_OUTSIDE] > 0:
+            x, _, frame = self._relative(data)
+            out = ~self.parked & self._outside(x)
+            if out.any():
+                self._reenter(np.flatnonzero(out), x, frame, data)
+        self.velocity = float(bed.header[HEADER_VELOCITY])
+        if self.steps % self.snapshot_every == 0:
+            x, v, _ = self._relative(data)
+            self._snapshot(data, x, v, x[:, 0] + self.offset + bed.travel)
+        self.steps += 1
+
+    def _snapshot(self, data, x: np.ndarray, v: np.ndarray, travel: np.ndarray) -> None:
+        """Every particle's travel, position and height now (trough frame), its vertical velocity
+        (world), and for rerun its world position and velocity along the trough."""
+        live = ~self.parked
+        self.snap_time.append(data.time)
+        self.snap_x.append(travel.astype(np.float32))
+        self.snap_z.append(np.where(live, x[:, 2], np.nan).astype(np.float32))
+        self.snap_local.append(x[:, 0].astype(np.float32))
+        self.snap_vz.append(self.velocities[:, 2].astype(np.float32))
+        self.frames.append((data.time, self.positions.astype(np.float32), v[:, 0].astype(np.float32)))
 
     def _outside(self, x: np.ndarray) -> np.ndarray:
         """Particles past the discharge end (or, periodic feed, the inlet end), below the bottom or
@@ -552,9 +577,10 @@ class BulkLoad(ForceModel):
     def observe(self, data: mujoco.MjData) -> None:
         """Contact probes after the solve: share of particles touching nothing, bottom force."""
         if self.engine == "dem":
-            self._landings(self.dem.contacts > 0)
-            normal = float(self.dem.wall_normal[self.bottom_walls].sum())
-            self.values = (self.velocity, float(self.flight_steps), normal, self.passed, float(self.reentered))
+            bed = self.dem
+            normal = float(bed.wall_normal[self.bottom_walls].sum())
+            self.values = (self.velocity, float(bed.header[HEADER_FLIGHT]), normal, float(bed.header[HEADER_PASSED]),
+                           float(self.reentered + bed.header[HEADER_WRAPS]))
             return
         normal = 0.0
         if data.ncon:
@@ -628,6 +654,7 @@ class BulkLoad(ForceModel):
             self.positions[i] = origin + axes @ target
             if self.engine == "dem":
                 self.dem.flag[i] = 3.0                      # its contacts are new ones
+                self.dem.along[i] = target[0]               # no crossing of the section for the engine
             if not keep_velocity:
                 self._stop(i)
                 if self.moving_trough:
@@ -661,8 +688,9 @@ class BulkLoad(ForceModel):
         return self.values
 
     def summary(self) -> dict:
+        reentered = self.reentered + (int(self.dem.header[HEADER_WRAPS]) if self.engine == "dem" else 0)
         return {"load_count": self.n, "load_mass_kg": self.total_mass, "load_shape": self.p["shape"],
-                "load_feed": self.p["feed"], "load_engine": self.engine, "particles_reentered": self.reentered}
+                "load_feed": self.p["feed"], "load_engine": self.engine, "particles_reentered": reentered}
 
 
 # -- shapes ------------------------------------------------------------------------------------

@@ -23,11 +23,12 @@ PLUGIN = "vibro.dem"
 HEADER_FIELDS = {  # header slots of the state (dem_engine.c, enum H_*)
     "a0": slice(0, 3), "a1": slice(3, 6), "omega": 6, "phase": 7, "steps": 8, "overflow": 9,
     "rebuilds": 10, "max_overlap": 11, "contacts": 12, "wall_force": slice(13, 16), "version": 16, "bank": 17,
+    "probe_velocity": 18, "probe_outside": 19, "probe_passed": 20, "probe_flight": 21, "probe_wraps": 22,
 }
 ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
               "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
               "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
-              "tangential_cap", "periodic", "threads")
+              "tangential_cap", "periodic", "threads", "probe_geom", "probe")
 _registered = False
 
 
@@ -67,7 +68,7 @@ def require_engine(where: str) -> None:
             "(`python -m pip install -e .`; it was skipped if VIBRO_NO_NATIVE was set), or use load.engine=mujoco")
     import mujoco
 
-    built = _layout_function()(1, 1, 0, (ctypes.c_int * 16)())
+    built = _layout_function()(1, 1, 0, (ctypes.c_int * 21)())
     if built != mujoco.mj_version():
         raise SceneError(
             f"{where}: the native particle engine was compiled against MuJoCo {built} but MuJoCo "
@@ -89,7 +90,10 @@ class Engine:
     pos, vel, omega (n, 3) [m, m/s, rad/s] world frame; quat (n, 4); radius (n,) [m]; flag (n,)
     (0 parked, 1 active, 3 active with its contact history cleared at the next step);
     contacts (n,) contacts of the last step; wall_normal (nwall,) normal force on each wall geom
-    [N]; walls: their geom ids; header: the raw header.
+    [N]; walls: their geom ids; header: the raw header. The probes' per-particle state (config
+    probe_geom): along (n,) position along the trough at the last step [m], travel (n,) length
+    added by periodic wraps [m], last_touch (n,) step of the last contact, rise (n,) and
+    touch_height (n,) [m].
     """
 
     instance: int
@@ -105,6 +109,11 @@ class Engine:
     contacts: np.ndarray
     wall_normal: np.ndarray
     header: np.ndarray
+    along: np.ndarray
+    travel: np.ndarray
+    last_touch: np.ndarray
+    rise: np.ndarray
+    touch_height: np.ndarray
 
     @property
     def mass(self) -> np.ndarray:
@@ -184,7 +193,7 @@ def engine(model, data, instance: int | None = None) -> Engine:
     walls = wall_geoms(model, body)
     n = int(config_number(model, instance, "count", 0))
     k = int(config_number(model, instance, "max_contacts", 16))
-    off = (ctypes.c_int * 16)()
+    off = (ctypes.c_int * 21)()
     _layout_function()(n, k, len(walls), off)
     if off[15] != model.plugin_statenum[instance]:
         raise RuntimeError(f"vibro.dem: state layout {off[15]} != {model.plugin_statenum[instance]} slots")
@@ -194,7 +203,9 @@ def engine(model, data, instance: int | None = None) -> Engine:
         pos=state[off[2]:off[3]].reshape(n, 3), quat=state[off[3]:off[4]].reshape(n, 4),
         vel=state[off[4]:off[5]].reshape(n, 3), omega=state[off[5]:off[6]].reshape(n, 3),
         radius=state[off[6]:off[7]], flag=state[off[7]:off[8]], contacts=state[off[8]:off[9]],
-        wall_normal=state[off[1]:off[2]], header=state[:off[0]])
+        wall_normal=state[off[1]:off[2]], header=state[:off[0]],
+        along=state[off[16]:off[16] + n], travel=state[off[17]:off[17] + n], last_touch=state[off[18]:off[18] + n],
+        rise=state[off[19]:off[19] + n], touch_height=state[off[20]:off[20] + n])
 
 
 # -- time step -----------------------------------------------------------------------------------

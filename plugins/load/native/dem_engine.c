@@ -37,7 +37,9 @@
 //   wall_normal[nwall]  normal force on each wall geom, last compute [N]
 //   then, per particle (structure of arrays): pos[3N], quat[4N], vel[3N], omega[3N], radius[N],
 //   flag[N] (0 parked, 1 active, 3 active with its contact history to be cleared),
-//   contacts[N] (contacts this step), and two banks of contact history, the current one named
+//   contacts[N] (contacts this step), the probes' per-particle state (along[N]: position along
+//   the trough at the last step, travel[N]: length added by periodic wraps, last_touch[N]: step
+//   of the last contact, rise[N], touch_height[N]: height above that contact's), and two banks of contact history, the current one named
 //   by header[H_BANK]: count[N], partner[K N] (j >= 0: particle j > i, -2 - w: wall w),
 //   shear[3 K N]. `compute` reads the current bank and writes the other; `advance` swaps them.
 // Contact lists, forces and cells are plugin data, rebuilt from the state when needed.
@@ -72,14 +74,20 @@ enum {
   H_WALL_FORCE = 13,   // total force of the particles on the walls, last compute (3)
   H_VERSION = 16,      // mjVERSION_HEADER the engine was compiled against
   H_BANK = 17,         // which history bank is current (0 or 1)
-  HEADER = 20
+  // probes of the transport (config probe_geom), in the frame of that box's top face
+  H_P_VELOCITY = 18,   // mean velocity of the active particles along it, relative to it [m/s]
+  H_P_OUTSIDE = 19,    // active particles outside the trough (past its ends, below it, beside it)
+  H_P_PASSED = 20,     // mass through the section, net downstream (whole run) [kg]
+  H_P_FLIGHT = 21,     // particle-steps in flight, counted on landing (whole run)
+  H_P_WRAPS = 22,      // passes through the periodic boundary (whole run)
+  HEADER = 32
 };
 
 static const char* kAttributes[] = {
   "count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
   "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
   "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
-  "tangential_cap", "periodic", "threads",
+  "tangential_cap", "periodic", "threads", "probe_geom", "probe",
 };
 #define NATTR ((int)(sizeof(kAttributes) / sizeof(kAttributes[0])))
 
@@ -106,7 +114,11 @@ typedef struct {
   double pp_estar, pp_gstar, pp_beta, pw_estar, pw_gstar, pw_beta;
   // state layout (offsets into the instance's state)
   int off_wall, off_pos, off_quat, off_vel, off_omega, off_radius, off_flag, off_contacts,
-      off_count[2], off_partner[2], off_shear[2], nstate;
+      off_along, off_travel, off_last, off_rise, off_touch_height, off_count[2], off_partner[2], off_shear[2], nstate;
+  // probes
+  int probe;                              // the box geom whose top face is the trough bottom; -1: none
+  double section, fell_off, touch_steps, flight_rise, behind;
+  double *p_along, *p_height;             // this step's position along the trough and height (scratch)
   // scratch, rebuilt from the state
   double *force, *torque;                 // 3N each
   int *nbr_start, *nbr;                   // CSR neighbour list (j > i)
@@ -173,7 +185,12 @@ static void layout(Dem* s, int nwall) {
   s->off_radius = s->off_omega + 3 * n;
   s->off_flag = s->off_radius + n;
   s->off_contacts = s->off_flag + n;
-  int at = s->off_contacts + n;
+  s->off_along = s->off_contacts + n;
+  s->off_travel = s->off_along + n;
+  s->off_last = s->off_travel + n;
+  s->off_rise = s->off_last + n;
+  s->off_touch_height = s->off_rise + n;
+  int at = s->off_touch_height + n;
   for (int b = 0; b < 2; b++) {
     s->off_count[b] = at;
     s->off_partner[b] = at + n;
@@ -279,6 +296,8 @@ static void release(Dem* s) {
   free(s->cell_items);
   free(s->wall_mask);
   free(s->thread_force);
+  free(s->p_along);
+  free(s->p_height);
   free(s->thread_wall);
   free(s);
 }
@@ -296,13 +315,15 @@ static int allocate(Dem* s) {
   s->cell_items = zalloc((size_t)n, sizeof(int));
   s->wall_mask = zalloc((size_t)n, sizeof(uint32_t));
   s->thread_force = zalloc(7 * (size_t)n * (s->threads - 1), sizeof(double));
+  s->p_along = zalloc((size_t)n, sizeof(double));
+  s->p_height = zalloc((size_t)n, sizeof(double));
   s->thread_wall = zalloc((size_t)(s->nwall ? s->nwall : 1) * s->threads, sizeof(double));
   s->cell_cap = 0;
   s->cell_start = NULL;
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
           s->built_pos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force &&
-          s->thread_wall) ? 0 : -1;
+          s->thread_wall && s->p_along && s->p_height) ? 0 : -1;
 }
 
 
@@ -360,6 +381,27 @@ static Dem* configure(const mjModel* m, int instance) {
     goto fail;
   }
   s->cap_spring_only = cap && !strcmp(cap, "spring");
+  s->probe = -1;
+  const char* probe = mj_getPluginConfig(m, instance, "probe_geom");
+  if (probe && probe[0]) {
+    s->probe = mj_name2id(m, mjOBJ_GEOM, probe);
+    if (s->probe < 0 || m->geom_type[s->probe] != mjGEOM_BOX) {
+      mju_warning("%s: config probe_geom=%s must name a box geom (the trough bottom)", PLUGIN_NAME, probe);
+      goto fail;
+    }
+    double values[5] = {0, 0.05, 10, 0.01, 0};
+    if (attr_vector(m, instance, "probe", values, 5) < 0) {
+      mju_warning("%s: config probe must be five numbers: section (m from the inlet), fell-off margin (m), "
+                  "steps without contact that make a flight, rise / radius of a flight, 1 to count the inlet "
+                  "end as outside", PLUGIN_NAME);
+      goto fail;
+    }
+    s->section = values[0];
+    s->fell_off = values[1];
+    s->touch_steps = values[2];
+    s->flight_rise = values[3];
+    s->behind = values[4];
+  }
   double threads = attr_double(m, instance, "threads", 1);
   if (!(threads >= 1 && threads <= MAX_THREADS) || threads != floor(threads)) {
     mju_warning("%s: config threads=%g must be a whole number in 1..%d", PLUGIN_NAME, threads, MAX_THREADS);
@@ -452,14 +494,15 @@ static inline void min_image(const Dem* s, double* d) {
   }
 }
 
-// a position brought back into the period [0, L) along its axis
-static inline void wrap(const Dem* s, double* p) {
-  if (!s->periodic) return;
+// a position brought back into the period [0, L) along its axis; returns the length taken off
+static inline double wrap(const Dem* s, double* p) {
+  if (!s->periodic) return 0;
   const double* a = s->pbasis;
   double along = (p[0] - s->porigin[0]) * a[0] + (p[1] - s->porigin[1]) * a[1] + (p[2] - s->porigin[2]) * a[2];
-  if (along >= 0 && along < s->plen) return;
+  if (along >= 0 && along < s->plen) return 0;
   double shift = s->plen * floor(along / s->plen);
   for (int k = 0; k < 3; k++) p[k] -= shift * a[k];
+  return shift;
 }
 
 static uint64_t splitmix(uint64_t* x) {
@@ -1044,6 +1087,76 @@ static void wall_pass(const Pass* c, int i0, int i1, double* restrict force, dou
   }
 }
 
+// The probes' figures of this step in the trough frame (the probe box's top face, x from its
+// inlet end): the mean velocity along the trough relative to it and the particles outside it go
+// to the header; each particle's position along it and height wait in scratch for `advance`.
+static void measure(Dem* s, const mjModel* m, const mjData* d, mjtNum* state) {
+  int n = s->n, g = s->probe;
+  const double *pos = state + s->off_pos, *vel = state + s->off_vel, *flag = state + s->off_flag,
+               *radius = state + s->off_radius;
+  const double* R = d->geom_xmat + 9 * g;
+  const double* h = m->geom_size + 3 * g;
+  const double* c = d->geom_xpos + 3 * g;
+  double origin[3], gvel[6];
+  for (int a = 0; a < 3; a++) origin[a] = c[a] - R[3 * a] * h[0] + R[3 * a + 2] * h[2];
+  mj_objectVelocity(m, d, mjOBJ_GEOM, g, gvel, 0);  // (angular, linear) at the box's centre
+  double length = 2 * h[0], width = 2 * h[1];
+  double sum = 0, outside = 0;
+  int live = 0;
+  for (int i = 0; i < n; i++) {
+    if (flag[i] == 0) continue;
+    const double* p = pos + 3 * i;
+    double r[3] = {p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]};
+    double x = R[0] * r[0] + R[3] * r[1] + R[6] * r[2];
+    double y = R[1] * r[0] + R[4] * r[1] + R[7] * r[2];
+    double z = R[2] * r[0] + R[5] * r[1] + R[8] * r[2];
+    double arm[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, spin[3];
+    cross3(spin, gvel, arm);
+    double v[3] = {vel[3 * i] - gvel[3] - spin[0], vel[3 * i + 1] - gvel[4] - spin[1],
+                   vel[3 * i + 2] - gvel[5] - spin[2]};
+    sum += R[0] * v[0] + R[3] * v[1] + R[6] * v[2];
+    live++;
+    s->p_along[i] = x;
+    s->p_height[i] = z;
+    double top = radius[i];
+    if (x > length + top || (s->behind && x < -top) || z < -s->fell_off || fabs(y) > width / 2 + s->fell_off) {
+      outside += 1;
+    }
+  }
+  state[H_P_VELOCITY] = live ? sum / live : 0.0;
+  state[H_P_OUTSIDE] = outside;
+}
+
+// The probes' bookkeeping, once a step (in `advance`, before the particles move): mass through
+// the section, flights ended by a contact of this step, each particle's last position.
+static void count(Dem* s, mjtNum* state) {
+  int n = s->n;
+  const double *flag = state + s->off_flag, *radius = state + s->off_radius, *contacts = state + s->off_contacts;
+  double *along = state + s->off_along, *last = state + s->off_last, *rise = state + s->off_rise,
+         *touch_height = state + s->off_touch_height;
+  double step = state[H_STEPS], passed = 0, flight = 0;
+  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
+  for (int i = 0; i < n; i++) {
+    if (flag[i] == 0) continue;
+    double x = s->p_along[i], z = s->p_height[i];
+    if ((along[i] < s->section) != (x < s->section)) {
+      double mass = four_thirds_pi * radius[i] * radius[i] * radius[i] * s->density;
+      passed += x > along[i] ? mass : -mass;
+    }
+    along[i] = x;
+    if (z - touch_height[i] > rise[i]) rise[i] = z - touch_height[i];
+    if (contacts[i] > 0) {  // landed, or still touching
+      double gap = step - last[i];
+      if (gap > s->touch_steps && rise[i] > s->flight_rise * radius[i]) flight += gap;
+      last[i] = step + 1;
+      rise[i] = 0;
+      touch_height[i] = z;
+    }
+  }
+  state[H_P_PASSED] += passed;
+  state[H_P_FLIGHT] += flight;
+}
+
 // one thread's share of a step: its particles' pair contacts, the other threads' sums added to
 // its particles, then its particles' wall contacts
 static void step_share(Dem* s, const Pass* pass, double* contacts, Tally* tally, int t, int threads) {
@@ -1158,6 +1271,7 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   if (m->body_dofnum[s->body] > 0 || m->body_weldid[s->body] != 0) {
     mj_applyFT(m, d, total_force, total_torque, bx, s->body, d->qfrc_passive);
   }
+  if (s->probe >= 0) measure(s, m, d, state);
   s->computed = 1;
 }
 
@@ -1174,8 +1288,12 @@ static void advance(const mjModel* m, mjData* d, int instance) {
   const double* radius = state + s->off_radius;
   double* flag = state + s->off_flag;
   const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
+  if (s->probe >= 0) count(s, state);
+  double* travel = state + s->off_travel;
+  double* along = state + s->off_along;
+  double wraps = 0;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1)
+#pragma omp parallel for schedule(static) reduction(+ : wraps) num_threads(s->threads) if (s->threads > 1)
 #endif
   for (int i = 0; i < n; i++) {
     if (flag[i] == 0) continue;
@@ -1187,7 +1305,12 @@ static void advance(const mjModel* m, mjData* d, int instance) {
       pos[3 * i + a] += vel[3 * i + a] * dt;
       wmag2 += omega[3 * i + a] * omega[3 * i + a];
     }
-    wrap(s, pos + 3 * i);
+    double shift = wrap(s, pos + 3 * i);
+    if (shift != 0) {  // the travel goes on; the last position on the new image
+      travel[i] += shift;
+      along[i] -= shift;
+      wraps += 1;
+    }
     if (wmag2 > 0) {  // q <- q + dt/2 (0, w) q (world axes), normalized
       const double* w = omega + 3 * i;
       double* q = quat + 4 * i;
@@ -1204,6 +1327,7 @@ static void advance(const mjModel* m, mjData* d, int instance) {
     }
     if (flag[i] == 3) flag[i] = 1;
   }
+  state[H_P_WRAPS] += wraps;
   state[H_BANK] = state[H_BANK] != 0 ? 0 : 1;
   state[H_STEPS] += 1;
   s->computed = 0;
@@ -1276,5 +1400,10 @@ int vibro_dem_layout(int n, int k, int nwall, int* out) {
   out[13] = s.off_partner[1];
   out[14] = s.off_shear[1];
   out[15] = s.nstate;
+  out[16] = s.off_along;
+  out[17] = s.off_travel;
+  out[18] = s.off_last;
+  out[19] = s.off_rise;
+  out[20] = s.off_touch_height;
   return mjVERSION_HEADER;
 }

@@ -36,6 +36,9 @@ from vibro.core.scene import from_spec, load  # noqa: E402
 from vibro.analysis.summary import simulate, versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "inertial_conveyor_loaded.xml"
+# the load on MuJoCo's contacts at 0.4 ms, as in the tables of docs/validation.md (the scene runs
+# the native engine; bench/dem_machines.py compares the two)
+MUJOCO_CONTACTS = ["load.engine=mujoco", "sim.timestep_s=0.0004"]
 CONFIGS = {"lab": None, "through_com": (30.0, 0.0, 0.151, 0.0)}   # (gamma, nu, xi10, eta10)
 
 
@@ -81,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     rows = []
     for config in args.configs:
-        row = run(config, args.seconds, args.settings)
+        row = run(config, args.seconds, MUJOCO_CONTACTS + args.settings)
         rows.append(row)
         print(f"{config}: rocking {row['machine']['rocking_amplitude_rad']:.2e} rad, "
               f"transport {row['load']['transport_velocity_mm_s']:.1f} mm/s, wall {row['wall_time_s']:.0f} s")

@@ -5,7 +5,8 @@ machine of scenes/em_feeder_50hz_loaded.xml is run for ``--seconds`` and the tro
 amplitude along the exciter axis, the response frequency and the transport figures are read.
 Beside each: the natural frequency of the working mode with the load's mass lumped rigidly
 onto the trough (``vibro modes`` of the machine with that mass added), and the amplitude of
-the machine carrying that rigid mass instead of particles (the lumped load of seed 000).
+the machine carrying that rigid mass instead of particles (the lumped load of seed 000). The load is on MuJoCo's contacts (load.engine=mujoco at 0.2 ms),
+as in the tables of docs/validation.md; bench/dem_machines.py compares the native engine.
 
     python bench/loaded_feeder.py [--seconds 1.5] [--counts 0 200 400 800]
 
@@ -31,7 +32,8 @@ from vibro.analysis.summary import simulate, versions  # noqa: E402
 
 LOADED = ROOT / "scenes" / "em_feeder_50hz_loaded.xml"
 BARE = ROOT / "scenes" / "em_feeder_50hz.xml"
-SETTINGS = ["sim.timestep_s=0.0002"]  # the loaded scene's step, for the bare machine too
+SETTINGS = ["sim.timestep_s=0.0002"]  # the step of MuJoCo's contacts, for the bare machine too
+MUJOCO_CONTACTS = ["load.engine=mujoco"] + SETTINGS  # the tables of docs/validation.md
 AXIS = np.array([np.cos(np.radians(20.0)), 0.0, np.sin(np.radians(20.0))])
 
 
@@ -63,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
             summary, _ = simulate(load(BARE, SETTINGS), args.seconds)
             mass = 0.0
         else:
-            summary, _ = simulate(load(LOADED, [f"load.count={count}"]), args.seconds)
+            summary, _ = simulate(load(LOADED, [f"load.count={count}"] + MUJOCO_CONTACTS), args.seconds)
             mass = summary["load"]["load_mass_kg"]
         rigid, _ = simulate(from_spec(with_rigid_mass(mass), BARE, SETTINGS), args.seconds)
         row = {"count": count, "load_mass_kg": mass,

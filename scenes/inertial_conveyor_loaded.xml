@@ -2,8 +2,10 @@
   The inertial conveyor of inertial_conveyor.xml (seed 001, the laboratory bench: resultant
   0.0625 m from the centre of mass) carrying a bulk load: 1000 spheres r = 7 mm +-10 %
   (2500 kg/m^3, 3.6 kg in all; mu = 0.5, e = 0.3), spread over the whole 1.5 x 0.3 m bottom
-  and fed periodically (what leaves the discharge end re-enters at the inlet). Time step
-  0.4 ms: a collision lasts 4 ms, a tenth of the 25 Hz period, as on the 50 Hz feeder.
+  and fed periodically (what leaves the discharge end re-enters at the inlet). Engine: the
+  native one (Hertz-Mindlin, E = 1e7 Pa, nu = 0.3) at 0.25 ms steps, under half the Rayleigh
+  time; MuJoCo's contacts with --set load.engine=mujoco --set sim.timestep_s=0.0004 (4 ms
+  collisions, a tenth of the 25 Hz period: the settings of the conveyor tables).
   The rotors start at 24.9 Hz (the unloaded machine's steady speed) so that the run skips
   the 13 s run-up; the suspension's transient has died out after about 2 s. The load acts
   back on the body through its contacts. Study: docs/validation.md, "Material on the
@@ -15,7 +17,9 @@
     <text name="vibro.sim.cone" data="elliptic"/>
     <text name="vibro.sim.solver" data="CG"/>
     <numeric name="vibro.sim.iterations" data="10"/>
-    <numeric name="vibro.sim.timestep_s" data="0.0004"/>
+    <numeric name="vibro.sim.timestep_s" data="0.00025"/>
+    <numeric name="vibro.load.youngs_modulus_pa" data="1e7"/>
+    <numeric name="vibro.load.poisson_ratio" data="0.3"/>
     <numeric name="vibro.sim.duration_s" data="6"/>
     <numeric name="vibro.motor1.initial_speed_hz" data="24.9"/>
     <numeric name="vibro.motor2.initial_speed_hz" data="24.9"/>

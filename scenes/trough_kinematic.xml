@@ -8,6 +8,9 @@
   poured over the first 100 mm of the bottom (bed about 3 diameters deep) and
   recirculated: what leaves the discharge end re-enters at the inlet.
 
+  Engine: MuJoCo's own contacts (load.engine=mujoco), the reference of the MuJoCo-contact bed;
+  scenes/trough_dem.xml is the same study on the native engine.
+
   Run settings (docs/validation.md, "A bed on the kinematic trough: convergence" and "Speed"):
   binary collisions of 1 ms (load.contact_time_s) resolved in 4 steps of 0.25 ms, where the
   transport velocity is converged in the step for sliding and hopping beds; Euler integration
@@ -47,6 +50,7 @@
     <numeric name="vibro.load.wall_restitution" data="0.5"/>
     <numeric name="vibro.load.fill_length_m" data="0.1"/>
     <numeric name="vibro.load.contact_time_s" data="0.001"/>
+    <text name="vibro.load.engine" data="mujoco"/>
     <text name="vibro.load.feed" data="recirculate"/>
 
     <text name="vibro.machine.exciter" data="drive"/>

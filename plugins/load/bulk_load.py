@@ -8,7 +8,9 @@ one of two engines (``engine``):
   the values mapped to MuJoCo by :mod:`vibro.plugins.load.contact_law`;
 - ``dem``: spheres in the native discrete-element engine ``vibro.dem`` (:mod:`vibro.plugins.load.dem`,
   Hertz-Mindlin as LIGGGHTS, with Young's modulus and Poisson's ratio), one plugin instance
-  attached to the trough body, whose boxes and planes are its walls.
+  attached to the trough body, whose boxes and planes are its walls;
+- ``auto`` (the default): ``dem`` for spheres on a trough whose walls are one body, else
+  ``mujoco``.
 
 Trough frame: the bottom geom (a box) gives it -- x along the box from its inlet end
 (-x face) to the discharge end (+x face), z normal to its top face, origin on that face
@@ -47,7 +49,7 @@ from vibro.errors import SceneError
 from vibro.core.params import Param
 
 SHAPES = ("sphere", "box", "clump", "grain")
-ENGINES = ("mujoco", "dem")
+ENGINES = ("auto", "dem", "mujoco")
 FEEDS = ("recirculate", "periodic", "batch")
 GRAIN_SHAPES = 8          # distinct convex grains in a load of shape "grain"
 LATTICE_FILL = 0.6        # share of the pour lattice's sites that hold a particle
@@ -92,8 +94,8 @@ class BulkLoad(ForceModel):
         Param("sections", "-", "equal sections along the trough of the profile along its length", 3.0,
               minimum=1.0),
         Param("bottom", "-", "box geom whose top face is the trough bottom", "trough_bottom", text=True),
-        Param("engine", "-", "contact engine: MuJoCo's contacts or the native DEM (spheres)", "mujoco",
-              choices=ENGINES),
+        Param("engine", "-", "contact engine: the native DEM, MuJoCo's contacts, or auto (dem for spheres on a "
+              "one-body trough, else mujoco)", "auto", choices=ENGINES),
         Param("youngs_modulus_pa", "Pa", "Young's modulus of the particles (engine dem)", 1e7, minimum=0.0,
               exclusive=True),
         Param("poisson_ratio", "-", "Poisson's ratio of the particles (engine dem), below 0.5", 0.3, minimum=-1.0,
@@ -123,7 +125,7 @@ class BulkLoad(ForceModel):
             raise SceneError(f"{self.source}: {self.name!r}: bottom={p['bottom']!r} must name a box geom "
                              "(the trough bottom)")
         timestep = _timestep(spec)
-        self.engine = p["engine"]
+        self.engine = _engine_for(spec, bottom, p["engine"], p["shape"])
         if self.engine == "dem":
             self._configure_engine(spec, bottom, timestep)
             return
@@ -755,6 +757,16 @@ def _timestep(spec: mujoco.MjSpec) -> float:
         if numeric.name == params.custom_name("sim", "timestep_s") and numeric.data[0] > 0:
             return float(numeric.data[0])
     return float(spec.option.timestep)
+
+
+def _engine_for(spec: mujoco.MjSpec, bottom, asked: str, shape: str) -> str:
+    """The engine of ``load.engine``: ``auto`` is the native one for spheres on a trough whose
+    walls are one body, MuJoCo's contacts for other shapes and for bottoms of moving parts."""
+    if asked != "auto":
+        return asked
+    body = _trough_body_of(spec, bottom)
+    moving_parts = any(g.contype or g.conaffinity for child in body.bodies for g in child.find_all(mujoco.mjtObj.mjOBJ_GEOM))
+    return "dem" if shape == "sphere" and not moving_parts else "mujoco"
 
 
 def _declared_engine(spec: mujoco.MjSpec, body):

@@ -20,7 +20,7 @@
 //   else Ft = -mu |Fn| xi / |xi| (sliding, xi rescaled to it); |Ft| never exceeds mu |Fn|
 //   (config tangential_cap=total), or, as LIGGGHTS does, the dashpot comes on top of a sticking
 //   spring (tangential_cap=spring),
-//   rolling torque -mu_r kn dn R* w_r/|w_r|.
+//   rolling torque -mu_r kn dn R* w_r/|w_r| without its part along the normal.
 //
 // Optionally periodic along one axis (config periodic = origin, axis, length, world frame): a
 // particle leaving the period re-enters at its other end, and contacts see across the seam
@@ -845,9 +845,11 @@ static double contact(const Law* law, double dt, const double* n, double dn, con
   rolling_torque[0] = rolling_torque[1] = rolling_torque[2] = 0;
   if (law->rolling > 0) {
     double wmag = sqrt(dot3(wrel, wrel));
-    if (wmag > 0) {
+    if (wmag > 0) {  // against the relative spin, less its part about the normal (no twisting torque)
       double scale = -law->rolling * kn * dn * reff / wmag;
       for (int a = 0; a < 3; a++) rolling_torque[a] = scale * wrel[a];
+      double twist = dot3(rolling_torque, n);
+      for (int a = 0; a < 3; a++) rolling_torque[a] -= twist * n[a];
     }
   }
   return fn;

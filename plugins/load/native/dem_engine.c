@@ -669,6 +669,7 @@ static int neighbours(const Dem* s, int i, const double* pos, const double* radi
 static int build_list(Dem* s, const double* pos, const double* radius, const double* flag) {
   int n = s->n;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  double mean[3] = {0, 0, 0}, square[3] = {0, 0, 0};
   int active = 0;
   double* u = s->coord;  // cell coordinates: the world's, or the period's frame (first one wrapped)
   for (int i = 0; i < n; i++) {
@@ -687,7 +688,17 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
       double x = u[3 * i + a];
       if (x < lo[a]) lo[a] = x;
       if (x > hi[a]) hi[a] = x;
+      mean[a] += x;
+      square[a] += x * x;
     }
+  }
+  // the grid spans the bulk (mean +- 4 standard deviations, within the extremes): particles
+  // far outside it (falling away, flung off) share its edge cells, so that a few of them do
+  // not blow up the grid or its cells
+  for (int a = 0; a < 3 && active; a++) {
+    double m = mean[a] / active, sd = sqrt(fmax(square[a] / active - m * m, 0));
+    if (m - 4 * sd > lo[a]) lo[a] = m - 4 * sd;
+    if (m + 4 * sd < hi[a]) hi[a] = m + 4 * sd;
   }
   if (s->periodic) {
     lo[0] = 0;

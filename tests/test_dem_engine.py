@@ -340,3 +340,15 @@ def test_two_threads_repeat_and_agree_with_one():
     assert np.array_equal(first, second)
     one, _ = run(1, 3000)
     assert np.allclose(one, first, rtol=1e-6, atol=1e-9)
+
+
+def test_a_flat_layer_builds_its_cells():
+    # every centre at one height: the cell grid is one cell thick, not none (150 centres at
+    # z = 0.102255 m sum to a mean a rounding below that height; that once gave no cells)
+    model = scene(150, '<geom type="plane" size="1 1 1"/>', timestep=2e-5, gravity=f"0 0 {-G}")
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    ix, iy = np.divmod(np.arange(150), 15)
+    bed.pos[:] = np.column_stack([ix * 2.1 * R, iy * 2.1 * R, np.full(150, 0.102255)])
+    mujoco.mj_step(model, data, nstep=10)
+    assert bed.value("rebuilds") >= 1 and np.all(np.isfinite(bed.pos))

@@ -716,7 +716,7 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
   for (;;) {
     long total = 1;
     for (int a = 0; a < 3; a++) {
-      dims[a] = (long)floor((hi[a] - lo[a]) / cell) + 1;
+      dims[a] = hi[a] > lo[a] ? (long)floor((hi[a] - lo[a]) / cell) + 1 : 1;  // a flat layer: one cell thick
       width[a] = cell;
     }
     if (s->periodic) {  // whole cells over the period; under three, one column (no double images)

@@ -265,16 +265,18 @@ def test_elastic_frictionless_bed_conserves_energy():
     assert worst < 1e-3 * scale
 
 
-def settled_bed(seed: int = 1):
-    model = scene(80, '<geom type="plane" size="1 1 1"/>' +
-                  '<geom type="box" size="0.001 0.02 0.02" pos="-0.011 0 0.02"/>'
-                  '<geom type="box" size="0.001 0.02 0.02" pos="0.011 0 0.02"/>',
-                  {"fill": "-0.01 -0.01 0 0.01 0.01 0.04", "radius_spread": 0.1, "seed": seed},
+def settled_bed(seed: int = 1, count: int = 80, half: float = 0.01, threads: int = 1, steps: int = 2000):
+    """Spheres dropped between two walls onto a floor, stirred, after ``steps`` steps."""
+    model = scene(count, '<geom type="plane" size="1 1 1"/>' +
+                  f'<geom type="box" size="0.001 0.02 {2 * half}" pos="{-half - 0.001} 0 {2 * half}"/>'
+                  f'<geom type="box" size="0.001 0.02 {2 * half}" pos="{half + 0.001} 0 {2 * half}"/>',
+                  {"fill": f"{-half} -0.01 0 {half} 0.01 {4 * half}", "radius_spread": 0.1, "seed": seed,
+                   "threads": threads},
                   timestep=2e-5, gravity=f"0 0 {-G}")
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)
     bed.vel[:] = np.random.default_rng(seed).normal(0, 0.05, bed.vel.shape)
-    mujoco.mj_step(model, data, nstep=2000)
+    mujoco.mj_step(model, data, nstep=steps)
     return model, data
 
 
@@ -322,23 +324,15 @@ def test_bed_shows_in_the_viewer_scene():
 def test_two_threads_repeat_and_agree_with_one():
     # threads split the particles between them and add their sums in a fixed order: a run
     # repeats bit for bit at a given thread count, and differs from one thread by rounding only
-    def run(threads: int, steps: int):
-        model = scene(300, '<geom type="plane" size="1 1 1"/>' +
-                      '<geom type="box" size="0.001 0.02 0.03" pos="-0.021 0 0.03"/>'
-                      '<geom type="box" size="0.001 0.02 0.03" pos="0.021 0 0.03"/>',
-                      {"fill": "-0.02 -0.01 0 0.02 0.01 0.06", "radius_spread": 0.1, "threads": threads},
-                      timestep=2e-5, gravity=f"0 0 {-G}")
-        data = mujoco.MjData(model)
-        bed = dem.engine(model, data)
-        bed.vel[:] = np.random.default_rng(4).normal(0, 0.05, bed.vel.shape)
-        mujoco.mj_step(model, data, nstep=steps)
-        return data.plugin_state.copy(), bed
+    def run(threads: int):
+        model, data = settled_bed(seed=4, count=300, half=0.02, threads=threads, steps=3000)
+        return data.plugin_state.copy(), dem.engine(model, data)
 
-    first, bed = run(2, 3000)
-    second, _ = run(2, 3000)
+    first, bed = run(2)
+    second, _ = run(2)
     assert bed.value("contacts") > 100                   # many contacts, not a gas
     assert np.array_equal(first, second)
-    one, _ = run(1, 3000)
+    one, _ = run(1)
     assert np.allclose(one, first, rtol=1e-6, atol=1e-9)
 
 

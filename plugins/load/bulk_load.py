@@ -183,8 +183,7 @@ class BulkLoad(ForceModel):
         if p["radius_spread"] >= 1.0:
             raise SceneError(f"{where}: radius_spread={p['radius_spread']:g} must be below 1")
         body = _trough_body_of(spec, bottom)
-        moving_parts = [g.name for child in body.bodies for g in child.find_all(mujoco.mjtObj.mjOBJ_GEOM)
-                        if g.contype or g.conaffinity]
+        moving_parts = _moving_wall_geoms(body)
         if moving_parts:
             raise SceneError(f"{where}: engine=dem sees the walls of one body only; {moving_parts[0]!r} moves on its "
                              "own joint (an elastic or hinged bottom): use load.engine=mujoco")
@@ -764,9 +763,14 @@ def _engine_for(spec: mujoco.MjSpec, bottom, asked: str, shape: str) -> str:
     walls are one body, MuJoCo's contacts for other shapes and for bottoms of moving parts."""
     if asked != "auto":
         return asked
-    body = _trough_body_of(spec, bottom)
-    moving_parts = any(g.contype or g.conaffinity for child in body.bodies for g in child.find_all(mujoco.mjtObj.mjOBJ_GEOM))
+    moving_parts = _moving_wall_geoms(_trough_body_of(spec, bottom))
     return "dem" if shape == "sphere" and not moving_parts else "mujoco"
+
+
+def _moving_wall_geoms(body) -> list[str]:
+    """Names of the colliding geoms of the bodies that move on ``body`` (tiles, hinged plates)."""
+    return [g.name for child in body.bodies for g in child.find_all(mujoco.mjtObj.mjOBJ_GEOM)
+            if g.contype or g.conaffinity]
 
 
 def _declared_engine(spec: mujoco.MjSpec, body):

@@ -12,6 +12,7 @@ This module imports nothing of vibro beyond itself at import time: the entry poi
 from __future__ import annotations
 
 import ctypes
+import functools
 import importlib.machinery
 import math
 from dataclasses import dataclass
@@ -75,6 +76,7 @@ def require_engine(where: str) -> None:
             f"{mujoco.mj_version()} is running: rebuild it with `python -m pip install -e . --no-deps --force-reinstall`")
 
 
+@functools.lru_cache(maxsize=1)
 def _layout_function():
     lib = ctypes.CDLL(str(library_path()))
     fn = lib.vibro_dem_layout
@@ -132,6 +134,7 @@ class Engine:
         return self.header[HEADER_FIELDS[field]]
 
 
+@functools.lru_cache(maxsize=1)
 def plugin_slot() -> int:
     """MuJoCo's registry slot of the engine (``mjModel.plugin`` holds it for each instance)."""
     import mujoco
@@ -147,7 +150,7 @@ def plugin_slot() -> int:
 
 def instances(model) -> list[int]:
     """The ids of the model's vibro.dem instances."""
-    if not model.nplugin:
+    if not model.nplugin or not register_engine():
         return []
     slot = plugin_slot()
     return [i for i in range(model.nplugin) if model.plugin[i] == slot]

@@ -9,8 +9,8 @@ one of two engines (``engine``):
 - ``dem``: spheres in the native discrete-element engine ``vibro.dem`` (:mod:`vibro.plugins.load.dem`,
   Hertz-Mindlin as LIGGGHTS, with Young's modulus and Poisson's ratio), one plugin instance
   attached to the trough body, whose boxes and planes are its walls;
-- ``auto`` (the default): ``dem`` for spheres on a trough whose walls are one body, else
-  ``mujoco``.
+- ``auto`` (the default): ``dem`` for spheres and clumps on a trough whose walls are one body,
+  else ``mujoco``.
 
 Trough frame: the bottom geom (a box) gives it -- x along the box from its inlet end
 (-x face) to the discharge end (+x face), z normal to its top face, origin on that face
@@ -94,8 +94,8 @@ class BulkLoad(ForceModel):
         Param("sections", "-", "equal sections along the trough of the profile along its length", 3.0,
               minimum=1.0),
         Param("bottom", "-", "box geom whose top face is the trough bottom", "trough_bottom", text=True),
-        Param("engine", "-", "contact engine: the native DEM, MuJoCo's contacts, or auto (dem for spheres on a "
-              "one-body trough, else mujoco)", "auto", choices=ENGINES),
+        Param("engine", "-", "contact engine: the native DEM, MuJoCo's contacts, or auto (dem for spheres and "
+              "clumps on a one-body trough, else mujoco)", "auto", choices=ENGINES),
         Param("youngs_modulus_pa", "Pa", "Young's modulus of the particles (engine dem)", 1e7, minimum=0.0,
               exclusive=True),
         Param("poisson_ratio", "-", "Poisson's ratio of the particles (engine dem), below 0.5", 0.3, minimum=-1.0,
@@ -170,9 +170,9 @@ class BulkLoad(ForceModel):
 
         p = self.p
         where = f"{self.source}: {self.name!r}"
-        if p["shape"] != "sphere":
-            raise SceneError(f"{where}: engine=dem takes shape=sphere, not {p['shape']!r} (load.engine=mujoco "
-                             "for boxes, clumps and grains)")
+        if p["shape"] not in ("sphere", "clump"):
+            raise SceneError(f"{where}: engine=dem takes shape=sphere or clump, not {p['shape']!r} "
+                             "(load.engine=mujoco for boxes and grains)")
         dem.require_engine(where)
         for key in ("restitution", "wall_restitution"):
             if p[key] > 1.0:
@@ -191,7 +191,15 @@ class BulkLoad(ForceModel):
         youngs, poisson = p["youngs_modulus_pa"], p["poisson_ratio"]
         wall_youngs = p["wall_youngs_modulus_pa"] or youngs
         wall_poisson = p["wall_poisson_ratio"] or poisson
-        r_min = p["radius_m"] * (1.0 - p["radius_spread"])        # the smallest radius the seed can give
+        shape = {}
+        smallest = 1.0
+        if p["shape"] == "clump":   # two spheres along x of the union's volume of a sphere of radius r
+            sphere, offset = _clump(1.0, p["aspect"])
+            shape = dem.clump_config([[-offset, 0, 0, sphere], [offset, 0, 0, sphere]])
+            smallest = sphere
+            rng = np.random.default_rng(int(p["seed"]) + 104729)       # as the MuJoCo clumps' orientations
+            self.initial_quats = np.array([_random_quat(rng) for _ in range(self.n)])
+        r_min = p["radius_m"] * (1.0 - p["radius_spread"]) * smallest   # the smallest sphere the seed can give
         longest = min(dem.longest_timestep(r_min, p["density_kg_m3"], youngs, poisson, p["impact_speed_m_s"]),
                       dem.longest_timestep(r_min, p["density_kg_m3"], wall_youngs, wall_poisson, p["impact_speed_m_s"]))
         if timestep > longest:
@@ -224,6 +232,7 @@ class BulkLoad(ForceModel):
             "probe_geom": bottom.name,
             "probe": f"{length - p['section_m']!r} {FELL_OFF!r} {TOUCH_STEPS} {FLIGHT_RISE!r} "
                      f"{1 if p['feed'] == 'periodic' else 0}",
+            **shape,
         }}
         if self.periodic:
             instance.config = dict(instance.config, periodic=" ".join(
@@ -337,7 +346,7 @@ class BulkLoad(ForceModel):
 
         self.dem = dem.engine(model, data, dem.instance_of(model, int(model.geom_bodyid[self.bottom])))
         self.positions, self.velocities = self.dem.pos, self.dem.vel
-        self.mass = 4.0 / 3.0 * math.pi * self.radii**3 * self.p["density_kg_m3"]
+        self.mass = self.dem.mass_factor * self.radii**3 * self.p["density_kg_m3"]
         self.total_mass = float(self.mass.sum())
         self.bottom_walls = np.flatnonzero(self.dem.walls == self.bottom)
 
@@ -463,7 +472,7 @@ class BulkLoad(ForceModel):
         if saved is None:
             bed.radius[:] = self.radii
             bed.pos[:] = self.poured
-            bed.quat[:] = [1.0, 0.0, 0.0, 0.0]
+            bed.quat[:] = getattr(self, "initial_quats", [1.0, 0.0, 0.0, 0.0])
             bed.vel[:] = bed.omega[:] = 0.0
             bed.flag[:] = 3.0
             bed.header[0:8] = 0.0
@@ -759,12 +768,12 @@ def _timestep(spec: mujoco.MjSpec) -> float:
 
 
 def _engine_for(spec: mujoco.MjSpec, bottom, asked: str, shape: str) -> str:
-    """The engine of ``load.engine``: ``auto`` is the native one for spheres on a trough whose
-    walls are one body, MuJoCo's contacts for other shapes and for bottoms of moving parts."""
+    """The engine of ``load.engine``: ``auto`` is the native one for spheres and clumps on a trough
+    whose walls are one body, MuJoCo's contacts for other shapes and for bottoms of moving parts."""
     if asked != "auto":
         return asked
     moving_parts = _moving_wall_geoms(_trough_body_of(spec, bottom))
-    return "dem" if shape == "sphere" and not moving_parts else "mujoco"
+    return "dem" if shape in ("sphere", "clump") and not moving_parts else "mujoco"
 
 
 def _moving_wall_geoms(body) -> list[str]:

@@ -29,7 +29,8 @@ HEADER_FIELDS = {  # header slots of the state (dem_engine.c, enum H_*)
 ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
               "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
               "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
-              "tangential_cap", "periodic", "threads", "probe_geom", "probe")
+              "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass",
+              "clump_inertia")
 _registered = False
 
 
@@ -117,9 +118,12 @@ class Engine:
     rise: np.ndarray
     touch_height: np.ndarray
 
+    mass_factor: float = 4.0 / 3.0 * math.pi
+
     @property
     def mass(self) -> np.ndarray:
-        return 4.0 / 3.0 * math.pi * self.radius**3 * self.density
+        """Mass of each particle [kg]: density x mass_factor x radius^3 (a sphere's 4/3 pi)."""
+        return self.mass_factor * self.radius**3 * self.density
 
     def frame_acceleration(self, constant=(0.0, 0.0, 0.0), amplitude=(0.0, 0.0, 0.0), omega: float = 0.0,
                            phase: float = 0.0) -> None:
@@ -208,7 +212,8 @@ def engine(model, data, instance: int | None = None) -> Engine:
         radius=state[off[6]:off[7]], flag=state[off[7]:off[8]], contacts=state[off[8]:off[9]],
         wall_normal=state[off[1]:off[2]], header=state[:off[0]],
         along=state[off[16]:off[16] + n], travel=state[off[17]:off[17] + n], last_touch=state[off[18]:off[18] + n],
-        rise=state[off[19]:off[19] + n], touch_height=state[off[20]:off[20] + n])
+        rise=state[off[19]:off[19] + n], touch_height=state[off[20]:off[20] + n],
+        mass_factor=config_number(model, instance, "clump_mass", 4.0 / 3.0 * math.pi))
 
 
 # -- time step -----------------------------------------------------------------------------------
@@ -242,3 +247,39 @@ def longest_timestep(radius: float, density: float, youngs: float, poisson: floa
     STEPS_PER_IMPACT steps in a wall impact at ``speed`` (the shorter of the two)."""
     return min(RAYLEIGH_SHARE * rayleigh_time(radius, density, youngs, poisson),
                hertz_time(radius, density, youngs, poisson, speed, wall=True) / STEPS_PER_IMPACT)
+
+
+# -- clumps ----------------------------------------------------------------------------------------
+def union_properties(members: np.ndarray, cells: int = 96) -> tuple[float, np.ndarray, np.ndarray]:
+    """Volume, centre and inertia tensor (about the centre, unit density) of a union of spheres
+    (rows x, y, z, r), by the midpoint rule on a grid of ``cells``^3 over their bounding box
+    (relative error about 1e-3 at 96 cells)."""
+    members = np.asarray(members, dtype=float)
+    lo = (members[:, :3] - members[:, 3:]).min(axis=0)
+    hi = (members[:, :3] + members[:, 3:]).max(axis=0)
+    h = (hi - lo) / cells
+    axes = [lo[a] + (np.arange(cells) + 0.5) * h[a] for a in range(3)]
+    x, y, z = np.meshgrid(*axes, indexing="ij")
+    inside = np.zeros(x.shape, dtype=bool)
+    for cx, cy, cz, r in members:
+        inside |= (x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2 <= r * r
+    dv = float(np.prod(h))
+    p = np.column_stack([x[inside], y[inside], z[inside]])
+    volume = len(p) * dv
+    centre = p.mean(axis=0)
+    q = p - centre
+    inertia = dv * ((q * q).sum() * np.eye(3) - q.T @ q)
+    return volume, centre, inertia
+
+
+def clump_config(members: np.ndarray, cells: int = 96) -> dict[str, str]:
+    """Config of the engine for particles of this shape (spheres x, y, z, r in units of the
+    particle's radius): the spheres moved to the principal frame, the mass and inertia factors."""
+    volume, centre, inertia = union_properties(members, cells)
+    values, vectors = np.linalg.eigh(inertia)
+    if np.linalg.det(vectors) < 0:
+        vectors[:, 0] = -vectors[:, 0]
+    local = (np.asarray(members, dtype=float)[:, :3] - centre) @ vectors
+    spheres = np.column_stack([local, np.asarray(members, dtype=float)[:, 3]])
+    return {"clump": " ".join(repr(float(v)) for v in spheres.ravel()), "clump_mass": repr(volume),
+            "clump_inertia": " ".join(repr(float(v)) for v in values)}

@@ -58,6 +58,7 @@
 #define PLUGIN_NAME "vibro.dem"
 #define VIBRO_PI 3.14159265358979323846
 #define MAX_THREADS 64
+#define MAX_MEMBERS 8   // spheres of a clump
 #define RAYLEIGH_SHARE 0.5  // largest step / Rayleigh time (dem.py: RAYLEIGH_SHARE)
 
 // header layout
@@ -87,7 +88,7 @@ static const char* kAttributes[] = {
   "count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
   "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
   "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
-  "tangential_cap", "periodic", "threads", "probe_geom", "probe",
+  "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass", "clump_inertia",
 };
 #define NATTR ((int)(sizeof(kAttributes) / sizeof(kAttributes[0])))
 
@@ -99,6 +100,13 @@ typedef struct {
   // configuration
   int n, k;                 // particles, history slots per particle
   double radius, spread, density, skin;
+  // the particle's shape, scaled by its radius: member spheres (centre in the body's principal
+  // frame, radius), mass / (rho r^3), principal inertia / (rho r^5); one sphere by default
+  int nmem;
+  double mem[MAX_MEMBERS][4];
+  double mass_factor, inertia_factor[3];
+  double bound, offset_max;               // farthest member surface, farthest member centre (/ r)
+  int isotropic;
   Material particle, wall_mat;
   double fill[6];
   double seed;
@@ -124,6 +132,8 @@ typedef struct {
   int *nbr_start, *nbr;                   // CSR neighbour list (j > i)
   int nbr_cap;
   double *built_pos;                      // positions at the last build (3N)
+  double *built_quat;                     // orientations at the last build (4N; clumps)
+  double *mpos;                           // member centres this step (3 N nmem; clumps)
   double *coord;                          // cell coordinates of the last build (3N)
   int have_list;
   int *cell_of, *cell_start, *cell_items;
@@ -290,6 +300,8 @@ static void release(Dem* s) {
   free(s->nbr_start);
   free(s->nbr);
   free(s->built_pos);
+  free(s->built_quat);
+  free(s->mpos);
   free(s->coord);
   free(s->cell_of);
   free(s->cell_start);
@@ -310,6 +322,8 @@ static int allocate(Dem* s) {
   s->nbr_cap = 8 * n;
   s->nbr = zalloc((size_t)s->nbr_cap, sizeof(int));
   s->built_pos = zalloc(3 * (size_t)n, sizeof(double));
+  s->built_quat = zalloc(4 * (size_t)n, sizeof(double));
+  s->mpos = zalloc(3 * (size_t)n * s->nmem, sizeof(double));
   s->coord = zalloc(3 * (size_t)n, sizeof(double));
   s->cell_of = zalloc((size_t)n, sizeof(int));
   s->cell_items = zalloc((size_t)n, sizeof(int));
@@ -322,7 +336,7 @@ static int allocate(Dem* s) {
   s->cell_start = NULL;
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
-          s->built_pos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force &&
+          s->built_pos && s->built_quat && s->mpos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force &&
           s->thread_wall && s->p_along && s->p_height) ? 0 : -1;
 }
 
@@ -402,6 +416,54 @@ static Dem* configure(const mjModel* m, int instance) {
     s->flight_rise = values[3];
     s->behind = values[4];
   }
+  double members[4 * MAX_MEMBERS + 1];
+  const char* clump = mj_getPluginConfig(m, instance, "clump");
+  s->nmem = 1;
+  s->mem[0][0] = s->mem[0][1] = s->mem[0][2] = 0;
+  s->mem[0][3] = 1;
+  s->mass_factor = 4.0 / 3.0 * VIBRO_PI;
+  for (int a = 0; a < 3; a++) s->inertia_factor[a] = 0.4 * s->mass_factor;
+  if (clump && clump[0]) {
+    int count = 0;
+    const char* c = clump;
+    for (;;) {
+      char* end;
+      double v = strtod(c, &end);
+      if (end == c) break;
+      if (count >= 4 * MAX_MEMBERS) {
+        count = -1;
+        break;
+      }
+      members[count++] = v;
+      c = end;
+    }
+    double inertia[3];
+    double mass = attr_double(m, instance, "clump_mass", NAN);
+    if (count <= 0 || count % 4 || attr_vector(m, instance, "clump_inertia", inertia, 3) != 3 || !(mass > 0) ||
+        !(inertia[0] > 0 && inertia[1] > 0 && inertia[2] > 0)) {
+      mju_warning("%s: config clump must be 1..%d spheres (x y z r each, / radius, principal frame) with "
+                  "clump_mass (/ rho r^3 > 0) and clump_inertia (3 principal values / rho r^5 > 0)",
+                  PLUGIN_NAME, MAX_MEMBERS);
+      goto fail;
+    }
+    s->nmem = count / 4;
+    for (int k = 0; k < s->nmem; k++) {
+      for (int a = 0; a < 4; a++) s->mem[k][a] = members[4 * k + a];
+      if (!(s->mem[k][3] > 0)) {
+        mju_warning("%s: config clump: sphere %d has radius %g", PLUGIN_NAME, k, s->mem[k][3]);
+        goto fail;
+      }
+    }
+    s->mass_factor = mass;
+    for (int a = 0; a < 3; a++) s->inertia_factor[a] = inertia[a];
+  }
+  s->bound = s->offset_max = 0;
+  for (int k = 0; k < s->nmem; k++) {
+    double o = sqrt(s->mem[k][0] * s->mem[k][0] + s->mem[k][1] * s->mem[k][1] + s->mem[k][2] * s->mem[k][2]);
+    if (o > s->offset_max) s->offset_max = o;
+    if (o + s->mem[k][3] > s->bound) s->bound = o + s->mem[k][3];
+  }
+  s->isotropic = s->inertia_factor[0] == s->inertia_factor[1] && s->inertia_factor[1] == s->inertia_factor[2];
   double threads = attr_double(m, instance, "threads", 1);
   if (!(threads >= 1 && threads <= MAX_THREADS) || threads != floor(threads)) {
     mju_warning("%s: config threads=%g must be a whole number in 1..%d", PLUGIN_NAME, threads, MAX_THREADS);
@@ -454,7 +516,9 @@ static Dem* configure(const mjModel* m, int instance) {
   s->pw_beta = damping_beta(w->restitution);
   // the largest step: half the Rayleigh time of the smallest sphere (LIGGGHTS converges at 48 %
   // of it on a vibrating bed), t_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu))
-  double rmin = s->radius * (1 - s->spread);
+  double smallest = s->mem[0][3];
+  for (int k = 1; k < s->nmem; k++) smallest = fmin(smallest, s->mem[k][3]);
+  double rmin = s->radius * (1 - s->spread) * smallest;
   double shear = p->youngs / (2 * (1 + p->poisson));
   double rayleigh = VIBRO_PI * rmin * sqrt(s->density / shear) / (0.1631 * p->poisson + 0.8766);
   if (m->opt.timestep > RAYLEIGH_SHARE * rayleigh) {
@@ -513,6 +577,14 @@ static uint64_t splitmix(uint64_t* x) {
 }
 
 static double uniform(uint64_t* x) { return (splitmix(x) >> 11) * (1.0 / 9007199254740992.0); }
+
+static inline double mass_of(const Dem* s, double r) { return s->density * s->mass_factor * r * r * r; }
+
+// the rotation angle between two unit quaternions
+static inline double angle_between(const double* q, const double* p) {
+  double c = fabs(q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] * p[3]);
+  return c >= 1 ? 0 : 2 * acos(c);
+}
 
 // ---------------------------------------------------------------------------------------------
 // callbacks: init, destroy, copy, reset
@@ -586,16 +658,18 @@ static void reset(const mjModel* m, mjtNum* state, void* data, int instance) {
 // ---------------------------------------------------------------------------------------------
 // neighbour list: cells of side 2 rmax + skin, pairs j > i closer than ri + rj + skin
 
+// the largest bounding radius (a particle's farthest member surface from its centre)
 static double max_radius(const Dem* s, const double* radius, const double* flag) {
   double r = 0;
   for (int i = 0; i < s->n; i++) {
     if (flag[i] != 0 && radius[i] > r) r = radius[i];
   }
-  return r;
+  return r * s->bound;
 }
 
 // the largest displacement of an active particle since the last build (infinite: no list)
-static double largest_displacement(const Dem* s, const double* pos, const double* flag) {
+static double largest_displacement(const Dem* s, const double* pos, const double* flag, const double* quat,
+                                   const double* radius) {
   if (!s->have_list) return INFINITY;
   double largest = 0;
 #ifdef _OPENMP
@@ -606,10 +680,11 @@ static double largest_displacement(const Dem* s, const double* pos, const double
     double d[3] = {pos[3 * i] - s->built_pos[3 * i], pos[3 * i + 1] - s->built_pos[3 * i + 1],
                    pos[3 * i + 2] - s->built_pos[3 * i + 2]};
     min_image(s, d);
-    double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    if (d2 > largest) largest = d2;
+    double moved = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (s->offset_max > 0) moved += angle_between(quat + 4 * i, s->built_quat + 4 * i) * radius[i] * s->offset_max;
+    if (moved > largest) largest = moved;
   }
-  return sqrt(largest);
+  return largest;
 }
 
 // how far the body's walls may have moved since their masks were built, near any particle
@@ -648,7 +723,7 @@ static int neighbours(const Dem* s, int i, const double* pos, const double* radi
           if (j <= i) continue;
           double d[3] = {pos[3 * j] - xi[0], pos[3 * j + 1] - xi[1], pos[3 * j + 2] - xi[2]};
           min_image(s, d);
-          double reach = radius[i] + radius[j] + s->skin;
+          double reach = (radius[i] + radius[j]) * s->bound + s->skin;
           if (dot3(d, d) >= reach * reach) continue;
           if (out && count < room) {
             int at = count;
@@ -666,7 +741,7 @@ static int neighbours(const Dem* s, int i, const double* pos, const double* radi
   return count;
 }
 
-static int build_list(Dem* s, const double* pos, const double* radius, const double* flag) {
+static int build_list(Dem* s, const double* pos, const double* radius, const double* flag, const double* quat) {
   int n = s->n;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   double mean[3] = {0, 0, 0}, square[3] = {0, 0, 0};
@@ -705,6 +780,7 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     hi[0] = s->plen;
   }
   memcpy(s->built_pos, pos, sizeof(double) * 3 * n);
+  if (quat) memcpy(s->built_quat, quat, sizeof(double) * 4 * n);
   s->have_list = 1;
   if (!active) {
     memset(s->nbr_start, 0, sizeof(int) * (n + 1));
@@ -950,7 +1026,9 @@ static void build_wall_masks(Dem* s, const mjModel* m, const mjData* d, const do
     uint32_t mask = 0;
     for (int w = 0; w < s->nwall && w < 32; w++) {
       double nrm[3], distance;
-      if (wall_distance(m, d, s->wall[w], pos + 3 * i, radius[i] + s->skin, nrm, &distance)) mask |= 1u << w;
+      if (wall_distance(m, d, s->wall[w], pos + 3 * i, radius[i] * s->bound + s->skin, nrm, &distance)) {
+        mask |= 1u << w;
+      }
     }
     s->wall_mask[i] = mask;
     double ex = pos[3 * i] - x[0], ey = pos[3 * i + 1] - x[1], ez = pos[3 * i + 2] - x[2];
@@ -982,121 +1060,166 @@ typedef struct {
   double* wall_normal;  // per wall
 } Tally;
 
-// particle-particle contacts of the particles i0..i1 (with their partners j > i)
-static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
-                      double* restrict touching, Tally* tally) {
+// particle-particle contacts of the particles i0..i1 (with their partners j > i), sphere by
+// sphere for clumps; the history of a contact is keyed by (j, member of i, member of j)
+// (nm and spheres are constants where it is called: one sphere per particle compiles to the
+// plain sphere loop)
+static inline __attribute__((always_inline)) void pair_members(
+    const Pass* c, int i0, int i1, double* restrict force, double* restrict torque, double* restrict touching,
+    Tally* tally, const int nm, const int spheres) {
   const Dem* s = c->s;
   const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
                *restrict radius = c->radius, *restrict flag = c->flag;
   int k = s->k;
-  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
     const double* xi = pos + 3 * i;
-    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
+    double si = radius[i], mi = mass_of(s, si);
     for (int q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++) {
       int j = s->nbr[q];
       if (flag[j] == 0) continue;
       const double* xj = pos + 3 * j;
-      double rj = radius[j];
-      double dx[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      min_image(s, dx);
-      double dist2 = dot3(dx, dx), reach = ri + rj;
-      if (dist2 >= reach * reach || dist2 == 0) continue;
-      double dist = sqrt(dist2), dn = reach - dist;
-      double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
-      // surface velocities at the contact: v + w x (-r n) for i, v + w x (r n) for j
-      double wi[3], wj[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]},
-             cj[3] = {rj * nrm[0], rj * nrm[1], rj * nrm[2]};
-      cross3(wi, omega + 3 * i, ci);
-      cross3(wj, omega + 3 * j, cj);
-      double vrel[3], wrel[3];
-      for (int a = 0; a < 3; a++) {
-        vrel[a] = vel[3 * i + a] + wi[a] - vel[3 * j + a] - wj[a];
-        wrel[a] = omega[3 * i + a] - omega[3 * j + a];
+      double sj = radius[j], meff = 0;  // the effective mass, once the pair touches
+      for (int a = 0; a < nm; a++) {
+        const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
+        double ra = spheres ? si : si * s->mem[a][3];
+        for (int b = 0; b < nm; b++) {
+          const double* cb = spheres ? xj : s->mpos + 3 * ((size_t)nm * j + b);
+          double rb = spheres ? sj : sj * s->mem[b][3];
+          double dx[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
+          min_image(s, dx);
+          double dist2 = dot3(dx, dx), reach = ra + rb;
+          if (dist2 >= reach * reach || dist2 == 0) continue;
+          double dist = sqrt(dist2), dn = reach - dist;
+          double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
+          // lever arms from each particle's centre to its surface point of the contact, and the
+          // surface velocities there: v + w x arm
+          double arm_i[3], arm_j[3], wi[3], wj[3];
+          for (int e = 0; e < 3; e++) {
+            arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
+            arm_j[e] = spheres ? rb * nrm[e] : cb[e] + rb * nrm[e] - xj[e];
+          }
+          if (!spheres && s->periodic) {  // the partner's arm from its own image
+            min_image(s, arm_i);
+            min_image(s, arm_j);
+          }
+          cross3(wi, omega + 3 * i, arm_i);
+          cross3(wj, omega + 3 * j, arm_j);
+          double vrel[3], wrel[3];
+          for (int e = 0; e < 3; e++) {
+            vrel[e] = vel[3 * i + e] + wi[e] - vel[3 * j + e] - wj[e];
+            wrel[e] = omega[3 * i + e] - omega[3 * j + e];
+          }
+          double reff = ra * rb / reach;
+          if (meff == 0) {
+            double mj = mass_of(s, sj);
+            meff = mi * mj / (mi + mj);
+          }
+          double key = ((double)j * nm + a) * nm + b;
+          double shear[3] = {0, 0, 0};
+          int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(c->count_old, c->partner, k, i, key);
+          if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
+          double f[3], tr[3];
+          contact(&c->pp, c->dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
+          tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
+          double ti[3], tj[3];
+          cross3(ti, arm_i, f);
+          cross3(tj, arm_j, f);
+          for (int e = 0; e < 3; e++) {
+            force[3 * i + e] += f[e];
+            force[3 * j + e] -= f[e];
+            torque[3 * i + e] += ti[e] + tr[e];
+            torque[3 * j + e] -= tj[e] + tr[e];
+          }
+          touching[i] += 1;
+          touching[j] += 1;
+          tally->contacts += 1;
+          double rel = dn / (ra < rb ? ra : rb);
+          if (rel > tally->max_overlap) tally->max_overlap = rel;
+        }
       }
-      double mj = four_thirds_pi * rj * rj * rj * s->density;
-      double reff = ri * rj / reach, meff = mi * mj / (mi + mj);
-      double shear[3] = {0, 0, 0};
-      int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(c->count_old, c->partner, k, i, (double)j);
-      if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
-      double f[3], tr[3];
-      double fn = contact(&c->pp, c->dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
-      tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, (double)j, shear);
-      double ft[3] = {f[0] - fn * nrm[0], f[1] - fn * nrm[1], f[2] - fn * nrm[2]};
-      double nxft[3];
-      cross3(nxft, nrm, ft);
-      for (int a = 0; a < 3; a++) {
-        force[3 * i + a] += f[a];
-        force[3 * j + a] -= f[a];
-        torque[3 * i + a] += -ri * nxft[a] + tr[a];
-        torque[3 * j + a] += -rj * nxft[a] - tr[a];
-      }
-      touching[i] += 1;
-      touching[j] += 1;
-      tally->contacts += 1;
-      double rel = dn / (ri < rj ? ri : rj);
-      if (rel > tally->max_overlap) tally->max_overlap = rel;
     }
   }
 }
 
-// particle-wall contacts of the particles i0..i1: the walls move with the body
-static void wall_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
+static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
                       double* restrict touching, Tally* tally) {
+  if (c->s->nmem == 1 && c->s->offset_max == 0) {
+    pair_members(c, i0, i1, force, torque, touching, tally, 1, 1);
+  } else {
+    pair_members(c, i0, i1, force, torque, touching, tally, c->s->nmem, 0);
+  }
+}
+
+// particle-wall contacts of the particles i0..i1, sphere by sphere: the walls move with the body
+static inline __attribute__((always_inline)) void wall_members(
+    const Pass* c, int i0, int i1, double* restrict force, double* restrict torque, double* restrict touching,
+    Tally* tally, const int nm, const int spheres) {
   const Dem* s = c->s;
   const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
                *restrict radius = c->radius, *restrict flag = c->flag;
   const double *bvel = c->body_vel, *bx = c->body_pos;
   int k = s->k;
-  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
     const double* xi = pos + 3 * i;
-    double ri = radius[i], mi = four_thirds_pi * ri * ri * ri * s->density;
+    double si = radius[i], mi = mass_of(s, si);
     uint32_t mask = c->use_masks ? s->wall_mask[i] : 0xffffffffu;
     for (int w = 0; w < s->nwall; w++) {
       if (w < 32 && !(mask >> w & 1u)) continue;
-      double nrm[3], distance;
-      if (!wall_distance(c->m, c->d, s->wall[w], xi, ri, nrm, &distance)) continue;
-      double dn = ri - distance;
-      if (dn <= 0) continue;
-      double point[3] = {xi[0] - distance * nrm[0], xi[1] - distance * nrm[1], xi[2] - distance * nrm[2]};
-      double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
-      double wall_v[3], wi[3], ci[3] = {-ri * nrm[0], -ri * nrm[1], -ri * nrm[2]};
-      cross3(wall_v, bvel, arm);
-      cross3(wi, omega + 3 * i, ci);
-      double vrel[3], wrel[3];
-      for (int a = 0; a < 3; a++) {
-        vrel[a] = vel[3 * i + a] + wi[a] - (bvel[3 + a] + wall_v[a]);
-        wrel[a] = omega[3 * i + a] - bvel[a];
+      for (int a = 0; a < nm; a++) {
+        const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
+        double ra = spheres ? si : si * s->mem[a][3];
+        double nrm[3], distance;
+        if (!wall_distance(c->m, c->d, s->wall[w], ca, ra, nrm, &distance)) continue;
+        double dn = ra - distance;
+        if (dn <= 0) continue;
+        double point[3] = {ca[0] - distance * nrm[0], ca[1] - distance * nrm[1], ca[2] - distance * nrm[2]};
+        double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
+        double arm_i[3], wall_v[3], wi[3];
+        for (int e = 0; e < 3; e++) arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
+        cross3(wall_v, bvel, arm);
+        cross3(wi, omega + 3 * i, arm_i);
+        double vrel[3], wrel[3];
+        for (int e = 0; e < 3; e++) {
+          vrel[e] = vel[3 * i + e] + wi[e] - (bvel[3 + e] + wall_v[e]);
+          wrel[e] = omega[3 * i + e] - bvel[e];
+        }
+        double shear[3] = {0, 0, 0};
+        double key = -2.0 - ((double)w * nm + a);
+        int slot = flag[i] == 3 ? -1 : find_slot(c->count_old, c->partner, k, i, key);
+        if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
+        double f[3], tr[3];
+        double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mi, shear, f, tr);
+        tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
+        double ti[3];
+        cross3(ti, arm_i, f);
+        for (int e = 0; e < 3; e++) {
+          force[3 * i + e] += f[e];
+          torque[3 * i + e] += ti[e] + tr[e];
+        }
+        // the reaction on the wall: -f at the contact point, and -tr
+        double t[3];
+        cross3(t, arm, f);
+        for (int e = 0; e < 3; e++) {
+          tally->reaction[e] -= f[e];
+          tally->reaction[3 + e] -= t[e] + tr[e];
+        }
+        tally->wall_normal[w] += fn;
+        touching[i] += 1;
+        tally->contacts += 1;
+        if (dn / ra > tally->max_overlap) tally->max_overlap = dn / ra;
       }
-      double shear[3] = {0, 0, 0};
-      double id = -2.0 - w;
-      int slot = flag[i] == 3 ? -1 : find_slot(c->count_old, c->partner, k, i, id);
-      if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
-      double f[3], tr[3];
-      double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ri, mi, shear, f, tr);
-      tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, id, shear);
-      double ft[3] = {f[0] - fn * nrm[0], f[1] - fn * nrm[1], f[2] - fn * nrm[2]};
-      double nxft[3];
-      cross3(nxft, nrm, ft);
-      for (int a = 0; a < 3; a++) {
-        force[3 * i + a] += f[a];
-        torque[3 * i + a] += -ri * nxft[a] + tr[a];
-      }
-      // the reaction on the wall: -f at the contact point, and -tr
-      double t[3];
-      cross3(t, arm, f);
-      for (int a = 0; a < 3; a++) {
-        tally->reaction[a] -= f[a];
-        tally->reaction[3 + a] -= t[a] + tr[a];
-      }
-      tally->wall_normal[w] += fn;
-      touching[i] += 1;
-      tally->contacts += 1;
-      if (dn / ri > tally->max_overlap) tally->max_overlap = dn / ri;
     }
+  }
+}
+
+static void wall_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
+                      double* restrict touching, Tally* tally) {
+  if (c->s->nmem == 1 && c->s->offset_max == 0) {
+    wall_members(c, i0, i1, force, torque, touching, tally, 1, 1);
+  } else {
+    wall_members(c, i0, i1, force, torque, touching, tally, c->s->nmem, 0);
   }
 }
 
@@ -1148,12 +1271,11 @@ static void count(Dem* s, mjtNum* state) {
   double *along = state + s->off_along, *last = state + s->off_last, *rise = state + s->off_rise,
          *touch_height = state + s->off_touch_height;
   double step = state[H_STEPS], passed = 0, flight = 0;
-  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
   for (int i = 0; i < n; i++) {
     if (flag[i] == 0) continue;
     double x = s->p_along[i], z = s->p_height[i];
     if ((along[i] < s->section) != (x < s->section)) {
-      double mass = four_thirds_pi * radius[i] * radius[i] * radius[i] * s->density;
+      double mass = mass_of(s, radius[i]);
       passed += x > along[i] ? mass : -mass;
     }
     along[i] = x;
@@ -1226,11 +1348,25 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   double wave = sin(state[H_OMEGA] * d->time + state[H_PHASE]);
   for (int a = 0; a < 3; a++) s->gravity[a] = m->opt.gravity[a] + state[H_A0 + a] + state[H_A1 + a] * wave;
 
+  if (!(s->nmem == 1 && s->offset_max == 0)) {  // clumps: where their spheres are now
+    const double* quat = state + s->off_quat;
+    for (int i = 0; i < n; i++) {
+      if (flag[i] == 0) continue;
+      double R[9];
+      mju_quat2Mat(R, quat + 4 * i);
+      for (int a = 0; a < s->nmem; a++) {
+        double o[3] = {radius[i] * s->mem[a][0], radius[i] * s->mem[a][1], radius[i] * s->mem[a][2]}, r[3];
+        mju_mulMatVec3(r, R, o);
+        double* c = s->mpos + 3 * ((size_t)s->nmem * i + a);
+        for (int e = 0; e < 3; e++) c[e] = pos[3 * i + e] + r[e];
+      }
+    }
+  }
   // lists are valid while nothing has moved half the skin since they were built: particles
   // against particles, and (for the walls) particles plus the walls themselves
-  double moved = largest_displacement(s, pos, flag);
+  double moved = largest_displacement(s, pos, flag, state + s->off_quat, radius);
   if (moved > 0.5 * s->skin) {
-    if (build_list(s, pos, radius, flag)) {
+    if (build_list(s, pos, radius, flag, state + s->off_quat)) {
       mju_warning("%s: a particle's position is not finite at t = %g s", PLUGIN_NAME, d->time);
       s->have_list = 0;
       s->computed = 0;
@@ -1300,7 +1436,6 @@ static void advance(const mjModel* m, mjData* d, int instance) {
   double* omega = state + s->off_omega;
   const double* radius = state + s->off_radius;
   double* flag = state + s->off_flag;
-  const double four_thirds_pi = 4.0 / 3.0 * VIBRO_PI;
   if (s->probe >= 0) count(s, state);
   double* travel = state + s->off_travel;
   double* along = state + s->off_along;
@@ -1310,11 +1445,23 @@ static void advance(const mjModel* m, mjData* d, int instance) {
 #endif
   for (int i = 0; i < n; i++) {
     if (flag[i] == 0) continue;
-    double r = radius[i], mass = four_thirds_pi * r * r * r * s->density, inertia = 0.4 * mass * r * r;
+    double r = radius[i], mass = mass_of(s, r), scale = s->density * r * r * r * r * r;
+    if (s->isotropic) {
+      for (int a = 0; a < 3; a++) omega[3 * i + a] += s->torque[3 * i + a] / (s->inertia_factor[0] * scale) * dt;
+    } else {  // Euler's equations in the principal frame: I dw/dt = T - w x (I w)
+      double R[9], wb[3], tb[3], iw[3], gyro[3], dw[3];
+      mju_quat2Mat(R, quat + 4 * i);
+      mju_mulMatTVec3(wb, R, omega + 3 * i);
+      mju_mulMatTVec3(tb, R, s->torque + 3 * i);
+      for (int a = 0; a < 3; a++) iw[a] = s->inertia_factor[a] * scale * wb[a];
+      cross3(gyro, wb, iw);
+      for (int a = 0; a < 3; a++) wb[a] += (tb[a] - gyro[a]) / (s->inertia_factor[a] * scale) * dt;
+      mju_mulMatVec3(dw, R, wb);
+      memcpy(omega + 3 * i, dw, sizeof(dw));
+    }
     double wmag2 = 0;
     for (int a = 0; a < 3; a++) {
       vel[3 * i + a] += (s->force[3 * i + a] / mass + s->gravity[a]) * dt;
-      omega[3 * i + a] += s->torque[3 * i + a] / inertia * dt;
       pos[3 * i + a] += vel[3 * i + a] * dt;
       wmag2 += omega[3 * i + a] * omega[3 * i + a];
     }
@@ -1360,13 +1507,19 @@ static void visualize(const mjModel* m, mjData* d, const mjvOption* opt, mjvScen
   const double* flag = state + s->off_flag;
   for (int i = 0; i < s->n && scn->ngeom < scn->maxgeom; i++) {
     if (flag[i] == 0) continue;
-    double size[3] = {radius[i], radius[i], radius[i]}, mat[9];
+    double mat[9];
     mju_quat2Mat(mat, quat + 4 * i);
-    mjvGeom* g = scn->geoms + scn->ngeom++;
-    mjv_initGeom(g, mjGEOM_SPHERE, size, pos + 3 * i, mat, s->color);
-    g->category = mjCAT_DYNAMIC;
-    g->objtype = mjOBJ_UNKNOWN;
-    g->objid = -1;
+    for (int a = 0; a < s->nmem && scn->ngeom < scn->maxgeom; a++) {
+      double r = radius[i] * s->mem[a][3], size[3] = {r, r, r};
+      double o[3] = {radius[i] * s->mem[a][0], radius[i] * s->mem[a][1], radius[i] * s->mem[a][2]}, centre[3];
+      mju_mulMatVec3(centre, mat, o);
+      for (int e = 0; e < 3; e++) centre[e] += pos[3 * i + e];
+      mjvGeom* g = scn->geoms + scn->ngeom++;
+      mjv_initGeom(g, mjGEOM_SPHERE, size, centre, mat, s->color);
+      g->category = mjCAT_DYNAMIC;
+      g->objtype = mjOBJ_UNKNOWN;
+      g->objid = -1;
+    }
   }
 }
 

@@ -1,0 +1,113 @@
+"""Clumps of spheres in the native engine: their mass properties, their rotation, a non-rolling
+grain against the material-point theory, and a bed of them on the trough."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from vibro.core.scene import load
+from vibro.analysis.summary import simulate
+from vibro.plugins.load import dem
+from vibro.references import point_theory
+
+from conftest import ROOT
+
+SPHERE = 4.0 / 3.0 * math.pi
+BETA, MU, F = math.radians(30.0), 0.5, 50.0
+#: a flat grain: four overlapping spheres in a square (it cannot roll, and lies on four points)
+TABLET = np.array([[sx * 0.5, sy * 0.5, 0.0, 0.6] for sx in (-1, 1) for sy in (-1, 1)])
+
+
+def test_union_of_spheres_has_the_closed_form_mass_and_inertia():
+    # reference: a solid sphere (V = 4/3 pi r^3, I = 2/5 m r^2) and two disjoint ones 4 r
+    # apart (parallel axes: I = 2 (2/5 m r^2 + m (2 r)^2) across); grid integration, 0.5 %
+    volume, centre, inertia = dem.union_properties(np.array([[0.0, 0.0, 0.0, 1.0]]))
+    assert volume == pytest.approx(SPHERE, rel=0.005)
+    assert np.allclose(centre, 0.0, atol=1e-9)
+    assert np.diag(inertia) == pytest.approx([0.4 * SPHERE] * 3, rel=0.005)
+    volume, _, inertia = dem.union_properties(np.array([[-2.0, 0.0, 0.0, 1.0], [2.0, 0.0, 0.0, 1.0]]))
+    assert volume == pytest.approx(2 * SPHERE, rel=0.005)
+    assert np.diag(inertia) == pytest.approx([0.8 * SPHERE, 2 * (0.4 + 4) * SPHERE, 2 * (0.4 + 4) * SPHERE], rel=0.005)
+
+
+def engine_scene(members: np.ndarray, count: int = 1, timestep: float = 2e-5, gravity: str = "0 0 -9.81",
+                 walls: str = '<geom type="plane" size="1 1 1"/>', **config):
+    shape = dem.clump_config(members)
+    values = {"count": count, "radius": 0.005, "density": 2500, "youngs_modulus": 1e7, "poisson": 0.3,
+              "restitution": 0.1, "wall_restitution": 0.1, "friction": MU, "wall_friction": MU, **shape, **config}
+    entries = "".join(f'<config key="{k}" value="{v}"/>' for k, v in values.items())
+    model = mujoco.MjModel.from_xml_string(f"""<mujoco><option timestep="{timestep}" integrator="Euler"
+        gravity="{gravity}"/><extension><plugin plugin="vibro.dem"><instance name="grains">{entries}</instance>
+        </plugin></extension><worldbody><body name="trough"><plugin instance="grains"/>{walls}</body></worldbody>
+        </mujoco>""")
+    data = mujoco.MjData(model)
+    return model, data, dem.engine(model, data), np.array([float(v) for v in shape["clump"].split()]).reshape(-1, 4)
+
+
+def test_a_tumbling_dumbbell_keeps_its_angular_momentum_and_energy():
+    # reference: Euler's equations of a free rigid body conserve the angular momentum (world
+    # frame) and the kinetic energy; the dumbbell's inertia is far from isotropic, so its spin
+    # axis wanders. 1e-3 over 0.2 s at 10 us steps.
+    members = np.array([[-0.6, 0.0, 0.0, 0.7], [0.6, 0.0, 0.0, 0.7]])
+    model, data, bed, _ = engine_scene(members, gravity="0 0 0", walls='<geom type="plane" size="1 1 1" pos="0 0 -1"/>',
+                                       timestep=1e-5)
+    inertia = np.array([float(v) for v in dem.config(model, 0)["clump_inertia"].split()]) * 2500 * 0.005**5
+    bed.omega[0] = [40.0, 25.0, -10.0]
+
+    def momentum_energy():
+        rotation = np.empty(9)
+        mujoco.mju_quat2Mat(rotation, bed.quat[0])
+        rotation = rotation.reshape(3, 3)
+        body = rotation.T @ bed.omega[0]
+        return rotation @ (inertia * body), 0.5 * float(body @ (inertia * body))
+
+    momentum, energy = momentum_energy()
+    start = bed.quat[0].copy()
+    mujoco.mj_step(model, data, nstep=20000)
+    later_momentum, later_energy = momentum_energy()
+    assert np.abs(bed.quat[0] - start).max() > 0.5                     # it turned a lot
+    assert np.linalg.norm(later_momentum - momentum) < 1e-3 * np.linalg.norm(momentum)
+    assert later_energy == pytest.approx(energy, rel=1e-3)
+
+
+@pytest.mark.parametrize("gamma, e", [(0.5, 0.1), (0.8, 0.1), (2.0, 0.1)])
+def test_a_flat_grain_follows_the_material_point_theory(gamma, e):
+    # reference: vibro.references.point_theory.simulate_point (mu = 0.5, beta = 30 deg, f = 50 Hz,
+    # restitution e, Coulomb impulse at landing): a grain that cannot roll moves as the point
+    # does; 5 % (the issue's) in sliding (Gamma 0.5, 0.8) and hopping (2.0). Near lift-off
+    # (Gamma 1.2) and at Gamma 3 it is 15 % and 7.5 % slow: docs/validation.md.
+    model, data, bed, spheres = engine_scene(TABLET)
+    bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
+    bed.flag[:] = 3.0
+    mujoco.mj_step(model, data, nstep=15000)                          # settle 0.3 s
+    amplitude = point_theory.amplitude_for_throw_number(gamma, F, BETA)
+    omega = 2 * math.pi * F
+    bed.frame_acceleration(amplitude=amplitude * omega**2 * np.array([math.cos(BETA), 0, math.sin(BETA)]),
+                           omega=omega, phase=-omega * data.time)
+    per_period = round(1 / F / model.opt.timestep)
+    mujoco.mj_step(model, data, nstep=10 * per_period)
+    x0, t0 = bed.pos[0, 0], data.time
+    mujoco.mj_step(model, data, nstep=30 * per_period)
+    ours = (bed.pos[0, 0] - x0) / (data.time - t0)
+    theory = point_theory.simulate_point(amplitude, F, BETA, 0.0, MU, e=e).mean_velocity
+    assert ours == pytest.approx(theory, rel=0.05)
+
+
+def test_a_bed_of_clumps_runs_on_the_engine(tmp_path, monkeypatch):
+    monkeypatch.setenv("VIBRO_CACHE", str(tmp_path))
+    scene = load(ROOT / "scenes" / "trough_dem.xml", ["load.shape=clump", "sim.timestep_s=5e-5", "load.count=120",
+                                                      "load.fill_length_m=0.06", "trough.length_m=0.08",
+                                                      "load.settle_s=0.2"])
+    summary, _ = simulate(scene, 0.4)
+    figures = summary["load"]
+    assert figures["load_engine"] == "dem"
+    # reference: the clump has the volume of the sphere of its radius (two overlapping spheres
+    # sized so), mass = density x 4/3 pi r^3 within the grid integration's 0.5 %
+    radii = scene.force("load").radii
+    assert figures["load_mass_kg"] == pytest.approx(float(np.sum(2500 * SPHERE * radii**3)), rel=0.005)
+    assert figures["normal_force_n"] == pytest.approx(figures["load_weight_normal_n"], rel=0.05)
+    assert figures["transport_velocity_mm_s"] > 20.0

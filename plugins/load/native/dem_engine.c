@@ -1051,7 +1051,6 @@ typedef struct {
   int use_masks;
   Law pp, pw;
   double body_vel[6], body_pos[3];
-  void* unused;
 } Pass;
 
 typedef struct {
@@ -1328,7 +1327,7 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   Dem* s = (Dem*)d->plugin_data[instance];
   if (!s) return;
   mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
-  int n = s->n, k = s->k;
+  int n = s->n;
   double dt = m->opt.timestep;
   const double* pos = state + s->off_pos;
   const double* vel = state + s->off_vel;
@@ -1386,7 +1385,7 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
                shear_new, use_masks,
                {s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling, s->cap_spring_only},
                {s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling, s->cap_spring_only},
-               {0}, {0}, NULL};
+               {0}, {0}};
   mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, pass.body_vel, 0);  // (angular, linear) at xpos, world axes
   memcpy(pass.body_pos, d->xpos + 3 * s->body, sizeof(double) * 3);
   int threads = s->threads;

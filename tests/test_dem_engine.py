@@ -346,3 +346,18 @@ def test_a_flat_layer_builds_its_cells():
     bed.pos[:] = np.column_stack([ix * 2.1 * R, iy * 2.1 * R, np.full(150, 0.102255)])
     mujoco.mj_step(model, data, nstep=10)
     assert bed.value("rebuilds") >= 1 and np.all(np.isfinite(bed.pos))
+
+
+def test_an_engine_that_does_not_load_is_named_with_the_way_out(monkeypatch, tmp_path):
+    # a library built against another MuJoCo does not load: the error says so and how to rebuild
+    broken = tmp_path / "_dem_engine.so"
+    broken.write_bytes(b"not a library")
+    monkeypatch.setattr(dem, "_registered", False)
+    monkeypatch.setattr(dem, "library_path", lambda: broken)
+    from vibro.errors import SceneError
+    with pytest.raises(SceneError, match="does not load with this MuJoCo.*force-reinstall"):
+        dem.require_engine("scene.xml: 'load'")
+    monkeypatch.setattr(dem, "library_path", lambda: None)
+    monkeypatch.setattr(dem, "_load_error", "")
+    with pytest.raises(SceneError, match="is not built.*C compiler"):
+        dem.require_engine("scene.xml: 'load'")

@@ -32,6 +32,7 @@ ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "
               "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass",
               "clump_inertia")
 _registered = False
+_load_error = ""
 
 
 def library_path() -> Path | None:
@@ -46,8 +47,8 @@ def library_path() -> Path | None:
 
 def register_engine() -> bool:
     """Register the engine with MuJoCo (the ``mujoco.plugins`` entry point); False when it was
-    not built. Safe to call again."""
-    global _registered
+    not built or does not load (``_load_error`` says why). Safe to call again."""
+    global _registered, _load_error
     if _registered:
         return True
     path = library_path()
@@ -55,6 +56,11 @@ def register_engine() -> bool:
         return False
     import mujoco
 
+    try:   # it links the libmujoco it was built against: another MuJoCo's does not do
+        ctypes.CDLL(str(path))
+    except OSError as error:
+        _load_error = str(error)
+        return False
     mujoco.mj_loadPluginLibrary(str(path))
     _registered = True
     return True
@@ -64,7 +70,11 @@ def require_engine(where: str) -> None:
     """Make sure the engine is registered and matches the running MuJoCo; a clear error if not."""
     from vibro.errors import SceneError
 
+    rebuild = "rebuild it with `python -m pip install -e . --no-deps --force-reinstall`"
     if not register_engine():
+        if _load_error:
+            raise SceneError(f"{where}: the native particle engine ({library_path()}) does not load with this "
+                             f"MuJoCo ({_load_error}): {rebuild}, or use load.engine=mujoco")
         raise SceneError(
             f"{where}: the native particle engine ({PLUGIN}) is not built: reinstall with a C compiler "
             "(`python -m pip install -e .`; it was skipped if VIBRO_NO_NATIVE was set), or use load.engine=mujoco")
@@ -72,9 +82,8 @@ def require_engine(where: str) -> None:
 
     built = _layout_function()(1, 1, 0, (ctypes.c_int * 21)())
     if built != mujoco.mj_version():
-        raise SceneError(
-            f"{where}: the native particle engine was compiled against MuJoCo {built} but MuJoCo "
-            f"{mujoco.mj_version()} is running: rebuild it with `python -m pip install -e . --no-deps --force-reinstall`")
+        raise SceneError(f"{where}: the native particle engine was compiled against MuJoCo {built} but MuJoCo "
+                         f"{mujoco.mj_version()} is running: {rebuild}")
 
 
 @functools.lru_cache(maxsize=1)

@@ -61,8 +61,6 @@ ARENA_BASE = 16 << 20        # [bytes] mjData arena: base ...
 ARENA_PER_PARTICLE = 16 << 10  # ... plus this per particle (contacts and constraint rows of a dense bed)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
 SETTLE_VERSION = 3        # part of the settled-bed cache key: raise it when the settling changes
-# header slots of the native engine's probes (dem_engine.c, H_P_*)
-HEADER_VELOCITY, HEADER_OUTSIDE, HEADER_PASSED, HEADER_FLIGHT, HEADER_WRAPS = 18, 19, 20, 21, 22
 
 
 @register("bulk_load")
@@ -124,7 +122,7 @@ class BulkLoad(ForceModel):
         if bottom is None or bottom.type != mujoco.mjtGeom.mjGEOM_BOX:
             raise SceneError(f"{self.source}: {self.name!r}: bottom={p['bottom']!r} must name a box geom "
                              "(the trough bottom)")
-        timestep = _timestep(spec)
+        timestep = float(spec.option.timestep)   # sim.timestep_s is written there before configure
         self.engine = _engine_for(spec, bottom, p["engine"], p["shape"])
         if self.engine == "dem":
             self._configure_engine(spec, bottom, timestep)
@@ -408,7 +406,10 @@ class BulkLoad(ForceModel):
             bed = self.dem
             bed.along[:], bed.touch_height[:] = x[:, 0], x[:, 2]
             bed.travel[:] = bed.last_touch[:] = bed.rise[:] = 0.0
-            bed.header[HEADER_VELOCITY:HEADER_WRAPS + 1] = 0.0
+            from vibro.plugins.load.dem import HEADER_FIELDS
+
+            for field in ("probe_velocity", "probe_outside", "probe_passed", "probe_flight", "probe_wraps"):
+                bed.header[HEADER_FIELDS[field]] = 0.0
 
     def _settle(self, data: mujoco.MjData) -> None:
         """Drop the poured bed with no excitation until it rests (cached on disk). The run
@@ -549,12 +550,12 @@ class BulkLoad(ForceModel):
         """The native engine measures every step itself (mean velocity, section, flights, what
         left the trough); Python acts only when a particle is to be fed back, and at snapshots."""
         bed = self.dem
-        if bed.header[HEADER_OUTSIDE] > 0:
+        if bed.value("probe_outside") > 0:
             x, _, frame = self._relative(data)
             out = ~self.parked & self._outside(x)
             if out.any():
                 self._reenter(np.flatnonzero(out), x, frame, data)
-        self.velocity = float(bed.header[HEADER_VELOCITY])
+        self.velocity = float(bed.value("probe_velocity"))
         if self.steps % self.snapshot_every == 0:
             x, v, _ = self._relative(data)
             self._snapshot(data, x, v, x[:, 0] + self.offset + bed.travel)
@@ -589,8 +590,8 @@ class BulkLoad(ForceModel):
         if self.engine == "dem":
             bed = self.dem
             normal = float(bed.wall_normal[self.bottom_walls].sum())
-            self.values = (self.velocity, float(bed.header[HEADER_FLIGHT]), normal, float(bed.header[HEADER_PASSED]),
-                           float(self.reentered + bed.header[HEADER_WRAPS]))
+            self.values = (self.velocity, float(bed.value("probe_flight")), normal, float(bed.value("probe_passed")),
+                           float(self.reentered + bed.value("probe_wraps")))
             return
         normal = 0.0
         if data.ncon:
@@ -698,7 +699,7 @@ class BulkLoad(ForceModel):
         return self.values
 
     def summary(self) -> dict:
-        reentered = self.reentered + (int(self.dem.header[HEADER_WRAPS]) if self.engine == "dem" else 0)
+        reentered = self.reentered + (int(self.dem.value("probe_wraps")) if self.engine == "dem" else 0)
         return {"load_count": self.n, "load_mass_kg": self.total_mass, "load_shape": self.p["shape"],
                 "load_feed": self.p["feed"], "load_engine": self.engine, "particles_reentered": reentered}
 
@@ -758,15 +759,6 @@ def _random_quat(rng) -> list[float]:
 
 
 # -- scene helpers -----------------------------------------------------------------------------
-def _timestep(spec: mujoco.MjSpec) -> float:
-    from vibro.core import params
-
-    for numeric in spec.numerics:
-        if numeric.name == params.custom_name("sim", "timestep_s") and numeric.data[0] > 0:
-            return float(numeric.data[0])
-    return float(spec.option.timestep)
-
-
 def _engine_for(spec: mujoco.MjSpec, bottom, asked: str, shape: str) -> str:
     """The engine of ``load.engine``: ``auto`` is the native one for spheres and clumps on a trough
     whose walls are one body, MuJoCo's contacts for other shapes and for bottoms of moving parts."""

@@ -667,24 +667,45 @@ static double max_radius(const Dem* s, const double* radius, const double* flag)
   return r * s->bound;
 }
 
+// the largest squared displacement of the particles i0..i1 since the last build
+static double displacement_range(const Dem* s, const double* restrict pos, const double* restrict flag,
+                                 const double* restrict quat, const double* restrict radius, int i0, int i1) {
+  const double* restrict built = s->built_pos;
+  const int clumps = s->offset_max > 0;
+  double largest = 0;
+  for (int i = i0; i < i1; i++) {
+    if (flag[i] == 0) continue;
+    double d[3] = {pos[3 * i] - built[3 * i], pos[3 * i + 1] - built[3 * i + 1], pos[3 * i + 2] - built[3 * i + 2]};
+    min_image(s, d);
+    double moved = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (clumps) {  // a member sphere moves with the turn too
+      moved = sqrt(moved) + angle_between(quat + 4 * i, s->built_quat + 4 * i) * radius[i] * s->offset_max;
+      moved *= moved;
+    }
+    if (moved > largest) largest = moved;
+  }
+  return largest;
+}
+
 // the largest displacement of an active particle since the last build (infinite: no list)
 static double largest_displacement(const Dem* s, const double* pos, const double* flag, const double* quat,
                                    const double* radius) {
   if (!s->have_list) return INFINITY;
+  int n = s->n, threads = s->threads;
   double largest = 0;
+  if (threads == 1) {
+    largest = displacement_range(s, pos, flag, quat, radius, 0, n);
+  } else {
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(s->threads) if (s->threads > 1)
+#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(threads)
 #endif
-  for (int i = 0; i < s->n; i++) {
-    if (flag[i] == 0) continue;
-    double d[3] = {pos[3 * i] - s->built_pos[3 * i], pos[3 * i + 1] - s->built_pos[3 * i + 1],
-                   pos[3 * i + 2] - s->built_pos[3 * i + 2]};
-    min_image(s, d);
-    double moved = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (s->offset_max > 0) moved += angle_between(quat + 4 * i, s->built_quat + 4 * i) * radius[i] * s->offset_max;
-    if (moved > largest) largest = moved;
+    for (int t = 0; t < threads; t++) {
+      double part = displacement_range(s, pos, flag, quat, radius, (int)((long)n * t / threads),
+                                       (int)((long)n * (t + 1) / threads));
+      if (part > largest) largest = part;
+    }
   }
-  return largest;
+  return sqrt(largest);
 }
 
 // how far the body's walls may have moved since their masks were built, near any particle
@@ -881,7 +902,15 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
 typedef struct {
   double estar, gstar, beta, friction, rolling;
   int cap_spring_only;  // LIGGGHTS: the Coulomb limit caps the spring, the dashpot comes on top
+  double damp_n, damp_t;  // -2 sqrt(5/6) beta sqrt(2 E*) and with sqrt(8 G*): the dashpots over sqrt(m sqrt(R dn))
 } Law;
+
+static Law make_law(double estar, double gstar, double beta, double friction, double rolling, int cap_spring_only) {
+  const double sqrt_five_sixths = 0.91287092917527685576;
+  Law law = {estar, gstar, beta, friction, rolling, cap_spring_only,
+             -2 * sqrt_five_sixths * beta * sqrt(2 * estar), -2 * sqrt_five_sixths * beta * sqrt(8 * gstar)};
+  return law;
+}
 
 // Force on particle i (contact normal n from the partner to i, overlap dn > 0, relative
 // velocity of i's surface against the partner's at the contact vrel, relative angular velocity
@@ -890,14 +919,14 @@ typedef struct {
 static double contact(const Law* law, double dt, const double* n, double dn, const double* vrel,
                       const double* wrel, double reff, double meff, double* shear, double* force,
                       double* rolling_torque) {
-  const double sqrt_five_sixths = 0.91287092917527685576;
+  // LIGGGHTS: Sn = 2 E* sqrt(R dn), St = 8 G* sqrt(R dn), kn = 4/3 E* sqrt(R dn), kt = St,
+  // gamma = -2 sqrt(5/6) beta sqrt(S m)
   double sqrtval = sqrt(reff * dn);
-  double sn = 2 * law->estar * sqrtval;
-  double st = 8 * law->gstar * sqrtval;
   double kn = 4.0 / 3.0 * law->estar * sqrtval;
-  double kt = st;
-  double gn = -2 * sqrt_five_sixths * law->beta * sqrt(sn * meff);
-  double gt = -2 * sqrt_five_sixths * law->beta * sqrt(st * meff);
+  double kt = 8 * law->gstar * sqrtval;
+  double root = sqrt(sqrtval * meff);
+  double gn = law->damp_n * root;
+  double gt = law->damp_t * root;
   double vn = dot3(vrel, n);
   double fn = kn * dn - gn * vn;
   double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
@@ -1059,156 +1088,187 @@ typedef struct {
   double* wall_normal;  // per wall
 } Tally;
 
-// particle-particle contacts of the particles i0..i1 (with their partners j > i), sphere by
-// sphere for clumps; the history of a contact is keyed by (j, member of i, member of j)
-// (nm and spheres are constants where it is called: one sphere per particle compiles to the
-// plain sphere loop)
-static inline __attribute__((always_inline)) void pair_members(
-    const Pass* c, int i0, int i1, double* restrict force, double* restrict torque, double* restrict touching,
+// the contact of sphere a of particle i (centre ca, radius ra) with sphere b of particle j
+// (cb, rb) that overlap: dx = ca - cb (nearest image), dist2 = |dx|^2; the history of a contact
+// is keyed by (j, member of i, member of j). Out of the list's loop, so that the loop over
+// the partners that do not touch stays in registers.
+static inline __attribute__((always_inline)) void pair_touch_body(
+    const Pass* c, int i, int j, int a, int b, const double* ca, const double* cb, double ra, double rb,
+    const double* dx, double dist2, double* restrict force, double* restrict torque, double* restrict touching,
     Tally* tally, const int nm, const int spheres) {
   const Dem* s = c->s;
   const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
                *restrict radius = c->radius, *restrict flag = c->flag;
-  int k = s->k;
+  const double *xi = pos + 3 * i, *xj = pos + 3 * j;
+  double dist = sqrt(dist2), reach = ra + rb, dn = reach - dist;
+  double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
+  // lever arms from each particle's centre to its surface point of the contact, and the
+  // surface velocities there: v + w x arm
+  double arm_i[3], arm_j[3], wi[3], wj[3];
+  for (int e = 0; e < 3; e++) {
+    arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
+    arm_j[e] = spheres ? rb * nrm[e] : cb[e] + rb * nrm[e] - xj[e];
+  }
+  if (!spheres && s->periodic) {  // the partner's arm from its own image
+    min_image(s, arm_i);
+    min_image(s, arm_j);
+  }
+  cross3(wi, omega + 3 * i, arm_i);
+  cross3(wj, omega + 3 * j, arm_j);
+  double vrel[3], wrel[3];
+  for (int e = 0; e < 3; e++) {
+    vrel[e] = vel[3 * i + e] + wi[e] - vel[3 * j + e] - wj[e];
+    wrel[e] = omega[3 * i + e] - omega[3 * j + e];
+  }
+  double reff = ra * rb / reach;
+  double mi = mass_of(s, radius[i]), mj = mass_of(s, radius[j]), meff = mi * mj / (mi + mj);
+  double key = ((double)j * nm + a) * nm + b;
+  double shear[3] = {0, 0, 0};
+  int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(c->count_old, c->partner, s->k, i, key);
+  if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)s->k * i + slot), sizeof(shear));
+  double f[3], tr[3];
+  contact(&c->pp, c->dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
+  tally->overflow += keep_history(s->k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
+  double ti[3], tj[3];
+  cross3(ti, arm_i, f);
+  cross3(tj, arm_j, f);
+  for (int e = 0; e < 3; e++) {
+    force[3 * i + e] += f[e];
+    force[3 * j + e] -= f[e];
+    torque[3 * i + e] += ti[e] + tr[e];
+    torque[3 * j + e] -= tj[e] + tr[e];
+  }
+  touching[i] += 1;
+  touching[j] += 1;
+  tally->contacts += 1;
+  double rel = dn / (ra < rb ? ra : rb);
+  if (rel > tally->max_overlap) tally->max_overlap = rel;
+}
+
+static __attribute__((noinline)) void pair_touch_sphere(const Pass* c, int i, int j, const double* dx, double dist2,
+                                                        double* restrict force, double* restrict torque,
+                                                        double* restrict touching, Tally* tally) {
+  const double *xi = c->pos + 3 * i, *xj = c->pos + 3 * j;
+  pair_touch_body(c, i, j, 0, 0, xi, xj, c->radius[i], c->radius[j], dx, dist2, force, torque, touching, tally, 1,
+                  1);
+}
+
+static __attribute__((noinline)) void pair_touch_member(const Pass* c, int i, int j, int a, int b, const double* ca,
+                                                        const double* cb, double ra, double rb, const double* dx,
+                                                        double dist2, double* restrict force, double* restrict torque,
+                                                        double* restrict touching, Tally* tally) {
+  pair_touch_body(c, i, j, a, b, ca, cb, ra, rb, dx, dist2, force, torque, touching, tally, c->s->nmem, 0);
+}
+
+// particle-particle contacts of the particles i0..i1 with their partners j > i (sphere by
+// sphere for clumps)
+static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
+                      double* restrict touching, Tally* tally) {
+  const Dem* s = c->s;
+  const double *restrict pos = c->pos, *restrict radius = c->radius, *restrict flag = c->flag;
+  const int *restrict start = s->nbr_start, *restrict nbr = s->nbr;
+  const int nm = s->nmem, spheres = s->nmem == 1 && s->offset_max == 0, periodic = s->periodic;
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
-    const double* xi = pos + 3 * i;
-    double si = radius[i], mi = mass_of(s, si);
-    for (int q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++) {
-      int j = s->nbr[q];
+    const double xi0 = pos[3 * i], xi1 = pos[3 * i + 1], xi2 = pos[3 * i + 2], si = radius[i];
+    for (int q = start[i], end = start[i + 1]; q < end; q++) {
+      int j = nbr[q];
       if (flag[j] == 0) continue;
-      const double* xj = pos + 3 * j;
-      double sj = radius[j], meff = 0;  // the effective mass, once the pair touches
+      if (spheres) {
+        double dx[3] = {xi0 - pos[3 * j], xi1 - pos[3 * j + 1], xi2 - pos[3 * j + 2]};
+        if (periodic) min_image(s, dx);
+        double dist2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2], reach = si + radius[j];
+        if (dist2 < reach * reach && dist2 > 0) pair_touch_sphere(c, i, j, dx, dist2, force, torque, touching, tally);
+        continue;
+      }
+      double sj = radius[j];
       for (int a = 0; a < nm; a++) {
-        const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
-        double ra = spheres ? si : si * s->mem[a][3];
+        const double* ca = s->mpos + 3 * ((size_t)nm * i + a);
+        double ra = si * s->mem[a][3];
         for (int b = 0; b < nm; b++) {
-          const double* cb = spheres ? xj : s->mpos + 3 * ((size_t)nm * j + b);
-          double rb = spheres ? sj : sj * s->mem[b][3];
+          const double* cb = s->mpos + 3 * ((size_t)nm * j + b);
+          double rb = sj * s->mem[b][3];
           double dx[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
           min_image(s, dx);
           double dist2 = dot3(dx, dx), reach = ra + rb;
           if (dist2 >= reach * reach || dist2 == 0) continue;
-          double dist = sqrt(dist2), dn = reach - dist;
-          double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
-          // lever arms from each particle's centre to its surface point of the contact, and the
-          // surface velocities there: v + w x arm
-          double arm_i[3], arm_j[3], wi[3], wj[3];
-          for (int e = 0; e < 3; e++) {
-            arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
-            arm_j[e] = spheres ? rb * nrm[e] : cb[e] + rb * nrm[e] - xj[e];
-          }
-          if (!spheres && s->periodic) {  // the partner's arm from its own image
-            min_image(s, arm_i);
-            min_image(s, arm_j);
-          }
-          cross3(wi, omega + 3 * i, arm_i);
-          cross3(wj, omega + 3 * j, arm_j);
-          double vrel[3], wrel[3];
-          for (int e = 0; e < 3; e++) {
-            vrel[e] = vel[3 * i + e] + wi[e] - vel[3 * j + e] - wj[e];
-            wrel[e] = omega[3 * i + e] - omega[3 * j + e];
-          }
-          double reff = ra * rb / reach;
-          if (meff == 0) {
-            double mj = mass_of(s, sj);
-            meff = mi * mj / (mi + mj);
-          }
-          double key = ((double)j * nm + a) * nm + b;
-          double shear[3] = {0, 0, 0};
-          int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(c->count_old, c->partner, k, i, key);
-          if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
-          double f[3], tr[3];
-          contact(&c->pp, c->dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
-          tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
-          double ti[3], tj[3];
-          cross3(ti, arm_i, f);
-          cross3(tj, arm_j, f);
-          for (int e = 0; e < 3; e++) {
-            force[3 * i + e] += f[e];
-            force[3 * j + e] -= f[e];
-            torque[3 * i + e] += ti[e] + tr[e];
-            torque[3 * j + e] -= tj[e] + tr[e];
-          }
-          touching[i] += 1;
-          touching[j] += 1;
-          tally->contacts += 1;
-          double rel = dn / (ra < rb ? ra : rb);
-          if (rel > tally->max_overlap) tally->max_overlap = rel;
+          pair_touch_member(c, i, j, a, b, ca, cb, ra, rb, dx, dist2, force, torque, touching, tally);
         }
       }
     }
   }
 }
 
-static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
-                      double* restrict touching, Tally* tally) {
-  if (c->s->nmem == 1 && c->s->offset_max == 0) {
-    pair_members(c, i0, i1, force, torque, touching, tally, 1, 1);
-  } else {
-    pair_members(c, i0, i1, force, torque, touching, tally, c->s->nmem, 0);
-  }
-}
-
-// particle-wall contacts of the particles i0..i1, sphere by sphere: the walls move with the body
-static inline __attribute__((always_inline)) void wall_members(
-    const Pass* c, int i0, int i1, double* restrict force, double* restrict torque, double* restrict touching,
+// the contacts of particle i's spheres with wall w (the walls move with the body)
+static inline __attribute__((always_inline)) void wall_touch(
+    const Pass* c, int i, int w, double* restrict force, double* restrict torque, double* restrict touching,
     Tally* tally, const int nm, const int spheres) {
   const Dem* s = c->s;
   const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
                *restrict radius = c->radius, *restrict flag = c->flag;
   const double *bvel = c->body_vel, *bx = c->body_pos;
-  int k = s->k;
+  const double* xi = pos + 3 * i;
+  double si = radius[i];
+  for (int a = 0; a < nm; a++) {
+    const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
+    double ra = spheres ? si : si * s->mem[a][3];
+    double nrm[3], distance;
+    if (!wall_distance(c->m, c->d, s->wall[w], ca, ra, nrm, &distance)) continue;
+    double dn = ra - distance;
+    if (dn <= 0) continue;
+    double point[3] = {ca[0] - distance * nrm[0], ca[1] - distance * nrm[1], ca[2] - distance * nrm[2]};
+    double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
+    double arm_i[3], wall_v[3], wi[3];
+    for (int e = 0; e < 3; e++) arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
+    cross3(wall_v, bvel, arm);
+    cross3(wi, omega + 3 * i, arm_i);
+    double vrel[3], wrel[3];
+    for (int e = 0; e < 3; e++) {
+      vrel[e] = vel[3 * i + e] + wi[e] - (bvel[3 + e] + wall_v[e]);
+      wrel[e] = omega[3 * i + e] - bvel[e];
+    }
+    double shear[3] = {0, 0, 0};
+    double key = -2.0 - ((double)w * nm + a);
+    int slot = flag[i] == 3 ? -1 : find_slot(c->count_old, c->partner, s->k, i, key);
+    if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)s->k * i + slot), sizeof(shear));
+    double f[3], tr[3];
+    double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mass_of(s, si), shear, f, tr);
+    tally->overflow += keep_history(s->k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
+    double ti[3];
+    cross3(ti, arm_i, f);
+    for (int e = 0; e < 3; e++) {
+      force[3 * i + e] += f[e];
+      torque[3 * i + e] += ti[e] + tr[e];
+    }
+    // the reaction on the wall: -f at the contact point, and -tr
+    double t[3];
+    cross3(t, arm, f);
+    for (int e = 0; e < 3; e++) {
+      tally->reaction[e] -= f[e];
+      tally->reaction[3 + e] -= t[e] + tr[e];
+    }
+    tally->wall_normal[w] += fn;
+    touching[i] += 1;
+    tally->contacts += 1;
+    if (dn / ra > tally->max_overlap) tally->max_overlap = dn / ra;
+  }
+}
+
+// particle-wall contacts of the particles i0..i1: the walls of each one's mask (all walls
+// past 32), in ascending order
+static inline __attribute__((always_inline)) void wall_members(
+    const Pass* c, int i0, int i1, double* restrict force, double* restrict torque, double* restrict touching,
+    Tally* tally, const int nm, const int spheres) {
+  const Dem* s = c->s;
+  const double* flag = c->flag;
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
-    const double* xi = pos + 3 * i;
-    double si = radius[i], mi = mass_of(s, si);
-    uint32_t mask = c->use_masks ? s->wall_mask[i] : 0xffffffffu;
-    for (int w = 0; w < s->nwall; w++) {
-      if (w < 32 && !(mask >> w & 1u)) continue;
-      for (int a = 0; a < nm; a++) {
-        const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
-        double ra = spheres ? si : si * s->mem[a][3];
-        double nrm[3], distance;
-        if (!wall_distance(c->m, c->d, s->wall[w], ca, ra, nrm, &distance)) continue;
-        double dn = ra - distance;
-        if (dn <= 0) continue;
-        double point[3] = {ca[0] - distance * nrm[0], ca[1] - distance * nrm[1], ca[2] - distance * nrm[2]};
-        double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
-        double arm_i[3], wall_v[3], wi[3];
-        for (int e = 0; e < 3; e++) arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
-        cross3(wall_v, bvel, arm);
-        cross3(wi, omega + 3 * i, arm_i);
-        double vrel[3], wrel[3];
-        for (int e = 0; e < 3; e++) {
-          vrel[e] = vel[3 * i + e] + wi[e] - (bvel[3 + e] + wall_v[e]);
-          wrel[e] = omega[3 * i + e] - bvel[e];
-        }
-        double shear[3] = {0, 0, 0};
-        double key = -2.0 - ((double)w * nm + a);
-        int slot = flag[i] == 3 ? -1 : find_slot(c->count_old, c->partner, k, i, key);
-        if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)k * i + slot), sizeof(shear));
-        double f[3], tr[3];
-        double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mi, shear, f, tr);
-        tally->overflow += keep_history(k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
-        double ti[3];
-        cross3(ti, arm_i, f);
-        for (int e = 0; e < 3; e++) {
-          force[3 * i + e] += f[e];
-          torque[3 * i + e] += ti[e] + tr[e];
-        }
-        // the reaction on the wall: -f at the contact point, and -tr
-        double t[3];
-        cross3(t, arm, f);
-        for (int e = 0; e < 3; e++) {
-          tally->reaction[e] -= f[e];
-          tally->reaction[3 + e] -= t[e] + tr[e];
-        }
-        tally->wall_normal[w] += fn;
-        touching[i] += 1;
-        tally->contacts += 1;
-        if (dn / ra > tally->max_overlap) tally->max_overlap = dn / ra;
+    if (c->use_masks) {
+      for (uint32_t bits = s->wall_mask[i]; bits; bits &= bits - 1) {
+        wall_touch(c, i, __builtin_ctz(bits), force, torque, touching, tally, nm, spheres);
       }
+    } else {
+      for (int w = 0; w < s->nwall; w++) wall_touch(c, i, w, force, torque, touching, tally, nm, spheres);
     }
   }
 }
@@ -1383,8 +1443,10 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   memset(count_new, 0, sizeof(double) * n);
   Pass pass = {s, m, d, dt, pos, vel, omega, radius, flag, count_old, partner, shear_old, count_new, partner_new,
                shear_new, use_masks,
-               {s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling, s->cap_spring_only},
-               {s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling, s->cap_spring_only},
+               make_law(s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling,
+                        s->cap_spring_only),
+               make_law(s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling,
+                        s->cap_spring_only),
                {0}, {0}};
   mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, pass.body_vel, 0);  // (angular, linear) at xpos, world axes
   memcpy(pass.body_pos, d->xpos + 3 * s->body, sizeof(double) * 3);
@@ -1423,68 +1485,103 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   s->computed = 1;
 }
 
-static void advance(const mjModel* m, mjData* d, int instance) {
-  Dem* s = (Dem*)d->plugin_data[instance];
-  if (!s || !s->computed) return;
-  mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
-  int n = s->n;
-  double dt = m->opt.timestep;
-  double* pos = state + s->off_pos;
-  double* quat = state + s->off_quat;
-  double* vel = state + s->off_vel;
-  double* omega = state + s->off_omega;
-  const double* radius = state + s->off_radius;
-  double* flag = state + s->off_flag;
-  if (s->probe >= 0) count(s, state);
-  double* travel = state + s->off_travel;
-  double* along = state + s->off_along;
+// a clump's angular velocity one step on: Euler's equations in its principal frame,
+// I dw/dt = T - w x (I w) (scale: density r^5, the inertia's factor per axis)
+static __attribute__((noinline)) void euler_turn(const Dem* s, const double* quat, double* omega,
+                                                 const double* torque, double scale, double dt) {
+  double R[9], wb[3], tb[3], iw[3], gyro[3];
+  mju_quat2Mat(R, quat);
+  mju_mulMatTVec3(wb, R, omega);
+  mju_mulMatTVec3(tb, R, torque);
+  for (int a = 0; a < 3; a++) iw[a] = s->inertia_factor[a] * scale * wb[a];
+  cross3(gyro, wb, iw);
+  for (int a = 0; a < 3; a++) wb[a] += (tb[a] - gyro[a]) / (s->inertia_factor[a] * scale) * dt;
+  mju_mulMatVec3(omega, R, wb);
+}
+
+// the particles i0..i1 one step on (symplectic Euler: velocities, then positions and
+// orientations); returns how many crossed the period's seam. A function of its own, so that
+// the loop's constants are its locals (an OpenMP region shares the caller's by reference).
+static double advance_range(const Dem* s, mjtNum* state, double dt, int i0, int i1) {
+  double* restrict travel = state + s->off_travel;
+  double* restrict along = state + s->off_along;
+  const double* restrict radius = state + s->off_radius;
+  double* restrict flag = state + s->off_flag;
+  const double mass_factor = s->density * s->mass_factor, inertia = s->density * s->inertia_factor[0];
+  const double fall0 = s->gravity[0] * dt, fall1 = s->gravity[1] * dt, fall2 = s->gravity[2] * dt, h = 0.5 * dt;
+  const int isotropic = s->isotropic, periodic = s->periodic;
   double wraps = 0;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(+ : wraps) num_threads(s->threads) if (s->threads > 1)
-#endif
-  for (int i = 0; i < n; i++) {
+  for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
-    double r = radius[i], mass = mass_of(s, r), scale = s->density * r * r * r * r * r;
-    if (s->isotropic) {
-      for (int a = 0; a < 3; a++) omega[3 * i + a] += s->torque[3 * i + a] / (s->inertia_factor[0] * scale) * dt;
-    } else {  // Euler's equations in the principal frame: I dw/dt = T - w x (I w)
-      double R[9], wb[3], tb[3], iw[3], gyro[3], dw[3];
-      mju_quat2Mat(R, quat + 4 * i);
-      mju_mulMatTVec3(wb, R, omega + 3 * i);
-      mju_mulMatTVec3(tb, R, s->torque + 3 * i);
-      for (int a = 0; a < 3; a++) iw[a] = s->inertia_factor[a] * scale * wb[a];
-      cross3(gyro, wb, iw);
-      for (int a = 0; a < 3; a++) wb[a] += (tb[a] - gyro[a]) / (s->inertia_factor[a] * scale) * dt;
-      mju_mulMatVec3(dw, R, wb);
-      memcpy(omega + 3 * i, dw, sizeof(dw));
+    double* restrict x = state + s->off_pos + 3 * (size_t)i;
+    double* restrict v = state + s->off_vel + 3 * (size_t)i;
+    double* restrict w = state + s->off_omega + 3 * (size_t)i;
+    double* restrict q = state + s->off_quat + 4 * (size_t)i;
+    const double* restrict f = s->force + 3 * (size_t)i;
+    const double* restrict t = s->torque + 3 * (size_t)i;
+    double r = radius[i], r3 = r * r * r, r5 = r3 * r * r;
+    if (isotropic) {
+      double dw = dt / (inertia * r5);
+      w[0] += t[0] * dw;
+      w[1] += t[1] * dw;
+      w[2] += t[2] * dw;
+    } else {
+      euler_turn(s, q, w, t, s->density * r5, dt);
     }
-    double wmag2 = 0;
-    for (int a = 0; a < 3; a++) {
-      vel[3 * i + a] += (s->force[3 * i + a] / mass + s->gravity[a]) * dt;
-      pos[3 * i + a] += vel[3 * i + a] * dt;
-      wmag2 += omega[3 * i + a] * omega[3 * i + a];
+    double dv = dt / (mass_factor * r3);
+    v[0] += f[0] * dv + fall0;
+    v[1] += f[1] * dv + fall1;
+    v[2] += f[2] * dv + fall2;
+    x[0] += v[0] * dt;
+    x[1] += v[1] * dt;
+    x[2] += v[2] * dt;
+    if (periodic) {
+      double shift = wrap(s, x);
+      if (shift != 0) {  // the travel goes on; the last position on the new image
+        travel[i] += shift;
+        along[i] -= shift;
+        wraps += 1;
+      }
     }
-    double shift = wrap(s, pos + 3 * i);
-    if (shift != 0) {  // the travel goes on; the last position on the new image
-      travel[i] += shift;
-      along[i] -= shift;
-      wraps += 1;
-    }
-    if (wmag2 > 0) {  // q <- q + dt/2 (0, w) q (world axes), normalized
-      const double* w = omega + 3 * i;
-      double* q = quat + 4 * i;
-      double h = 0.5 * dt;
-      double q0 = q[0] - h * (w[0] * q[1] + w[1] * q[2] + w[2] * q[3]);
-      double q1 = q[1] + h * (w[0] * q[0] + w[1] * q[3] - w[2] * q[2]);
-      double q2 = q[2] + h * (w[1] * q[0] + w[2] * q[1] - w[0] * q[3]);
-      double q3 = q[3] + h * (w[2] * q[0] + w[0] * q[2] - w[1] * q[1]);
-      double norm = 1.0 / sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3);
+    // q <- q + dt/2 (0, w) q (world axes), back onto |q| = 1 by one Newton step of
+    // 1 / sqrt(|q|^2) about 1: the step moved |q|^2 by (w dt / 2)^2, and leaves an error of the
+    // square of that, taken off again next step
+    const double w0 = h * w[0], w1 = h * w[1], w2 = h * w[2];
+    if (w0 != 0 || w1 != 0 || w2 != 0) {
+      const double a0 = q[0], a1 = q[1], a2 = q[2], a3 = q[3];
+      double q0 = a0 - (w0 * a1 + w1 * a2 + w2 * a3);
+      double q1 = a1 + (w0 * a0 + w1 * a3 - w2 * a2);
+      double q2 = a2 + (w1 * a0 + w2 * a1 - w0 * a3);
+      double q3 = a3 + (w2 * a0 + w0 * a2 - w1 * a1);
+      double q2sum = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3;
+      double norm = fabs(q2sum - 1) < 1e-3 ? 1.5 - 0.5 * q2sum : 1.0 / sqrt(q2sum);
       q[0] = q0 * norm;
       q[1] = q1 * norm;
       q[2] = q2 * norm;
       q[3] = q3 * norm;
     }
     if (flag[i] == 3) flag[i] = 1;
+  }
+  return wraps;
+}
+
+static void advance(const mjModel* m, mjData* d, int instance) {
+  Dem* s = (Dem*)d->plugin_data[instance];
+  if (!s || !s->computed) return;
+  mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  int n = s->n, threads = s->threads;
+  double dt = m->opt.timestep;
+  if (s->probe >= 0) count(s, state);
+  double wraps = 0;
+  if (threads == 1) {
+    wraps = advance_range(s, state, dt, 0, n);
+  } else {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(+ : wraps) num_threads(threads)
+#endif
+    for (int t = 0; t < threads; t++) {
+      wraps += advance_range(s, state, dt, (int)((long)n * t / threads), (int)((long)n * (t + 1) / threads));
+    }
   }
   state[H_P_WRAPS] += wraps;
   state[H_BANK] = state[H_BANK] != 0 ? 0 : 1;

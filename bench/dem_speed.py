@@ -10,7 +10,8 @@ largest converged step (docs/validation.md, "The bed against LIGGGHTS").
 Each N runs in its own process (its peak memory is its own): pour on a lattice, settle 0.2 s
 undriven (not timed), then `seconds` of driven bed in one mj_step(nstep) call, timed. LIGGGHTS
 runs the same bed in the same invocation where it is installed (skipped with a message where
-not). The MuJoCo-contact engine's figures on the same case come from
+not). For N <= 5000 the two codes run in turn `--repeats` times and the best of each counts:
+this machine's slow spells (up to 1.5 times the time) then hit both. The MuJoCo-contact engine's figures on the same case come from
 bench/results/transport_speed.json (bench/transport_speed.py), for the ratio.
 
     python bench/dem_speed.py [--counts 1000 5000 20000 100000] [--seconds 0.2] [--no-peer]
@@ -139,6 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=0.2, help="driven time timed for N <= 5000 [s]")
     parser.add_argument("--large-seconds", type=float, default=0.04, help="driven time timed for N > 5000 [s]")
     parser.add_argument("--no-peer", action="store_true")
+    parser.add_argument("--repeats", type=int, default=3, help="runs of each code in turn for N <= 5000 (best taken)")
     parser.add_argument("--threads", type=int, default=2, help="also time this many threads at --thread-count")
     parser.add_argument("--thread-count", type=int, default=20000, help="N of the thread comparison")
     parser.add_argument("--one", type=int, help=argparse.SUPPRESS)
@@ -161,20 +163,36 @@ def main(argv: list[str] | None = None) -> int:
 
     for count in args.counts:
         seconds = args.seconds if count <= 5000 else args.large_seconds
-        row = measure(count, seconds)
+        # the two codes in turn, `repeats` times each: the machine's slow spells hit both, and the
+        # best of each is the figure (the run's own speed, less what the machine took from it)
+        tries, peer_tries = [], []
+        for _ in range(args.repeats if count <= 5000 else 1):
+            tries.append(measure(count, seconds))
+            if not args.no_peer and count <= 5000:
+                peer = run_peer(count, max(seconds, 0.3))
+                if peer:
+                    peer_tries.append(peer)
+        row = dict(max(tries, key=lambda r: r["sim_s_per_wall_s"]),
+                   tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in tries])
         rows.append(row)
         print(f"vibro.dem n={count}: {row['sim_s_per_wall_s']:.3f} sim s / wall s, {row['particle_steps_per_s']:.3g} "
-              f"particle-steps/s, {row['us_per_step']:.0f} us/step, peak {row['peak_rss_mb']:.0f} MB", flush=True)
-        if not args.no_peer and count <= 5000:
-            peer = run_peer(count, max(seconds, 0.3))
-            if peer:
-                peers.append(peer)
-                print(f"LIGGGHTS  n={count}: {peer['sim_s_per_wall_s']:.3f} sim s / wall s "
-                      f"(ratio {row['sim_s_per_wall_s'] / peer['sim_s_per_wall_s']:.2f})", flush=True)
+              f"particle-steps/s, {row['us_per_step']:.0f} us/step, peak {row['peak_rss_mb']:.0f} MB "
+              f"(best of {row['tries_sim_s_per_wall_s']})", flush=True)
+        if peer_tries:
+            peer = dict(max(peer_tries, key=lambda r: r["sim_s_per_wall_s"]),
+                        tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in peer_tries])
+            peers.append(peer)
+            print(f"LIGGGHTS  n={count}: {peer['sim_s_per_wall_s']:.3f} sim s / wall s "
+                  f"(best of {peer['tries_sim_s_per_wall_s']}; ratio {row['sim_s_per_wall_s'] / peer['sim_s_per_wall_s']:.2f})",
+                  flush=True)
     if args.threads > 1:
         seconds = args.seconds if args.thread_count <= 5000 else args.large_seconds
-        one = next((r for r in rows if r["n"] == args.thread_count), None) or measure(args.thread_count, seconds)
-        many = measure(args.thread_count, seconds, args.threads)
+        ones, manys = [], []
+        for _ in range(args.repeats):   # in turn, the best of each
+            ones.append(measure(args.thread_count, seconds))
+            manys.append(measure(args.thread_count, seconds, args.threads))
+        one, many = (dict(max(tries, key=lambda r: r["sim_s_per_wall_s"]),
+                          tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in tries]) for tries in (ones, manys))
         threaded = [one, many]
         print(f"vibro.dem n={args.thread_count}: {args.threads} threads {many['sim_s_per_wall_s'] / one['sim_s_per_wall_s']:.2f}"
               " times one thread", flush=True)

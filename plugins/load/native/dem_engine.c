@@ -40,8 +40,10 @@
 //   contacts[N] (contacts this step), the probes' per-particle state (along[N]: position along
 //   the trough at the last step, travel[N]: length added by periodic wraps, last_touch[N]: step
 //   of the last contact, rise[N], touch_height[N]: height above that contact's), and two banks of contact history, the current one named
-//   by header[H_BANK]: count[N], partner[K N] (j >= 0: particle j > i, -2 - w: wall w),
-//   shear[3 K N]. `compute` reads the current bank and writes the other; `advance` swaps them.
+//   by header[H_BANK]: count[N], then K slots per particle of 4 values each, the partner
+//   (j >= 0: particle j > i, -2 - w: wall w) and the tangential spring's 3 components (a slot
+//   in one cache line with its partner). `compute` reads the current bank and writes the
+//   other; `advance` swaps them.
 // Contact lists, forces and cells are plugin data, rebuilt from the state when needed.
 
 #include <math.h>
@@ -122,7 +124,7 @@ typedef struct {
   double pp_estar, pp_gstar, pp_beta, pw_estar, pw_gstar, pw_beta;
   // state layout (offsets into the instance's state)
   int off_wall, off_pos, off_quat, off_vel, off_omega, off_radius, off_flag, off_contacts,
-      off_along, off_travel, off_last, off_rise, off_touch_height, off_count[2], off_partner[2], off_shear[2], nstate;
+      off_along, off_travel, off_last, off_rise, off_touch_height, off_count[2], off_slots[2], nstate;
   // probes
   int probe;                              // the box geom whose top face is the trough bottom; -1: none
   double section, fell_off, touch_steps, flight_rise, behind;
@@ -203,8 +205,7 @@ static void layout(Dem* s, int nwall) {
   int at = s->off_touch_height + n;
   for (int b = 0; b < 2; b++) {
     s->off_count[b] = at;
-    s->off_partner[b] = at + n;
-    s->off_shear[b] = at + n + k * n;
+    s->off_slots[b] = at + n;
     at += n + 4 * k * n;
   }
   s->nstate = at;
@@ -971,28 +972,27 @@ static double contact(const Law* law, double dt, const double* n, double dn, con
   return fn;
 }
 
-// the history of a contact in the current bank: index of partner p among particle i's slots,
-// -1 for a new contact
-static inline int find_slot(const double* count, const double* partner, int k, int i, double p) {
-  const double* slots = partner + (size_t)k * i;
+// the history of a contact in the current bank: the tangential spring of partner p among
+// particle i's slots, NULL for a new contact
+static inline const double* find_slot(const double* count, const double* slots, int k, int i, double p) {
+  const double* mine = slots + 4 * (size_t)k * i;
   int used = (int)count[i];
   for (int q = 0; q < used; q++) {
-    if (slots[q] == p) return q;
+    if (mine[4 * q] == p) return mine + 4 * q + 1;
   }
-  return -1;
+  return NULL;
 }
 
 // store a contact's new history in the next bank; 0: stored, 1: no free slot
-static inline int keep_history(int k, double* count, double* partner, double* shear_bank, int i, double p,
-                               const double* shear) {
+static inline int keep_history(int k, double* count, double* slots, int i, double p, const double* shear) {
   int used = (int)count[i];
   if (used >= k) return 1;
-  size_t q = (size_t)k * i + used;
+  double* slot = slots + 4 * ((size_t)k * i + used);
   count[i] = used + 1;
-  partner[q] = p;
-  shear_bank[3 * q] = shear[0];
-  shear_bank[3 * q + 1] = shear[1];
-  shear_bank[3 * q + 2] = shear[2];
+  slot[0] = p;
+  slot[1] = shear[0];
+  slot[2] = shear[1];
+  slot[3] = shear[2];
   return 0;
 }
 
@@ -1075,8 +1075,8 @@ typedef struct {
   const mjModel* m;
   const mjData* d;
   double dt;
-  const double *pos, *vel, *omega, *radius, *flag, *count_old, *partner, *shear_old;
-  double *count_new, *partner_new, *shear_new;
+  const double *pos, *vel, *omega, *radius, *flag, *count_old, *slots_old;
+  double *count_new, *slots_new;
   int use_masks;
   Law pp, pw;
   double body_vel[6], body_pos[3];
@@ -1124,11 +1124,11 @@ static inline __attribute__((always_inline)) void pair_touch_body(
   double mi = mass_of(s, radius[i]), mj = mass_of(s, radius[j]), meff = mi * mj / (mi + mj);
   double key = ((double)j * nm + a) * nm + b;
   double shear[3] = {0, 0, 0};
-  int slot = (flag[i] == 3 || flag[j] == 3) ? -1 : find_slot(c->count_old, c->partner, s->k, i, key);
-  if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)s->k * i + slot), sizeof(shear));
+  const double* old = (flag[i] == 3 || flag[j] == 3) ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
+  if (old) memcpy(shear, old, sizeof(shear));
   double f[3], tr[3];
   contact(&c->pp, c->dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
-  tally->overflow += keep_history(s->k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
+  tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, key, shear);
   double ti[3], tj[3];
   cross3(ti, arm_i, f);
   cross3(tj, arm_j, f);
@@ -1229,11 +1229,11 @@ static inline __attribute__((always_inline)) void wall_touch(
     }
     double shear[3] = {0, 0, 0};
     double key = -2.0 - ((double)w * nm + a);
-    int slot = flag[i] == 3 ? -1 : find_slot(c->count_old, c->partner, s->k, i, key);
-    if (slot >= 0) memcpy(shear, c->shear_old + 3 * ((size_t)s->k * i + slot), sizeof(shear));
+    const double* old = flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
+    if (old) memcpy(shear, old, sizeof(shear));
     double f[3], tr[3];
     double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mass_of(s, si), shear, f, tr);
-    tally->overflow += keep_history(s->k, c->count_new, c->partner_new, c->shear_new, i, key, shear);
+    tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, key, shear);
     double ti[3];
     cross3(ti, arm_i, f);
     for (int e = 0; e < 3; e++) {
@@ -1397,11 +1397,9 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   double* contacts = state + s->off_contacts;
   int bank = state[H_BANK] != 0;
   const double* count_old = state + s->off_count[bank];
-  const double* partner = state + s->off_partner[bank];
-  const double* shear_old = state + s->off_shear[bank];
+  const double* slots_old = state + s->off_slots[bank];
   double* count_new = state + s->off_count[!bank];
-  double* partner_new = state + s->off_partner[!bank];
-  double* shear_new = state + s->off_shear[!bank];
+  double* slots_new = state + s->off_slots[!bank];
   double* wall_normal = state + s->off_wall;
 
   double wave = sin(state[H_OMEGA] * d->time + state[H_PHASE]);
@@ -1441,8 +1439,7 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   }
   memset(wall_normal, 0, sizeof(double) * s->nwall);
   memset(count_new, 0, sizeof(double) * n);
-  Pass pass = {s, m, d, dt, pos, vel, omega, radius, flag, count_old, partner, shear_old, count_new, partner_new,
-               shear_new, use_masks,
+  Pass pass = {s, m, d, dt, pos, vel, omega, radius, flag, count_old, slots_old, count_new, slots_new, use_masks,
                make_law(s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling,
                         s->cap_spring_only),
                make_law(s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling,
@@ -1656,11 +1653,11 @@ int vibro_dem_layout(int n, int k, int nwall, int* out) {
   out[7] = s.off_flag;
   out[8] = s.off_contacts;
   out[9] = s.off_count[0];
-  out[10] = s.off_partner[0];
-  out[11] = s.off_shear[0];
+  out[10] = s.off_slots[0];  // partners and springs share the slots
+  out[11] = s.off_slots[0] + 1;
   out[12] = s.off_count[1];
-  out[13] = s.off_partner[1];
-  out[14] = s.off_shear[1];
+  out[13] = s.off_slots[1];
+  out[14] = s.off_slots[1] + 1;
   out[15] = s.nstate;
   out[16] = s.off_along;
   out[17] = s.off_travel;

@@ -58,7 +58,7 @@ def plate_hinge_inertia(length: float, width: float, thickness: float, density: 
 class CounterweightedPlates(ForceModel):
     PARAMS = (
         Param("body", "-", "body of the trough (frame) that carries the plates", "trough", text=True),
-        Param("count", "-", "plates in a row along the bottom", 10.0, minimum=1.0),
+        Param("count", "-", "plates in a row along the bottom", 10.0, minimum=1.0, integer=True),
         Param("gap_m", "m", "gap between neighbouring plates", 0.002, minimum=0.0),
         Param("thickness_m", "m", "plate thickness", 0.003, minimum=0.0, exclusive=True),
         Param("density_kg_m3", "kg/m^3", "plate density", 7850.0, minimum=0.0, exclusive=True),
@@ -72,7 +72,7 @@ class CounterweightedPlates(ForceModel):
         Param("multiple", "-", "n of eq. I.65: plate frequency = exciter frequency / n", 2.0,
               minimum=0.0, exclusive=True),
         Param("damping_ratio", "-", "damping ratio of the plate's rotation", 0.05, minimum=0.0),
-        Param("watch", "-", "plate whose rotation is sampled (0 = the first)", -1.0),
+        Param("watch", "-", "plate whose rotation is sampled (0 = the first)", -1.0, integer=True),
     )
     SIGNALS = (("rotation_rad", "rad"), ("upstream_edge_normal_m", "m"))
 

@@ -76,8 +76,8 @@ class ElasticBottom(ForceModel):
         Param("youngs_modulus_pa", "Pa", "E", 2.1e11, minimum=0.0, exclusive=True),
         Param("poisson_ratio", "-", "nu", 0.3, minimum=0.0),
         Param("density_kg_m3", "kg/m^3", "rho", 7850.0, minimum=0.0, exclusive=True),
-        Param("tiles_x", "-", "tiles along the plate", 16.0, minimum=1.0),
-        Param("tiles_y", "-", "tiles across it", 4.0, minimum=1.0),
+        Param("tiles_x", "-", "tiles along the plate", 16.0, minimum=1.0, integer=True),
+        Param("tiles_y", "-", "tiles across it", 4.0, minimum=1.0, integer=True),
         Param("damping_ratio", "-", "modal damping ratio", 0.02, minimum=0.0),
         Param("max_mode_hz", "Hz", "frequency cap for the highest modes", 1500.0, minimum=0.0, exclusive=True),
     )

@@ -34,7 +34,7 @@ from vibro.core.params import Param
 class TorsionFrames(ForceModel):
     PARAMS = (
         Param("joint", "-", "slide joint of the active mass relative to the reactive mass", "frames", text=True),
-        Param("frames", "-", "number of frames in parallel", 8.0, minimum=1.0),
+        Param("frames", "-", "number of frames in parallel", 8.0, minimum=1.0, integer=True),
         Param("bar_length_m", "m", "torsion bar length l", minimum=0.0, exclusive=True),
         Param("lever_arm_m", "m", "lever arm r", minimum=0.0, exclusive=True),
         Param("bar_diameter_m", "m", "round torsion bar diameter d", minimum=0.0, exclusive=True),
@@ -47,7 +47,7 @@ class TorsionFrames(ForceModel):
               minimum=0.0),
         Param("clamp_slip_m", "m", "displacement at which the last clamp element slips", 1e-3, minimum=0.0,
               exclusive=True),
-        Param("clamp_elements", "-", "elasto-plastic elements of the clamp bank", 8.0, minimum=1.0),
+        Param("clamp_elements", "-", "elasto-plastic elements of the clamp bank", 8.0, minimum=1.0, integer=True),
         Param("lateral_hardening", "-", "1: the bars' lateral force (II.9) as cubic stiffness; 0: off", 1.0,
               minimum=0.0),
     )

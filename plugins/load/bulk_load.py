@@ -66,7 +66,7 @@ SETTLE_VERSION = 3        # part of the settled-bed cache key: raise it when the
 @register("bulk_load")
 class BulkLoad(ForceModel):
     PARAMS = (
-        Param("count", "-", "number of particles", 500.0, minimum=1.0),
+        Param("count", "-", "number of particles", 500.0, minimum=1.0, integer=True),
         Param("radius_m", "m", "mean particle radius (equal-volume sphere)", 0.002, minimum=0.0, exclusive=True),
         Param("radius_spread", "-", "relative half-width of the uniform radius distribution", 0.1, minimum=0.0),
         Param("density_kg_m3", "kg/m^3", "particle density", 2500.0, minimum=0.0, exclusive=True),
@@ -79,7 +79,7 @@ class BulkLoad(ForceModel):
         Param("contact_time_s", "s", "duration of a binary collision; 0: 10 time steps", 0.0, minimum=0.0),
         Param("shape", "-", "particle shape", "sphere", choices=SHAPES),
         Param("aspect", "-", "length/width of a clump (two spheres) or a grain", 1.5, minimum=1.0),
-        Param("seed", "-", "seed of the pour and of the radii", 1.0, minimum=0.0),
+        Param("seed", "-", "seed of the pour and of the radii", 1.0, minimum=0.0, integer=True),
         Param("fill_start_m", "m", "start of the filled region, from the inlet end", 0.0, minimum=0.0),
         Param("fill_length_m", "m", "length of the filled region; 0: the whole bottom", 0.0, minimum=0.0),
         Param("feed", "-", "what happens to a particle leaving the discharge end", "recirculate", choices=FEEDS),
@@ -88,9 +88,9 @@ class BulkLoad(ForceModel):
         Param("section_m", "m", "mass-flow section: this far upstream of the discharge end", 0.01, minimum=0.0),
         Param("settle_s", "s", "longest settling of the poured bed before t = 0", 0.6, minimum=0.0),
         Param("snapshot_hz", "Hz", "rate of the per-particle snapshots", 200.0, minimum=0.0, exclusive=True),
-        Param("layers", "-", "layers of the velocity profile over bed height", 4.0, minimum=1.0),
+        Param("layers", "-", "layers of the velocity profile over bed height", 4.0, minimum=1.0, integer=True),
         Param("sections", "-", "equal sections along the trough of the profile along its length", 3.0,
-              minimum=1.0),
+              minimum=1.0, integer=True),
         Param("bottom", "-", "box geom whose top face is the trough bottom", "trough_bottom", text=True),
         Param("engine", "-", "contact engine: the native DEM, MuJoCo's contacts, or auto (dem for spheres and "
               "clumps on a one-body trough, else mujoco)", "auto", choices=ENGINES),
@@ -105,7 +105,7 @@ class BulkLoad(ForceModel):
         Param("tangential_cap", "-", "engine dem: Coulomb limit on the whole tangential force, or on its spring "
               "only (LIGGGHTS)", "total", choices=("total", "spring")),
         Param("threads", "-", "engine dem: threads of a step (OpenMP; a run repeats for a given count)", 1.0,
-              minimum=1.0),
+              minimum=1.0, integer=True),
         Param("impact_speed_m_s", "m/s", "largest impact speed the time step must resolve (engine dem)", 0.5,
               minimum=0.0, exclusive=True),
     )

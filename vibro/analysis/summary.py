@@ -62,7 +62,7 @@ def summarize(scene: Scene, rec: Record, axis: np.ndarray | None) -> dict:
     off = exciter.p.get("switch_off_s", math.inf) if exciter is not None else math.inf
     if len(rec.time) and rec.time[0] < off < rec.time[-1]:
         out = _summarize(scene, rec.until(off), axis)
-        out["duration_s"] = float(len(rec.time) * float(scene.model.opt.timestep))
+        out["duration_s"] = float(rec.total_steps * float(scene.model.opt.timestep))
         gap = rec[f"{exciter.name}.gap_m"][int(np.searchsorted(rec.time, off)):] if rec.has(f"{exciter.name}.gap_m") else None
         out["free_decay"] = periodic.free_decay(-gap, float(scene.model.opt.timestep)) if gap is not None else None
         out["switch_off_s"] = off
@@ -159,11 +159,13 @@ def _summarize_machine(scene: Scene, rec: Record, axis: np.ndarray | None) -> di
     out: dict = {
         "scene": str(scene.path),
         "overrides": dict(scene.overrides),
-        "duration_s": float(len(rec.time) * dt),
+        "duration_s": float(rec.total_steps * dt),
         "timestep_s": dt,
-        "steps": int(len(rec.time)),
+        "steps": rec.total_steps,
         "wall_time_s": rec.wall_time_s,
     }
+    if rec.meta.get("record_truncated"):   # a long run: the figures are of its last part
+        out["record_from_s"] = rec.meta["record_from_s"]
     name = scene.machine["exciter"]
     exciter = scene.force(name)
     supply_hz = exciter.p.get("frequency_hz") if exciter is not None else None
@@ -188,7 +190,7 @@ def _summarize_machine(scene: Scene, rec: Record, axis: np.ndarray | None) -> di
         out["current_peak_a"] = float(np.max(np.abs(current)))
     out["force_peak_n"] = float(np.max(rec[f"{name}.force_n"][seg]))
     out.update(exciter.summary())
-    out["gap_min_mm"] = float(np.min(gap) * 1e3)
+    out["gap_min_mm"] = rec.minimum(f"{name}.gap_m") * 1e3   # over the whole run
     out.update(_energy(rec, name, seg, dt))
     out["steady_state"] = steady.steady
     out["steady_from_s"] = float(rec.time[steady.start])

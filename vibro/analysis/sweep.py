@@ -46,7 +46,10 @@ class Curve:
 
 def parse_range(text: str) -> tuple[str, str, np.ndarray]:
     """``"magnet.frequency_hz=40:60:0.5"`` -> ("magnet", "frequency_hz", [40, 40.5, ..., 60])."""
-    instance, field, spec = params.parse_assignment(text)
+    try:
+        instance, field, spec = params.parse_assignment(text)
+    except VibroError:
+        raise VibroError(f"--param {text}: expected NAME=START:STOP:STEP with NAME like magnet.frequency_hz") from None
     try:
         start, stop, step = (float(v) for v in spec.split(":"))
     except ValueError:
@@ -66,6 +69,11 @@ def curves(scene: str, assignments: list[str], text: str, direction: str, **opti
 
 def run_curve(curve: Curve, progress: bool = False) -> list[dict]:
     """All points of one curve, each from the previous point's state."""
+    return list(points(curve, progress))
+
+
+def points(curve: Curve, progress: bool = False):
+    """The points of one curve, each as it ends, each from the previous point's state."""
     mjcf = curve.instance == mjcf_values.NAMESPACE
     first = [f"{curve.instance}.{curve.field}={curve.values[0]}"] if mjcf else []
     scene = load(curve.scene, list(curve.assignments) + first)
@@ -88,7 +96,7 @@ def run_curve(curve: Curve, progress: bool = False) -> list[dict]:
         if progress:
             print(f"  {curve.direction} {curve.instance}.{curve.field}={value:g}: "
                   f"{rows[-1]['double_amplitude_mm']} mm", file=sys.stderr, flush=True)
-    return rows
+        yield rows[-1]
 
 
 def _point(scene, sim: Simulation, axis, curve: Curve, value: float) -> dict:
@@ -111,14 +119,66 @@ def _point(scene, sim: Simulation, axis, curve: Curve, value: float) -> dict:
     return row
 
 
+class SweepInterrupted(Exception):
+    """Ctrl-C during a sweep; ``rows`` are the points that had finished."""
+
+    def __init__(self, rows: list[dict]):
+        super().__init__(f"sweep interrupted after {len(rows)} points")
+        self.rows = rows
+
+
+def _journaled_curve(curve: Curve, progress: bool, journal: str) -> list[dict]:
+    """run_curve, each finished point also appended to ``journal`` (JSON lines) as it ends."""
+    import json
+
+    rows = []
+    with open(journal, "a") as out:
+        for row in points(curve, progress):
+            rows.append(row)
+            out.write(json.dumps(row) + "\n")
+            out.flush()
+    return rows
+
+
+def _ignore_interrupt() -> None:   # workers: Ctrl-C is the main process's to handle
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def sweep(curve_list: list[Curve], workers: int | None = None, progress: bool = False) -> list[dict]:
-    """Run the curves, in parallel when there are several (one process each, up to the cores)."""
+    """Run the curves, in parallel when there are several (one process each, up to the cores).
+
+    Each finished point is journaled as it ends; Ctrl-C stops the workers at once and raises
+    SweepInterrupted with the points that had finished."""
+    import json
+    import multiprocessing
+    import tempfile
+
     workers = min(len(curve_list), workers or os.cpu_count() or 1)
-    if workers <= 1:
-        return [row for curve in curve_list for row in run_curve(curve, progress)]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        results = list(pool.map(run_curve, curve_list, [progress] * len(curve_list)))
-    return [row for rows in results for row in rows]
+    with tempfile.TemporaryDirectory(prefix="vibro-sweep-") as folder:
+        journals = [os.path.join(folder, f"curve{i}.jsonl") for i in range(len(curve_list))]
+        try:
+            if workers <= 1:
+                return [row for curve, journal in zip(curve_list, journals)
+                        for row in _journaled_curve(curve, progress, journal)]
+            pool = multiprocessing.get_context("spawn").Pool(workers, initializer=_ignore_interrupt)
+            try:
+                pending = pool.starmap_async(_journaled_curve, [(c, progress, j) for c, j in zip(curve_list, journals)])
+                while not pending.ready():   # a timed wait, so that Ctrl-C reaches this process
+                    pending.wait(0.2)
+                results = pending.get()
+            finally:
+                pool.terminate()
+                pool.join()
+            return [row for rows in results for row in rows]
+        except KeyboardInterrupt:
+            rows = []
+            for journal in journals:
+                if os.path.exists(journal):
+                    with open(journal) as lines:
+                        rows += [json.loads(line) for line in lines if line.endswith("\n")]
+            raise SweepInterrupted(rows) from None
 
 
 def write_csv(path: str, rows: list[dict], param_name: str) -> None:
@@ -130,8 +190,19 @@ def write_csv(path: str, rows: list[dict], param_name: str) -> None:
             out.write(",".join("" if v is None else str(v) for v in cells) + "\n")
 
 
-def plot(path: str, rows: list[dict], param_name: str) -> None:
-    """Double amplitude against the swept parameter, one line per direction (PNG)."""
+# the columns a plot can show, with their axis labels
+PLOTTED = {"double_amplitude_mm": "double amplitude along the exciter axis [mm]",
+           "dominant_frequency_hz": "dominant frequency [Hz]", "frequency_ratio": "response / supply frequency [-]",
+           "phase_deg": "phase lag [deg]", "current_rms_a": "coil current, rms [A]", "force_peak_n": "peak force [N]",
+           "transverse_double_amplitude_mm": "trough's transverse double amplitude [mm]",
+           "vertical_double_amplitude_mm": "trough's vertical double amplitude [mm]",
+           "rocking_amplitude_rad": "trough's rocking amplitude [rad]",
+           "torsion_amplitude_rad": "trough's torsion amplitude [rad]", "yaw_amplitude_rad": "trough's yaw amplitude [rad]"}
+
+
+def plot(path: str, rows: list[dict], param_name: str, quantity: str = "double_amplitude_mm") -> None:
+    """``quantity`` against the swept parameter, one line per direction (PNG, SVG or PDF by the
+    file's suffix); plain tick labels (no offset notation)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -141,10 +212,11 @@ def plot(path: str, rows: list[dict], param_name: str) -> None:
     for direction, marker in (("up", "^-"), ("down", "v--")):
         points = [r for r in rows if r["direction"] == direction]
         if points:
-            axes.plot([r["value"] for r in points], [r["double_amplitude_mm"] for r in points], marker,
+            axes.plot([r["value"] for r in points], [r[quantity] for r in points], marker,
                       label=f"sweep {direction}", markersize=4)
     axes.set_xlabel(param_name)
-    axes.set_ylabel("double amplitude [mm]")
+    axes.set_ylabel(PLOTTED[quantity])
+    axes.ticklabel_format(axis="both", style="plain", useOffset=False)
     axes.grid(True, alpha=0.3)
     axes.legend()
     figure.tight_layout()

@@ -32,6 +32,7 @@ class Param:
     text: a free-text parameter (an element name), when there are no choices.
     minimum: smallest allowed number (inclusive unless ``exclusive``).
     size: number of values of a numeric parameter (a vector when > 1).
+    integer: a count or an index: whole numbers only.
     """
 
     name: str
@@ -43,6 +44,7 @@ class Param:
     exclusive: bool = False
     text: bool = False
     size: int = 1
+    integer: bool = False
 
     @property
     def is_text(self) -> bool:
@@ -83,6 +85,8 @@ class Param:
     def _check_number(self, number: float, where: str) -> float:
         if not math.isfinite(number):
             raise SceneError(f"{where}: {self.name}={number!r} is not finite [{self.unit}]")
+        if self.integer and not number.is_integer():
+            raise SceneError(f"{where}: {self.name}={number:g} is not a whole number")
         if self.minimum is not None:
             bad = number <= self.minimum if self.exclusive else number < self.minimum
             if bad:

@@ -67,15 +67,42 @@ class Scene:
         return next((f for f in self.forces if f.name == name), None)
 
 
+# tinyxml2's error names, in words a user can act on
+_XML_ERRORS = {
+    "XML_ERROR_MISMATCHED_ELEMENT": "a closing tag does not match the element it closes (or one is missing)",
+    "XML_ERROR_PARSING_ELEMENT": "an element is malformed (a stray character, an unquoted value, a missing '>')",
+    "XML_ERROR_PARSING_ATTRIBUTE": "an attribute is malformed (it needs name=\"value\")",
+    "XML_ERROR_PARSING_TEXT": "text outside the elements is malformed (a bare '&' or '<'?)",
+    "XML_ERROR_EMPTY_DOCUMENT": "the file is empty",
+    "XML_ERROR_PARSING": "the file is not well-formed XML",
+    "XML_ERROR_PARSING_COMMENT": "a comment is not closed with -->",
+    "XML_ERROR_PARSING_DECLARATION": "the <?xml ...?> declaration is malformed",
+}
+
+
 def read_spec(path: str | Path) -> mujoco.MjSpec:
     """Parse an MJCF file into an MjSpec, or raise a SceneError naming the file."""
     path = Path(path)
+    if path.is_dir():
+        raise SceneError(f"{path}: is a directory, not a scene file (an MJCF .xml file)")
     if not path.is_file():
         raise SceneError(f"{path}: no such scene file")
     try:
         return mujoco.MjSpec.from_file(str(path))
     except Exception as exc:  # mujoco raises ValueError with the XML parser's message
-        raise SceneError(f"{path}: not a valid MJCF scene: {exc}") from None
+        raise SceneError(f"{path}: not a valid MJCF scene: {_explain_xml(str(exc))}") from None
+
+
+def _explain_xml(message: str) -> str:
+    """MuJoCo's message, with tinyxml2's error code said in words and its line number first."""
+    import re
+
+    code = re.search(r"Error=(XML_\w+)", message)
+    line = re.search(r"Line number=(\d+)", message)
+    if not code:
+        return message
+    words = _XML_ERRORS.get(code.group(1), code.group(1).lower().replace("_", " "))
+    return (f"line {line.group(1)}: " if line else "") + f"{words} ({message.strip()})"
 
 
 def declared(spec: mujoco.MjSpec, path: Path) -> dict[str, type[ForceModel]]:
@@ -139,6 +166,13 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
     classes = declared(spec, path)
     _check_namespaces(spec, path, classes)
     applied = apply_overrides(spec, path, classes, assignments or [])
+    mjcf = [f"{k}={v}" for k, v in applied.items() if k.startswith(mjcf_values.NAMESPACE + ".")]
+    if mjcf:   # an MJCF value MuJoCo refuses: say so now, not from whichever force model compiles first
+        try:
+            spec.compile()
+        except Exception as exc:
+            raise SceneError(f"--set {' '.join(mjcf)}: {path}: MuJoCo cannot compile the scene with it: "
+                             f"{str(exc).strip()}") from None
     sim = params.resolve(spec, "sim", SIM_PARAMS, str(path))
     machine = params.resolve(spec, "machine", MACHINE_PARAMS, str(path))
     exposure = params.resolve(spec, "exposure", EXPOSURE_PARAMS, str(path))

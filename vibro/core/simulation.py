@@ -18,6 +18,10 @@ from vibro.errors import DivergenceError
 from vibro.core.scene import Scene
 
 CHECK_EVERY = 200  # steps between divergence checks
+#: Most memory the per-step record of a run may take [bytes]. A longer run keeps its last steps
+#: (as many as fit, a whole number of CHECK_EVERY blocks) and each signal's extremes over the
+#: whole run, so its memory does not grow with the duration.
+RECORD_BUDGET_BYTES = 256e6
 _BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS)
 
 
@@ -44,6 +48,17 @@ class Record:
 
     def has(self, name: str) -> bool:
         return name in self.channels
+
+    def minimum(self, name: str) -> float:
+        """The smallest value of a force model's signal over the whole run (also where the record
+        keeps only the last steps)."""
+        whole = self.meta.get("signal_min", {})
+        return float(whole[name]) if name in whole else float(np.min(self[name]))
+
+    @property
+    def total_steps(self) -> int:
+        """Steps simulated, kept or not."""
+        return int(self.meta.get("steps", len(self.time)))
 
     def steps(self, span) -> slice:
         """The steps from span[0] to span[1] [s]."""
@@ -98,23 +113,31 @@ class Simulation:
                 units.append("-")
         return names, units
 
-    def run(self, duration_s: float, progress: bool = False) -> Record:
-        """Simulate ``duration_s`` seconds from the current state and return the record."""
+    def run(self, duration_s: float, progress: bool = False, budget_bytes: float = RECORD_BUDGET_BYTES) -> Record:
+        """Simulate ``duration_s`` seconds from the current state and return the record (of the
+        last steps that fit in ``budget_bytes``, see RECORD_BUDGET_BYTES)."""
         m, d = self.model, self.data
         n = int(round(duration_s / self.dt))
         names, units = self.channels()
         forces = self.scene.forces
-        signals = np.empty((n, sum(len(f.SIGNALS) for f in forces)))
+        nsignal = sum(len(f.SIGNALS) for f in forces)
         ids = [m.body(b).id for b in self.bodies]
         lo, hi = (min(ids), max(ids) + 1) if ids else (0, 0)
-        positions = np.empty((n, hi - lo, 3))  # xpos of the bodies lo..hi-1, every step
-        orientations = np.empty((n, hi - lo, 4))  # their xquat
-        times = np.empty(n)
         every = self.frame_every
-        nframes = (n + every - 1) // every if every else 0
         nwrap = int(d.ten_wrapnum.sum()) if m.ntendon else 0
         nbody = self.frame_bodies
+        step_bytes = 8 * (1 + nsignal + 7 * (hi - lo)) + (8 * (7 * nbody + 3 * nwrap) / every if every else 0)
+        keep = n if n * step_bytes <= budget_bytes else max(1, int(budget_bytes / step_bytes) // CHECK_EVERY) * CHECK_EVERY
+        keep = min(keep, n)
+        signals = np.empty((keep, nsignal))   # a ring of the last `keep` steps when keep < n
+        positions = np.empty((keep, hi - lo, 3))  # xpos of the bodies lo..hi-1, every step
+        orientations = np.empty((keep, hi - lo, 4))  # their xquat
+        times = np.empty(keep)
+        frame_keep = (keep + every - 1) // every if every else 0
+        nframes = frame_keep if keep < n or not every else (n + every - 1) // every
+        lowest, highest = np.full(nsignal, np.inf), np.full(nsignal, -np.inf)   # over the whole run
         body_pos = np.empty((nframes, nbody, 3))
+        frame_times = np.empty(nframes)
         body_quat = np.empty((nframes, nbody, 4))
         wrap_pos = np.empty((nframes, nwrap, 3))
         xpos, xquat, wrap = d.xpos, d.xquat, d.wrap_xpos.reshape(-1, 3)[:nwrap]
@@ -127,26 +150,32 @@ class Simulation:
         frame, done, i = 0, n, 0
         try:
             for i in range(n):
+                r = i % keep
                 step1(m, d)
                 if clear:
                     d.qfrc_applied[:] = 0.0
                     d.xfrc_applied[:] = 0.0
                 for force in forces:
                     force.apply(d)
-                signals[i] = sample()
-                positions[i] = xpos[lo:hi]
-                orientations[i] = xquat[lo:hi]
-                times[i] = d.time
+                signals[r] = sample()
+                positions[r] = xpos[lo:hi]
+                orientations[r] = xquat[lo:hi]
+                times[r] = d.time
                 if every and i % every == 0:
-                    body_pos[frame] = xpos[:nbody]
-                    body_quat[frame] = xquat[:nbody]
-                    wrap_pos[frame] = wrap
+                    f = frame % nframes
+                    body_pos[f] = xpos[:nbody]
+                    body_quat[f] = xquat[:nbody]
+                    wrap_pos[f] = wrap
+                    frame_times[f] = d.time
                     frame += 1
                 step2(m, d)
                 for force in observers:
                     force.observe(d)
                 if i % CHECK_EVERY == CHECK_EVERY - 1:
-                    self._check(times[i - CHECK_EVERY + 1: i + 1], signals[i])
+                    block = signals[r - CHECK_EVERY + 1: r + 1]
+                    np.minimum(lowest, block.min(axis=0), out=lowest)
+                    np.maximum(highest, block.max(axis=0), out=highest)
+                    self._check(times[r - CHECK_EVERY + 1: r + 1], signals[r])
                     if bar is not None:
                         bar.update(CHECK_EVERY)
         except KeyboardInterrupt:  # keep what was simulated
@@ -154,14 +183,22 @@ class Simulation:
         if bar is not None:
             bar.close()
         wall = wallclock.perf_counter() - start
+        order = _chronological(done, keep)   # the kept steps, oldest first
+        tail = signals[order[len(order) - (done % CHECK_EVERY or CHECK_EVERY):]] if done else signals[:0]
+        if len(tail):   # the last, unchecked block's extremes
+            np.minimum(lowest, tail.min(axis=0), out=lowest)
+            np.maximum(highest, tail.max(axis=0), out=highest)
         rows = [b - lo for b in ids]
-        bodies = positions[:done, rows].reshape(done, -1)
-        quats = orientations[:done, rows].reshape(done, -1)
-        values = np.hstack([signals[:done], bodies, quats])
-        kept = (done + every - 1) // every if every else 0
-        frame_time = times[:done:every] if every else np.empty(0)
-        return Record(times[:done], names, units, values, frame_time, body_pos[:kept],
-                      body_quat[:kept], wrap_pos[:kept], wall, {"interrupted": done < n})
+        bodies = positions[order][:, rows].reshape(len(order), -1)
+        quats = orientations[order][:, rows].reshape(len(order), -1)
+        values = np.hstack([signals[order], bodies, quats])
+        frames = _chronological(frame, nframes) if every else np.empty(0, int)
+        frame_time = frame_times[frames]
+        meta = {"interrupted": done < n, "steps": done, "record_from_s": float(times[order[0]]) if done else 0.0,
+                "record_truncated": done > keep, "signal_min": dict(zip(names, lowest.tolist())),
+                "signal_max": dict(zip(names, highest.tolist()))}
+        return Record(times[order], names, units, values, frame_time, body_pos[frames],
+                      body_quat[frames], wrap_pos[frames], wall, meta)
 
     def _check(self, block_times: np.ndarray, row: np.ndarray) -> None:
         """Stop a diverging run, naming the simulated time and what blew up.
@@ -190,6 +227,15 @@ class Simulation:
         warning = mujoco.mjtWarning(bad[0]).name if bad else "non-finite velocity"
         raise DivergenceError(f"{where}: simulation diverged near t = {t:.6f} s: body {body!r} "
                               f"(dof {dof}, MuJoCo {warning})", t, body)
+
+
+def _chronological(count: int, size: int) -> np.ndarray:
+    """Indices, oldest first, of the last min(count, size) entries written in turn into a ring
+    of ``size`` slots (entry k in slot k % size)."""
+    if count <= size:
+        return np.arange(count)
+    start = count % size
+    return np.concatenate([np.arange(start, size), np.arange(start)])
 
 
 def _sampler(forces):

@@ -1,7 +1,9 @@
 """Command line: ``vibro run | modes | info SCENE``.
 
 Units on the command line are the scene's SI units (``--set magnet.gap_m=0.003``);
-``--duration`` is in seconds. Exit codes: 0 ok, 2 bad input, 3 diverged.
+``--duration`` is in seconds. Exit codes: 0 ok, 1 a validation row failed, 2 bad input (a
+message naming the option or file, the value and what is accepted; never a traceback),
+3 diverged or physically nonsense, 130 interrupted (Ctrl-C; what was simulated is summarized).
 """
 
 from __future__ import annotations
@@ -17,11 +19,15 @@ import numpy as np
 
 from vibro.errors import DivergenceError, VibroError
 from vibro.core.scene import Scene, load
+from vibro.ui.checks import output_file, positive, positive_count, writer
+
+INTERRUPTED = 130   # the shell's code for a process ended by Ctrl-C (128 + SIGINT)
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The one place where errors become exit codes and messages."""
     parser = _parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(argv)   # bad options: argparse's usage message, exit code 2
     try:
         return args.command(args)
     except DivergenceError as exc:
@@ -29,6 +35,16 @@ def main(argv: list[str] | None = None) -> int:
         return 3
     except VibroError as exc:
         print(f"vibro: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("vibro: interrupted", file=sys.stderr)
+        return INTERRUPTED
+    except MemoryError:
+        print("vibro: out of memory; shorten --duration or lower the scene's size", file=sys.stderr)
+        return 2
+    except OSError as exc:   # a file that went away or filled the disk while running
+        where = f" {exc.filename}" if exc.filename else ""
+        print(f"vibro:{where} {exc.strerror or exc}", file=sys.stderr)
         return 2
 
 
@@ -38,7 +54,7 @@ def _parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="simulate a scene headless and summarise the steady state")
     _scene_args(run)
-    run.add_argument("--duration", type=float, help="simulated time [s] (default: vibro.sim.duration_s)")
+    run.add_argument("--duration", type=positive, help="simulated time [s] (default: vibro.sim.duration_s)")
     run.add_argument("--json", metavar="PATH", help="write the summary as JSON")
     run.add_argument("--csv", metavar="PATH", help="write every step's signals as CSV")
     run.add_argument("--save", metavar="PATH.rrd", help="record the run for the rerun viewer")
@@ -47,7 +63,7 @@ def _parser() -> argparse.ArgumentParser:
                      help="extra measurements: sync-torque (synchronizing torque of two vibrators, "
                           "about 15 s), sync-loss (also the torque mismatch that breaks synchronism, "
                           "about 30 s more)")
-    run.add_argument("--exaggerate", type=float, default=1.0,
+    run.add_argument("--exaggerate", type=positive, default=1.0,
                      help="scale the bodies' displacements in the 3D recording (default 1 = true scale)")
     run.set_defaults(command=cmd_run)
 
@@ -62,11 +78,13 @@ def _parser() -> argparse.ArgumentParser:
                        help="the swept parameter, e.g. magnet.frequency_hz=40:60:0.5 (scene units)")
     sweep.add_argument("--direction", choices=["up", "down", "both"], default="both")
     sweep.add_argument("--out", metavar="PATH.csv", help="one row per point")
-    sweep.add_argument("--plot", metavar="PATH.png", help="double amplitude against the parameter")
+    sweep.add_argument("--plot", metavar="PATH.png", help="the --quantity against the parameter (.png, .svg, .pdf)")
+    sweep.add_argument("--quantity", default="double_amplitude_mm", choices=sorted(_sweep_quantities()),
+                       help="what --plot shows (default double_amplitude_mm)")
     sweep.add_argument("--json", metavar="PATH", help="the rows as JSON")
-    sweep.add_argument("--chunk", type=float, default=0.5, help="simulated time per steadiness check [s]")
-    sweep.add_argument("--max-point-time", type=float, default=10.0, help="give a point up after this [s]")
-    sweep.add_argument("--workers", type=int, help="processes (default: one per core, at most one per curve)")
+    sweep.add_argument("--chunk", type=positive, default=0.5, help="simulated time per steadiness check [s]")
+    sweep.add_argument("--max-point-time", type=positive, default=10.0, help="give a point up after this [s]")
+    sweep.add_argument("--workers", type=positive_count, help="processes (default: one per core, at most one per curve)")
     sweep.set_defaults(command=cmd_sweep)
 
     validate = sub.add_parser("validate", help="run the validation cases: vibro beside analytic and seed references")
@@ -81,24 +99,31 @@ def _parser() -> argparse.ArgumentParser:
     info.set_defaults(command=cmd_info)
 
     frame = sub.add_parser("frame", help="torsional elastic frame: stiffness from geometry (seed 000 Part II)")
-    frame.add_argument("--bar-length", type=float, required=True, metavar="M", help="torsion bar length l [m]")
-    frame.add_argument("--lever-arm", type=float, required=True, metavar="M", help="lever arm r [m]")
-    frame.add_argument("--bar-diameter", type=float, required=True, metavar="M", help="round torsion bar diameter d [m]")
-    frame.add_argument("--lever-width", type=float, required=True, metavar="M", help="lever section width b [m]")
-    frame.add_argument("--lever-height", type=float, required=True, metavar="M",
+    frame.add_argument("--bar-length", type=positive, required=True, metavar="M", help="torsion bar length l [m]")
+    frame.add_argument("--lever-arm", type=positive, required=True, metavar="M", help="lever arm r [m]")
+    frame.add_argument("--bar-diameter", type=positive, required=True, metavar="M", help="round torsion bar diameter d [m]")
+    frame.add_argument("--lever-width", type=positive, required=True, metavar="M", help="lever section width b [m]")
+    frame.add_argument("--lever-height", type=positive, required=True, metavar="M",
                        help="lever section height h, in the force's direction [m]")
-    frame.add_argument("--frames", type=int, default=8, help="number of frames in parallel (8)")
-    frame.add_argument("--reduced-mass", type=float, metavar="KG", help="reduced mass m_b: gives the natural frequency")
-    frame.add_argument("--frequency", type=float, metavar="HZ",
+    frame.add_argument("--frames", type=positive_count, default=8, help="number of frames in parallel (8)")
+    frame.add_argument("--reduced-mass", type=positive, metavar="KG", help="reduced mass m_b: gives the natural frequency")
+    frame.add_argument("--frequency", type=positive, metavar="HZ",
                        help="required natural frequency: gives the bar diameter (needs --reduced-mass)")
     frame.add_argument("--json", metavar="PATH", help="write the figures as JSON")
     frame.set_defaults(command=cmd_frame)
     return parser
 
 
+def _sweep_quantities():
+    from vibro.analysis.sweep import PLOTTED
+
+    return PLOTTED
+
+
 def cmd_frame(args) -> int:
     from vibro.references import torsion_frame_design as tf
 
+    output_file(args.json, "--json")
     try:
         frame = tf.round_bar(args.bar_length, args.lever_arm, args.bar_diameter, args.lever_width, args.lever_height)
     except ValueError as exc:
@@ -134,19 +159,31 @@ def _scene_args(parser: argparse.ArgumentParser) -> None:
 
 def cmd_run(args) -> int:
     from vibro.core.simulation import Simulation
+    from vibro.analysis import sanity
     from vibro.analysis.summary import exciter_axis, summarize, versions
 
-    _check_output(args.save, ".rrd", "--save")
+    output_file(args.save, "--save", (".rrd",))
+    output_file(args.json, "--json")
+    output_file(args.csv, "--csv")
     scene = load(args.scene, args.assignments)
     duration = args.duration if args.duration is not None else scene.sim["duration_s"]
-    if not duration > 0:
-        raise VibroError(f"--duration {duration}: must be > 0 s")
+    dt = float(scene.model.opt.timestep)
+    if round(duration / dt) < 2:
+        raise VibroError(f"--duration {duration:g}: shorter than two time steps of {scene.path} ({dt:g} s)")
+    sanity.check_timestep(scene)
+    if not scene.forces:
+        print(f"vibro: {scene.path} declares no force model (<text name=\"vibro.NAME.plugin\" data=\"...\"/>): "
+              "it is simulated as plain MJCF and nothing is measured; see `vibro info` and docs/user_guide.md",
+              file=sys.stderr)
     sim = Simulation(scene)
     axis = exciter_axis(scene, sim.model, sim.data)
     record = sim.run(duration, progress=True)
     summary = summarize(scene, record, axis)
     summary["interrupted"] = record.meta.get("interrupted", False)
-    if args.measure:
+    problem = sanity.nonsense(scene, summary)
+    if problem:
+        summary["diverged"] = problem
+    if args.measure and not problem:
         summary.update(_measure(args, summary))
     summary["versions"] = versions()
     if args.json:
@@ -154,8 +191,15 @@ def cmd_run(args) -> int:
     if args.csv:
         _write_csv(args.csv, record)
     print(format_summary(summary))
+    if problem:
+        t = float(record.time[-1]) if len(record.time) else 0.0
+        raise DivergenceError(f"{scene.path}: {problem} (after {t:.4g} s simulated)", t, scene.machine["exciter"])
     if args.save or args.spawn:
         _record(args, scene, record, axis)
+    if summary["interrupted"]:
+        print(f"vibro: interrupted at {record.time[-1] if len(record.time) else 0.0:.3f} s simulated; "
+              "the summary above is of that part", file=sys.stderr)
+        return INTERRUPTED
     return 0
 
 
@@ -219,6 +263,7 @@ def _drive_shift(scene: Scene, record):
 def cmd_modes(args) -> int:
     from vibro.analysis.modes import modes_table, natural_modes
 
+    output_file(args.json, "--json")
     scene = load(args.scene, args.assignments)
     axis = _axis_at_rest(scene)
     passive = tuple(f for f in scene.forces if getattr(f, "PASSIVE", False))
@@ -238,29 +283,43 @@ def cmd_modes(args) -> int:
 def cmd_sweep(args) -> int:
     from vibro.analysis import sweep
 
+    output_file(args.out, "--out", (".csv",))
+    output_file(args.plot, "--plot", (".png", ".svg", ".pdf"))
+    output_file(args.json, "--json")
     load(args.scene, args.assignments)  # bad scene or --set: fail before starting workers
     curve_list = sweep.curves(args.scene, args.assignments, args.param, args.direction,
                               chunk_s=args.chunk, max_s=args.max_point_time)
     name = f"{curve_list[0].instance}.{curve_list[0].field}"
     print(f"sweeping {name} over {len(curve_list[0].values)} points, {len(curve_list)} curve(s)", file=sys.stderr)
-    rows = sweep.sweep(curve_list, args.workers, progress=sys.stderr.isatty())
+    interrupted = False
+    try:
+        rows = sweep.sweep(curve_list, args.workers, progress=sys.stderr.isatty())
+    except sweep.SweepInterrupted as stop:   # keep the points that had finished
+        rows, interrupted = stop.rows, True
     if args.out:
         sweep.write_csv(args.out, rows, name)
     if args.json:
-        _write_json(args.json, {"scene": args.scene, "parameter": name, "rows": rows, "versions": _versions()})
-    if args.plot:
-        sweep.plot(args.plot, rows, name)
+        _write_json(args.json, {"scene": args.scene, "parameter": name, "rows": rows, "interrupted": interrupted,
+                                "versions": _versions()})
+    if args.plot and rows:
+        sweep.plot(args.plot, rows, name, args.quantity)
     for row in rows:
         amplitude = row["double_amplitude_mm"]
         print(f"{row['direction']:>4} {name}={row['value']:<8g} double amplitude "
               f"{'n/a' if amplitude is None else format(amplitude, '.4g')} mm, ratio {row['frequency_ratio'] or 0:.3f}, "
               f"impacts {row['impacts']}, {'steady' if row['steady_state'] else 'NOT steady'}")
+    if interrupted:
+        written = ", ".join(f"{flag} {path}" for flag, path in (("--out", args.out), ("--json", args.json)) if path)
+        print(f"vibro: sweep interrupted after {len(rows)} points" + (f"; they are in {written}" if written else ""),
+              file=sys.stderr)
+        return INTERRUPTED
     return 0
 
 
 def cmd_validate(args) -> int:
     from vibro.validation import CASES, SLOW_CASES, markdown
 
+    output_file(args.json, "--json")
     known = {**CASES, **SLOW_CASES}
     names = args.case or list(CASES)
     unknown = [n for n in names if n not in known]
@@ -284,6 +343,7 @@ def _versions() -> dict:
 def cmd_info(args) -> int:
     from vibro.ui.info import describe, format_text
 
+    output_file(args.json, "--json")
     info = describe(load(args.scene, args.assignments))
     if args.json:
         _write_json(args.json, info)
@@ -396,14 +456,8 @@ def _format_load(load: dict) -> list[str]:
     return lines
 
 
-def _check_output(path: str | None, suffix: str, flag: str) -> None:
-    if path and not path.endswith(suffix):
-        raise VibroError(f"{flag} {path}: expected a {suffix} file name")
-
-
-def _write_json(path: str, payload: dict) -> None:
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(json.dumps(payload, indent=2, default=_jsonable) + "\n")
+def _write_json(path: str, payload: dict, flag: str = "--json") -> None:
+    writer(path, flag)(json.dumps(payload, indent=2, default=_jsonable) + "\n")
 
 
 def _jsonable(value):
@@ -415,9 +469,12 @@ def _jsonable(value):
 
 
 def _write_csv(path: str, record) -> None:
+    import io
+
     header = ",".join(["time_s"] + record.channels)
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    np.savetxt(path, np.column_stack([record.time, record.values]), delimiter=",", header=header, comments="", fmt="%.9g")
+    text = io.StringIO()
+    np.savetxt(text, np.column_stack([record.time, record.values]), delimiter=",", header=header, comments="", fmt="%.9g")
+    writer(path, "--csv")(text.getvalue())
 
 
 if __name__ == "__main__":

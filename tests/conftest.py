@@ -2,12 +2,24 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
 
 from vibro.core.scene import from_spec, load
 from vibro.analysis.summary import simulate
+
+# the settled beds of the tests go to a cache of this session, never the user's ~/.cache/vibro
+_CACHE = tempfile.mkdtemp(prefix="vibro-test-cache-")
+os.environ["VIBRO_CACHE"] = _CACHE
+
+
+def pytest_unconfigure(config):
+    shutil.rmtree(_CACHE, ignore_errors=True)
+
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = sorted((ROOT / "scenes").glob("*.xml"))

@@ -64,6 +64,15 @@ class Record:
         """The steps from span[0] to span[1] [s]."""
         return slice(int(np.searchsorted(self.time, span[0] - 1e-12)), int(np.searchsorted(self.time, span[1] - 1e-12)))
 
+    def since(self, t: float) -> "Record":
+        """The per-step part of the record from time ``t`` on (3D frames dropped), as a run that
+        keeps only its last steps would hold it."""
+        k = int(np.searchsorted(self.time, t - 1e-12))
+        meta = dict(self.meta, record_truncated=k > 0, record_from_s=float(self.time[k]) if k < len(self.time) else t)
+        return Record(self.time[k:], self.channels, self.units, self.values[k:], np.empty(0),
+                      np.empty((0,) + self.body_pos.shape[1:]), np.empty((0,) + self.body_quat.shape[1:]),
+                      np.empty((0,) + self.wrap_pos.shape[1:]), self.wall_time_s, meta)
+
     def until(self, t: float) -> "Record":
         """The per-step part of the record before time ``t`` (3D frames dropped)."""
         n = int(np.searchsorted(self.time, t))

@@ -33,6 +33,7 @@ class Param:
     minimum: smallest allowed number (inclusive unless ``exclusive``).
     size: number of values of a numeric parameter (a vector when > 1).
     integer: a count or an index: whole numbers only.
+    maximum: largest allowed number (inclusive).
     """
 
     name: str
@@ -45,6 +46,7 @@ class Param:
     text: bool = False
     size: int = 1
     integer: bool = False
+    maximum: float | None = None
 
     @property
     def is_text(self) -> bool:
@@ -87,6 +89,8 @@ class Param:
             raise SceneError(f"{where}: {self.name}={number!r} is not finite [{self.unit}]")
         if self.integer and not number.is_integer():
             raise SceneError(f"{where}: {self.name}={number:g} is not a whole number")
+        if self.maximum is not None and number > self.maximum:
+            raise SceneError(f"{where}: {self.name}={number:g} must be <= {self.maximum:g} [{self.unit}]")
         if self.minimum is not None:
             bad = number <= self.minimum if self.exclusive else number < self.minimum
             if bad:

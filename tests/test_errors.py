@@ -82,6 +82,16 @@ def test_divergence_names_time_and_body(tmp_path, capsys):
     # integration is unstable (w dt >> 2), the run must stop and say when and where.
     path = scene_copy(tmp_path, ('<spatial name="spring1" class="spring" stiffness="255000"',
                                  '<spatial name="spring1" class="spring" stiffness="2.55e11"'))
+    # vibro run refuses the step before running, naming the largest that works
     code, err = run_cli(capsys, "run", str(path), "--duration", "0.2")
-    assert code == 3
-    assert "diverged" in err and "t = " in err and "body '" in err
+    assert code == 2 and "too large" in err and "fastest natural mode" in err
+    # run anyway, the step loop stops the blow-up and names when and where
+    import pytest
+    from vibro.core.scene import load
+    from vibro.core.simulation import Simulation
+    from vibro.errors import DivergenceError
+
+    with pytest.raises(DivergenceError) as stop:
+        Simulation(load(path)).run(0.2)
+    message = str(stop.value)
+    assert "diverged" in message and "t = " in message and "body '" in message

@@ -95,5 +95,7 @@ def test_design_diameter_gives_the_required_frequency(tmp_path):
     figures = json.loads(out.read_text())
     d = (designed.bar_torsion_m4 * 32.0 / math.pi) ** 0.25
     assert figures["bar_diameter_for_frequency_m"] == pytest.approx(d, rel=1e-12)
-    assert main(["frame", "--bar-length", "-1", "--lever-arm", "0.16", "--bar-diameter", "0.016",
-                 "--lever-width", "0.04", "--lever-height", "0.02"]) == 2
+    with pytest.raises(SystemExit) as refused:   # argparse: the option, the value, what is accepted
+        main(["frame", "--bar-length", "-1", "--lever-arm", "0.16", "--bar-diameter", "0.016",
+              "--lever-width", "0.04", "--lever-height", "0.02"])
+    assert refused.value.code == 2

@@ -104,7 +104,10 @@ def _point(scene, sim: Simulation, axis, curve: Curve, value: float) -> dict:
     before = dict(scene.force(scene.machine["exciter"]).summary())
     previous, elapsed = None, 0.0
     while True:
-        summary = summarize(scene, sim.run(curve.chunk_s), axis)
+        record = sim.run(curve.chunk_s)
+        if record.meta["interrupted"]:   # Ctrl-C inside the step loop: the sweep stops, not just the chunk
+            raise KeyboardInterrupt
+        summary = summarize(scene, record, axis)
         elapsed += curve.chunk_s
         amplitude = summary.get("double_amplitude_mm")
         settled = (previous is not None and amplitude is not None and summary.get("steady_state")

@@ -3,7 +3,7 @@ duration against a 10 s run, and their summary figures side by side.
 
 Each run is its own process (`vibro run ... --json`), its peak RSS from the operating system
 (getrusage of the child). The long run's record keeps its last steps within
-RECORD_BUDGET_BYTES (256 MB), so its memory should not depend on the duration.
+RECORD_BUDGET_BYTES (64 MB), so its memory should not depend on the duration.
 
     python bench/long_run.py [--duration 3600] [--scene scenes/em_feeder_50hz.xml]
 

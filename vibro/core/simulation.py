@@ -21,7 +21,7 @@ CHECK_EVERY = 200  # steps between divergence checks
 #: Most memory the per-step record of a run may take [bytes]. A longer run keeps its last steps
 #: (as many as fit, a whole number of CHECK_EVERY blocks) and each signal's extremes over the
 #: whole run, so its memory does not grow with the duration.
-RECORD_BUDGET_BYTES = 256e6
+RECORD_BUDGET_BYTES = 64e6   # about 30 s of the 50 Hz feeder at 0.1 ms (its summary takes 4 times that)
 _BAD = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQPOS)
 
 
@@ -201,6 +201,7 @@ class Simulation:
         bodies = positions[order][:, rows].reshape(len(order), -1)
         quats = orientations[order][:, rows].reshape(len(order), -1)
         values = np.hstack([signals[order], bodies, quats])
+        del positions, orientations, bodies, quats   # the ring's copies: the record is all that stays
         frames = _chronological(frame, nframes) if every else np.empty(0, int)
         frame_time = frame_times[frames]
         meta = {"interrupted": done < n, "steps": done, "record_from_s": float(times[order[0]]) if done else 0.0,

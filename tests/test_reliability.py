@@ -142,8 +142,11 @@ def test_long_run_keeps_its_last_steps_and_the_same_figures():
 # --- Ctrl-C ---------------------------------------------------------------------------------------
 def _interrupt(argv: list[str], after_s: float, tmp_path: Path) -> tuple[int, str, float]:
     env = dict(os.environ, PYTHONUNBUFFERED="1")
+    # Ctrl-C's default in the child, even where this test runs in the background (a shell's
+    # background job inherits SIGINT ignored, and Python then installs no KeyboardInterrupt)
     proc = subprocess.Popen([sys.executable, "-m", "vibro.ui.cli", *argv], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(after_s)
     proc.send_signal(signal.SIGINT)
     sent = time.perf_counter()

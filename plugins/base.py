@@ -23,7 +23,10 @@ subclass of :class:`ForceModel` registered by name. The step loop owns time:
 
 from __future__ import annotations
 
+import copy
+
 import mujoco
+import numpy as np
 
 from vibro.errors import SceneError
 from vibro.core.params import Param
@@ -73,6 +76,24 @@ class ForceModel:
         """Figures of the whole run for the JSON summary (default: none)."""
         return {}
 
+    def get_state(self) -> dict:
+        """The model's own state for a checkpoint (``vibro run --checkpoint``): a copy of its
+        attributes that hold values -- numbers, text, arrays that own their memory, containers
+        and random generators of those -- and not MuJoCo's objects, views into them, or other
+        objects (bound again by ``bind``). A model whose state lives elsewhere overrides it."""
+        return {key: copy.deepcopy(value) for key, value in vars(self).items() if _is_value(value)}
+
+    def set_state(self, state: dict) -> None:
+        """Take back what :meth:`get_state` gave, after ``bind``: arrays in place (other
+        attributes may be views of them), everything else as a copy."""
+        for key, value in state.items():
+            current = getattr(self, key, None)
+            if (isinstance(current, np.ndarray) and isinstance(value, np.ndarray) and current.base is None
+                    and current.shape == value.shape and current.dtype == value.dtype):
+                current[...] = value
+            else:
+                setattr(self, key, copy.deepcopy(value))
+
     def retune(self, model: mujoco.MjModel, data: mujoco.MjData, params: dict) -> None:
         """Take new parameter values in the middle of a run, keeping the model's state (flux,
         currents) -- a sweep with continuation does this from point to point. Default: bind again."""
@@ -89,6 +110,21 @@ class ForceModel:
                 f"actuators: {', '.join(known) or 'none'}"
             )
         return index
+
+
+def _is_value(value) -> bool:
+    """A value a checkpoint keeps: plain data, not a MuJoCo object or a view into one."""
+    if value is None or isinstance(value, (bool, int, float, complex, str, bytes, np.generic)):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.base is None
+    if isinstance(value, (list, tuple, set, frozenset)):
+        return all(_is_value(item) for item in value)
+    if isinstance(value, dict):
+        return all(_is_value(k) and _is_value(v) for k, v in value.items())
+    if type(value).__name__ == "deque":
+        return all(_is_value(item) for item in value)
+    return isinstance(value, np.random.Generator)
 
 
 def _names(model: mujoco.MjModel, kind: mujoco.mjtObj, count: int) -> list[str]:

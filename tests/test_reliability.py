@@ -168,3 +168,40 @@ def test_ctrl_c_on_a_sweep_keeps_the_finished_points(tmp_path):
     assert code == 130 and "Traceback" not in err
     rows = (tmp_path / "afc.csv").read_text().splitlines()
     assert rows[0].startswith("direction,magnet.frequency_hz") and len(rows) >= 2, err
+
+
+# --- checkpoints ---------------------------------------------------------------------------------
+def _summary_without_clock(path: Path) -> dict:
+    summary = json.loads(path.read_text())
+    for key in ("wall_time_s", "versions"):
+        summary.pop(key, None)
+    return summary
+
+
+@pytest.mark.parametrize("scene, duration, every", [(FEEDER, "1.0", "0.4"),
+                                                    (str(ROOT / "scenes" / "inertial_conveyor.xml"), "1.0", "0.4"),
+                                                    (DEM, "0.9", "0.4")])
+def test_a_run_resumed_from_a_checkpoint_matches_the_uninterrupted_one(tmp_path, scene, duration, every):
+    whole, resumed, saved = tmp_path / "whole.json", tmp_path / "resumed.json", tmp_path / "run.ckpt"
+    assert cli("run", scene, "--duration", duration, "--json", str(whole), "--checkpoint", str(saved),
+               "--checkpoint-every", every)[0] == 0
+    assert saved.is_file()   # the last one, at 2 x every
+    code, err = cli("run", "--resume", str(saved), "--json", str(resumed))
+    assert code == 0, err
+    again = _summary_without_clock(resumed)
+    # it went on from the last checkpoint (2 x every, rounded up to whole 3D frames and check blocks)
+    assert float(every) * 2 - 1e-9 <= again.pop("resumed_from_s") < float(duration)
+    assert again == _summary_without_clock(whole)   # bit for bit
+
+
+def test_resume_refuses_what_it_cannot_continue(tmp_path):
+    junk = tmp_path / "junk.ckpt"
+    junk.write_bytes(b"not a checkpoint")
+    code, err = cli("run", "--resume", str(junk))
+    assert code == 2 and "not a vibro checkpoint" in err
+    code, err = cli("run", "--resume", str(tmp_path / "missing.ckpt"))
+    assert code == 2 and "no such checkpoint" in err
+    code, err = cli("run", FEEDER, "--resume", str(junk))
+    assert code == 2 and "give neither" in err
+    code, err = cli("run")
+    assert code == 2 and "give a scene file" in err

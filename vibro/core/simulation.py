@@ -122,9 +122,14 @@ class Simulation:
                 units.append("-")
         return names, units
 
-    def run(self, duration_s: float, progress: bool = False, budget_bytes: float = RECORD_BUDGET_BYTES) -> Record:
+    def run(self, duration_s: float, progress: bool = False, budget_bytes: float = RECORD_BUDGET_BYTES,
+            checkpoint=None, checkpoint_steps: int = 0, history: Record | None = None) -> Record:
         """Simulate ``duration_s`` seconds from the current state and return the record (of the
-        last steps that fit in ``budget_bytes``, see RECORD_BUDGET_BYTES)."""
+        last steps that fit in ``budget_bytes``, see RECORD_BUDGET_BYTES).
+
+        checkpoint: called with the record so far every ``checkpoint_steps`` steps (a whole
+        number of 3D-frame intervals, see checkpoint_interval). history: the record of the run
+        before this call (a resumed run), joined in front of this one's."""
         m, d = self.model, self.data
         n = int(round(duration_s / self.dt))
         names, units = self.channels()
@@ -136,13 +141,16 @@ class Simulation:
         nwrap = int(d.ten_wrapnum.sum()) if m.ntendon else 0
         nbody = self.frame_bodies
         step_bytes = 8 * (1 + nsignal + 7 * (hi - lo)) + (8 * (7 * nbody + 3 * nwrap) / every if every else 0)
-        keep = n if n * step_bytes <= budget_bytes else max(1, int(budget_bytes / step_bytes) // CHECK_EVERY) * CHECK_EVERY
-        keep = min(keep, n)
+        total = n + (history.total_steps if history is not None else 0)   # steps of the whole run
+        keep_all = total if total * step_bytes <= budget_bytes else (
+            max(1, int(budget_bytes / step_bytes) // CHECK_EVERY) * CHECK_EVERY)
+        keep = min(keep_all, n)   # this call's ring
         signals = np.empty((keep, nsignal))   # a ring of the last `keep` steps when keep < n
         positions = np.empty((keep, hi - lo, 3))  # xpos of the bodies lo..hi-1, every step
         orientations = np.empty((keep, hi - lo, 4))  # their xquat
         times = np.empty(keep)
         frame_keep = (keep + every - 1) // every if every else 0
+        frames_all = (keep_all + every - 1) // every if every else 0
         nframes = frame_keep if keep < n or not every else (n + every - 1) // every
         lowest, highest = np.full(nsignal, np.inf), np.full(nsignal, -np.inf)   # over the whole run
         body_pos = np.empty((nframes, nbody, 3))
@@ -155,6 +163,27 @@ class Simulation:
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         clear = any(f.ADDS_APPLIED_FORCES for f in forces)
         observers = [f for f in forces if f.OBSERVES]
+        rows = [b - lo for b in ids]
+
+        def assemble(done: int, wall: float) -> Record:
+            """The record of the first ``done`` steps of this call (the kept ones, oldest first)."""
+            order = _chronological(done, keep)
+            tail = signals[order[len(order) - (done % CHECK_EVERY or CHECK_EVERY):]] if done else signals[:0]
+            low, high = lowest.copy(), highest.copy()
+            if len(tail):   # the last, unchecked block's extremes
+                np.minimum(low, tail.min(axis=0), out=low)
+                np.maximum(high, tail.max(axis=0), out=high)
+            bodies = positions[order][:, rows].reshape(len(order), -1)
+            quats = orientations[order][:, rows].reshape(len(order), -1)
+            values = np.hstack([signals[order], bodies, quats])
+            taken = (done + every - 1) // every if every else 0
+            frames = _chronological(taken, nframes) if every else np.empty(0, int)
+            meta = {"interrupted": False, "steps": done,
+                    "record_from_s": float(times[order[0]]) if done else 0.0, "record_truncated": done > keep,
+                    "signal_min": dict(zip(names, low.tolist())), "signal_max": dict(zip(names, high.tolist()))}
+            return Record(times[order], names, units, values, frame_times[frames], body_pos[frames],
+                          body_quat[frames], wrap_pos[frames], wall, meta)
+
         start = wallclock.perf_counter()
         frame, done, i = 0, n, 0
         try:
@@ -187,28 +216,16 @@ class Simulation:
                     self._check(times[r - CHECK_EVERY + 1: r + 1], signals[r])
                     if bar is not None:
                         bar.update(CHECK_EVERY)
+                if checkpoint is not None and (i + 1) % checkpoint_steps == 0 and i + 1 < n:
+                    part = assemble(i + 1, wallclock.perf_counter() - start)
+                    checkpoint(_joined(history, part, keep_all, frames_all) if history is not None else part)
         except KeyboardInterrupt:  # keep what was simulated
             done = i
         if bar is not None:
             bar.close()
-        wall = wallclock.perf_counter() - start
-        order = _chronological(done, keep)   # the kept steps, oldest first
-        tail = signals[order[len(order) - (done % CHECK_EVERY or CHECK_EVERY):]] if done else signals[:0]
-        if len(tail):   # the last, unchecked block's extremes
-            np.minimum(lowest, tail.min(axis=0), out=lowest)
-            np.maximum(highest, tail.max(axis=0), out=highest)
-        rows = [b - lo for b in ids]
-        bodies = positions[order][:, rows].reshape(len(order), -1)
-        quats = orientations[order][:, rows].reshape(len(order), -1)
-        values = np.hstack([signals[order], bodies, quats])
-        del positions, orientations, bodies, quats   # the ring's copies: the record is all that stays
-        frames = _chronological(frame, nframes) if every else np.empty(0, int)
-        frame_time = frame_times[frames]
-        meta = {"interrupted": done < n, "steps": done, "record_from_s": float(times[order[0]]) if done else 0.0,
-                "record_truncated": done > keep, "signal_min": dict(zip(names, lowest.tolist())),
-                "signal_max": dict(zip(names, highest.tolist()))}
-        return Record(times[order], names, units, values, frame_time, body_pos[frames],
-                      body_quat[frames], wrap_pos[frames], wall, meta)
+        record = assemble(done, wallclock.perf_counter() - start)
+        record.meta["interrupted"] = done < n
+        return _joined(history, record, keep_all, frames_all) if history is not None else record
 
     def _check(self, block_times: np.ndarray, row: np.ndarray) -> None:
         """Stop a diverging run, naming the simulated time and what blew up.
@@ -237,6 +254,32 @@ class Simulation:
         warning = mujoco.mjtWarning(bad[0]).name if bad else "non-finite velocity"
         raise DivergenceError(f"{where}: simulation diverged near t = {t:.6f} s: body {body!r} "
                               f"(dof {dof}, MuJoCo {warning})", t, body)
+
+
+def _joined(before: Record, after: Record, keep: int, keep_frames: int) -> Record:
+    """One record of two parts of a run: the last ``keep`` steps and ``keep_frames`` 3D frames."""
+    def last(a, b, count):
+        return np.concatenate([a, b])[-count:] if count else np.concatenate([a, b])[:0]
+
+    steps = min(keep, len(before.time) + len(after.time))
+    frames = min(keep_frames, len(before.frame_time) + len(after.frame_time))
+    meta = dict(after.meta, steps=before.total_steps + after.total_steps,
+                record_truncated=before.meta.get("record_truncated", False) or steps < len(before.time) + len(after.time),
+                signal_min={k: min(v, after.meta["signal_min"][k]) for k, v in before.meta["signal_min"].items()},
+                signal_max={k: max(v, after.meta["signal_max"][k]) for k, v in before.meta["signal_max"].items()})
+    time = last(before.time, after.time, steps)
+    meta["record_from_s"] = float(time[0]) if len(time) else 0.0
+    return Record(time, after.channels, after.units, last(before.values, after.values, steps),
+                  last(before.frame_time, after.frame_time, frames), last(before.body_pos, after.body_pos, frames),
+                  last(before.body_quat, after.body_quat, frames), last(before.wrap_pos, after.wrap_pos, frames),
+                  before.wall_time_s + after.wall_time_s, meta)
+
+
+def checkpoint_interval(sim: "Simulation", seconds: float) -> int:
+    """Steps between checkpoints: ``seconds`` rounded up to whole 3D-frame intervals and check
+    blocks, so that a resumed run takes its frames and checks at the same steps."""
+    unit = int(np.lcm(max(sim.frame_every, 1), CHECK_EVERY))
+    return max(1, int(np.ceil(seconds / sim.dt / unit))) * unit
 
 
 def _chronological(count: int, size: int) -> np.ndarray:

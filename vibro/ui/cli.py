@@ -53,7 +53,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(required=True, metavar="COMMAND")
 
     run = sub.add_parser("run", help="simulate a scene headless and summarise the steady state")
-    _scene_args(run)
+    _scene_args(run, optional=True)
     run.add_argument("--duration", type=positive, help="simulated time [s] (default: vibro.sim.duration_s)")
     run.add_argument("--json", metavar="PATH", help="write the summary as JSON")
     run.add_argument("--csv", metavar="PATH", help="write every step's signals as CSV")
@@ -63,6 +63,12 @@ def _parser() -> argparse.ArgumentParser:
                      help="extra measurements: sync-torque (synchronizing torque of two vibrators, "
                           "about 15 s), sync-loss (also the torque mismatch that breaks synchronism, "
                           "about 30 s more)")
+    run.add_argument("--checkpoint", metavar="PATH",
+                     help="write the run's state to PATH every --checkpoint-every simulated seconds, to resume from")
+    run.add_argument("--checkpoint-every", type=positive, default=60.0, metavar="S",
+                     help="simulated time between checkpoints [s] (default 60; rounded up to whole 3D frames)")
+    run.add_argument("--resume", metavar="PATH",
+                     help="continue the run of a checkpoint (its scene, --set values and duration; bit for bit)")
     run.add_argument("--exaggerate", type=positive, default=1.0,
                      help="scale the bodies' displacements in the 3D recording (default 1 = true scale)")
     run.set_defaults(command=cmd_run)
@@ -151,22 +157,37 @@ def cmd_frame(args) -> int:
     return 0
 
 
-def _scene_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("scene", help="MJCF scene file")
+def _scene_args(parser: argparse.ArgumentParser, optional: bool = False) -> None:
+    if optional:
+        parser.add_argument("scene", nargs="?", help="MJCF scene file (not with --resume)")
+    else:
+        parser.add_argument("scene", help="MJCF scene file")
     parser.add_argument("--set", dest="assignments", action="append", default=[], metavar="NAME=VALUE",
                         help="override a scene parameter, e.g. magnet.voltage_v=200 (repeatable; see `vibro info`)")
 
 
 def cmd_run(args) -> int:
-    from vibro.core.simulation import Simulation
+    from vibro.core import checkpoint
+    from vibro.core.simulation import Simulation, checkpoint_interval
     from vibro.analysis import sanity
     from vibro.analysis.summary import exciter_axis, summarize, versions
 
     output_file(args.save, "--save", (".rrd",))
     output_file(args.json, "--json")
     output_file(args.csv, "--csv")
+    output_file(args.checkpoint, "--checkpoint")
+    payload = None
+    if args.resume:
+        if args.scene or args.assignments:
+            raise VibroError(f"--resume {args.resume}: continues the checkpoint's own scene and --set values; "
+                             "give neither")
+        payload = checkpoint.read(args.resume)
+        args.scene, args.assignments = payload["scene"], payload["assignments"]
+    elif not args.scene:
+        raise VibroError("vibro run: give a scene file (or --resume PATH)")
     scene = load(args.scene, args.assignments)
-    duration = args.duration if args.duration is not None else scene.sim["duration_s"]
+    duration = args.duration if args.duration is not None else (
+        payload["duration_s"] if payload else scene.sim["duration_s"])
     dt = float(scene.model.opt.timestep)
     if round(duration / dt) < 2:
         raise VibroError(f"--duration {duration:g}: shorter than two time steps of {scene.path} ({dt:g} s)")
@@ -176,10 +197,24 @@ def cmd_run(args) -> int:
               "it is simulated as plain MJCF and nothing is measured; see `vibro info` and docs/user_guide.md",
               file=sys.stderr)
     sim = Simulation(scene)
-    axis = exciter_axis(scene, sim.model, sim.data)
-    record = sim.run(duration, progress=True)
+    axis = exciter_axis(scene, sim.model, sim.data)   # at rest, as the uninterrupted run takes it
+    history, remaining = None, duration
+    if payload:
+        checkpoint.restore(sim, payload, args.resume)
+        history = payload["record"]
+        remaining = duration - history.total_steps * dt
+        if round(remaining / dt) < 1:
+            raise VibroError(f"--resume {args.resume}: its run has simulated {history.total_steps * dt:g} s of "
+                             f"{duration:g} s already; give a longer --duration")
+    save, steps = None, 0
+    if args.checkpoint:
+        steps = checkpoint_interval(sim, args.checkpoint_every)
+        save = lambda so_far: checkpoint.save(args.checkpoint, sim, so_far, args.assignments, duration)  # noqa: E731
+    record = sim.run(remaining, progress=True, checkpoint=save, checkpoint_steps=steps, history=history)
     summary = summarize(scene, record, axis)
     summary["interrupted"] = record.meta.get("interrupted", False)
+    if history is not None:
+        summary["resumed_from_s"] = history.total_steps * dt
     problem = sanity.nonsense(scene, summary)
     if problem:
         summary["diverged"] = problem

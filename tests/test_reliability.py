@@ -205,3 +205,18 @@ def test_resume_refuses_what_it_cannot_continue(tmp_path):
     assert code == 2 and "give neither" in err
     code, err = cli("run")
     assert code == 2 and "give a scene file" in err
+
+
+def test_a_long_runs_particle_snapshots_keep_their_last_part(monkeypatch):
+    from vibro.analysis.summary import bulk_load
+    from vibro.plugins.load import bulk_load as module
+
+    monkeypatch.setattr(module, "SNAPSHOT_BUDGET_BYTES", 1.0)   # the floor: 100 snapshots, 0.5 s at 200 Hz
+    sim = Simulation(load(DEM))
+    record = sim.run(1.0)
+    bed = bulk_load(sim.scene)
+    assert 100 - 100 // 8 <= len(bed.snap_time) <= 100
+    assert len(bed.snap_x) == len(bed.snap_z) == len(bed.frames) == len(bed.snap_time)
+    assert bed.snap_time[-1] > 0.99 and bed.snap_time[0] > 0.4   # the last ones
+    summary = summarize(sim.scene, record, exciter_axis(sim.scene, sim.model, sim.data))
+    assert summary["load"]["transport_velocity_median_mm_s"] is not None

@@ -57,6 +57,7 @@ SETTLED_SPEED = 0.01      # [m/s] settling ends when no particle moves faster
 PARK_DISTANCE = 100.0     # [m] where batch-mode particles go when they leave
 TOUCH_STEPS = 10          # a flight: a gap in contact longer than this many steps ...
 FLIGHT_RISE = 0.01        # ... in which the particle rose more than this many radii (a soft contact chatters)
+SNAPSHOT_BUDGET_BYTES = 256e6   # the 200 Hz snapshots a run keeps, its last ones (1000 particles: 40 s)
 ARENA_BASE = 16 << 20        # [bytes] mjData arena: base ...
 ARENA_PER_PARTICLE = 16 << 10  # ... plus this per particle (contacts and constraint rows of a dense bed)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
@@ -571,6 +572,11 @@ class BulkLoad(ForceModel):
         self.snap_local.append(x[:, 0].astype(np.float32))
         self.snap_vz.append(self.velocities[:, 2].astype(np.float32))
         self.frames.append((data.time, self.positions.astype(np.float32), v[:, 0].astype(np.float32)))
+        most = max(100, int(SNAPSHOT_BUDGET_BYTES // (32 * self.n)))   # 32 bytes a particle a snapshot
+        if len(self.snap_time) > most:   # a long run: the oldest eighth goes
+            drop = most // 8
+            for series in (self.snap_time, self.snap_x, self.snap_z, self.snap_local, self.snap_vz, self.frames):
+                del series[:drop]
 
     def _outside(self, x: np.ndarray) -> np.ndarray:
         """Particles past the discharge end (or, periodic feed, the inlet end), below the bottom or

@@ -654,8 +654,12 @@ class BulkLoad(ForceModel):
                     self.model.body_gravcomp[self.bodies[i]] = 1.0
                 continue
             if feed == "periodic":
-                shift = -self.length if x[i, 0] > 0 else self.length
-                target = np.array([x[i, 0] + shift, x[i, 1], max(x[i, 2], self.top[i])])
+                # past an end: the other end; over a side wall or below the bottom: back inside
+                # where it left (kept beside the wall, it would be "outside" again every step)
+                past_end = x[i, 0] > self.length + self.top[i] or x[i, 0] < -self.top[i]
+                shift = (-self.length if x[i, 0] > 0 else self.length) if past_end else 0.0
+                half = max(self.width / 2 - self.top[i], 0.0)
+                target = np.array([x[i, 0] + shift, min(max(x[i, 1], -half), half), max(x[i, 2], self.top[i])])
                 target[0] = min(max(target[0], self.top[i]), self.length)
                 keep_velocity = True
             else:

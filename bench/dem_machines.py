@@ -30,10 +30,13 @@ sys.path.insert(0, str(ROOT))
 from vibro.core.scene import load  # noqa: E402
 from vibro.analysis.summary import simulate, versions  # noqa: E402
 
+# the scenes run on the native engine; MuJoCo's contacts at the settings of their own tables
+# (the scenes' comments): 0.2 ms on the feeder, 0.4 ms on the conveyor
 MACHINES = {
-    "feeder": (ROOT / "scenes" / "em_feeder_50hz_loaded.xml", 1.5, {"mujoco": [], "dem": ["sim.timestep_s=1e-4"]}),
+    "feeder": (ROOT / "scenes" / "em_feeder_50hz_loaded.xml", 1.5,
+               {"mujoco": ["load.engine=mujoco", "sim.timestep_s=2e-4"], "dem": ["sim.timestep_s=1e-4"]}),
     "conveyor": (ROOT / "scenes" / "inertial_conveyor_loaded.xml", 4.0,
-                 {"mujoco": [], "dem": ["sim.timestep_s=2.5e-4"]}),
+                 {"mujoco": ["load.engine=mujoco", "sim.timestep_s=4e-4"], "dem": ["sim.timestep_s=2.5e-4"]}),
 }
 DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
 

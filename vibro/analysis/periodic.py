@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: The steady-state tolerance of a machine carrying a bulk load: the particles' impacts and their
+#: The steady-state tolerance of a machine driven by unbalanced vibrators carrying a bulk load: the particles' impacts and their
 #: redistribution move the body's mean position from window to window by up to 2 % of its
 #: swing in steady operation (measured on scenes/inertial_conveyor_loaded.xml, 0.2 s windows:
 #: peak-to-peak within 0.5 %, means within 2.1 %), where an unloaded machine's stay within 1 %.

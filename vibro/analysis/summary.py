@@ -177,7 +177,7 @@ def _summarize_machine(scene: Scene, rec: Record, axis: np.ndarray | None) -> di
     window = max(2, round(2.0 / supply_hz / dt)) if supply_hz else max(2, round(0.1 / dt))
     gap = rec[f"{name}.gap_m"]
     trough = trough_positions(scene, rec) if axis is not None else None
-    steady = _steady(gap, trough, window, axis, periodic.LOADED_TOL if bulk_load(scene) is not None else 0.01)
+    steady = _steady(gap, trough, window, axis)
     seg = steady.slice
     out.update(_motion(gap[seg], dt, rec[f"{name}.force_n"][seg], supply_hz))
     if trough is not None:
@@ -206,11 +206,10 @@ def trough_positions(scene: Scene, rec: Record) -> np.ndarray | None:
     return np.column_stack([rec[f"{body}.pos_{c}_m"] for c in "xyz"])
 
 
-def _steady(gap: np.ndarray, trough: np.ndarray | None, window: int, axis: np.ndarray | None,
-            tol: float = 0.01) -> periodic.Steady:
+def _steady(gap: np.ndarray, trough: np.ndarray | None, window: int, axis: np.ndarray | None) -> periodic.Steady:
     """Steady when both the relative motion and the trough's own motion along the axis have settled."""
     signals = [gap] if trough is None else [gap, trough @ axis]
-    return periodic.steady_all(signals, window, tol)
+    return periodic.steady_all(signals, window)
 
 
 def _motion(gap: np.ndarray, dt: float, force: np.ndarray, supply_hz: float | None) -> dict:

@@ -220,3 +220,11 @@ def test_a_long_runs_particle_snapshots_keep_their_last_part(monkeypatch):
     assert bed.snap_time[-1] > 0.99 and bed.snap_time[0] > 0.4   # the last ones
     summary = summarize(sim.scene, record, exciter_axis(sim.scene, sim.model, sim.data))
     assert summary["load"]["transport_velocity_median_mm_s"] is not None
+
+
+def test_a_sweep_that_fails_at_a_point_keeps_the_points_before(tmp_path):
+    out = tmp_path / "afc.csv"
+    code, err = cli("sweep", FEEDER, "--param", "magnet.gap_m=-0.0005:0.0025:0.001", "--direction", "down",
+                    "--chunk", "0.2", "--max-point-time", "0.4", "--out", str(out))
+    assert code == 2 and "gap_m=-0.0005 must be > 0" in err and "stopped after 3 points" in err
+    assert len(out.read_text().splitlines()) == 1 + 3

@@ -123,11 +123,13 @@ def _point(scene, sim: Simulation, axis, curve: Curve, value: float) -> dict:
 
 
 class SweepInterrupted(Exception):
-    """Ctrl-C during a sweep; ``rows`` are the points that had finished."""
+    """Ctrl-C during a sweep, or a point that failed (``error``, e.g. a DivergenceError);
+    ``rows`` are the points that had finished."""
 
-    def __init__(self, rows: list[dict]):
-        super().__init__(f"sweep interrupted after {len(rows)} points")
+    def __init__(self, rows: list[dict], error: Exception | None = None):
+        super().__init__(f"sweep {'stopped by ' + str(error) if error else 'interrupted'} after {len(rows)} points")
         self.rows = rows
+        self.error = error
 
 
 def _journaled_curve(curve: Curve, progress: bool, journal: str) -> list[dict]:
@@ -175,13 +177,13 @@ def sweep(curve_list: list[Curve], workers: int | None = None, progress: bool = 
                 pool.terminate()
                 pool.join()
             return [row for rows in results for row in rows]
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, VibroError) as stop:
             rows = []
             for journal in journals:
                 if os.path.exists(journal):
                     with open(journal) as lines:
                         rows += [json.loads(line) for line in lines if line.endswith("\n")]
-            raise SweepInterrupted(rows) from None
+            raise SweepInterrupted(rows, stop if isinstance(stop, VibroError) else None) from None
 
 
 def write_csv(path: str, rows: list[dict], param_name: str) -> None:

@@ -326,16 +326,16 @@ def cmd_sweep(args) -> int:
                               chunk_s=args.chunk, max_s=args.max_point_time)
     name = f"{curve_list[0].instance}.{curve_list[0].field}"
     print(f"sweeping {name} over {len(curve_list[0].values)} points, {len(curve_list)} curve(s)", file=sys.stderr)
-    interrupted = False
+    interrupted, failure = False, None
     try:
         rows = sweep.sweep(curve_list, args.workers, progress=sys.stderr.isatty())
     except sweep.SweepInterrupted as stop:   # keep the points that had finished
-        rows, interrupted = stop.rows, True
+        rows, interrupted, failure = stop.rows, True, stop.error
     if args.out:
         sweep.write_csv(args.out, rows, name)
     if args.json:
         _write_json(args.json, {"scene": args.scene, "parameter": name, "rows": rows, "interrupted": interrupted,
-                                "versions": _versions()})
+                                "error": str(failure) if failure else None, "versions": _versions()})
     if args.plot and rows:
         sweep.plot(args.plot, rows, name, args.quantity)
     for row in rows:
@@ -345,8 +345,11 @@ def cmd_sweep(args) -> int:
               f"impacts {row['impacts']}, {'steady' if row['steady_state'] else 'NOT steady'}")
     if interrupted:
         written = ", ".join(f"{flag} {path}" for flag, path in (("--out", args.out), ("--json", args.json)) if path)
-        print(f"vibro: sweep interrupted after {len(rows)} points" + (f"; they are in {written}" if written else ""),
-              file=sys.stderr)
+        kept = f"; they are in {written}" if written else ""
+        if failure is not None:   # the point's own error (exit 2 or 3), after the finished points were written
+            failure.args = (f"{failure} (the sweep stopped after {len(rows)} points{kept})",)
+            raise failure
+        print(f"vibro: sweep interrupted after {len(rows)} points{kept}", file=sys.stderr)
         return INTERRUPTED
     return 0
 

@@ -13,6 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+#: The steady figures are taken over the steady part's last whole windows within this span [s]:
+#: a run's figures then do not depend on its length (the first windows the detector admits may
+#: still hold up to its tolerance of the start-up), and a long run's summary is bounded.
+SUMMARY_WINDOW_S = 5.0
+
 #: The steady-state tolerance of a machine driven by unbalanced vibrators carrying a bulk load: the particles' impacts and their
 #: redistribution move the body's mean position from window to window by up to 2 % of its
 #: swing in steady operation (measured on scenes/inertial_conveyor_loaded.xml, 0.2 s windows:
@@ -33,6 +38,11 @@ class Steady:
     @property
     def slice(self) -> slice:
         return slice(self.start, self.stop)
+
+    def last(self, samples: int) -> slice:
+        """The steady segment's last whole windows within ``samples`` (all of it when shorter)."""
+        windows = max(1, samples // self.window)
+        return slice(max(self.start, self.stop - windows * self.window), self.stop)
 
 
 def window_p2p(x: np.ndarray, window: int) -> np.ndarray:

@@ -178,7 +178,7 @@ def _summarize_machine(scene: Scene, rec: Record, axis: np.ndarray | None) -> di
     gap = rec[f"{name}.gap_m"]
     trough = trough_positions(scene, rec) if axis is not None else None
     steady = _steady(gap, trough, window, axis)
-    seg = steady.slice
+    seg = steady.last(round(periodic.SUMMARY_WINDOW_S / dt))
     out.update(_motion(gap[seg], dt, rec[f"{name}.force_n"][seg], supply_hz))
     if trough is not None:
         out.update(_trough(trough[seg], axis, out["dominant_frequency_hz"]))

@@ -42,7 +42,7 @@ def summarize_vibrators(scene: Scene, rec: Record) -> dict:
     loaded = any(getattr(type(f), "TYPE", "") == "bulk_load" for f in scene.forces)
     steady = periodic.steady_all([pos[:, axis] for axis in moving], window,
                                  periodic.LOADED_TOL if loaded else 0.01)
-    seg = steady.slice
+    seg = steady.last(round(periodic.SUMMARY_WINDOW_S / dt))
     out = {"steady_state": steady.steady, "steady_from_s": float(rec.time[steady.start]),
            "rotor_speed_hz": [float(np.mean(s[seg])) for s in speeds]}
     if len(drives) >= 2:

@@ -114,7 +114,8 @@ def _command_line(rng: random.Random, tmp_path: Path) -> list[str]:
     return argv
 
 
-def test_random_command_lines(tmp_path):
+def test_random_command_lines(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)   # a random value may name an output file: it lands here
     rng = random.Random(3)
     codes: dict[int, int] = {}
     for _ in range(600):

@@ -1508,14 +1508,20 @@ static double advance_range(const Dem* s, mjtNum* state, double dt, int i0, int 
   const double fall0 = s->gravity[0] * dt, fall1 = s->gravity[1] * dt, fall2 = s->gravity[2] * dt, h = 0.5 * dt;
   const int isotropic = s->isotropic, periodic = s->periodic;
   double wraps = 0;
+  double* restrict pos = state + s->off_pos;
+  double* restrict vel = state + s->off_vel;
+  double* restrict omega = state + s->off_omega;
+  double* restrict quat = state + s->off_quat;
+  const double* restrict force = s->force;
+  const double* restrict torque = s->torque;
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
-    double* restrict x = state + s->off_pos + 3 * (size_t)i;
-    double* restrict v = state + s->off_vel + 3 * (size_t)i;
-    double* restrict w = state + s->off_omega + 3 * (size_t)i;
-    double* restrict q = state + s->off_quat + 4 * (size_t)i;
-    const double* restrict f = s->force + 3 * (size_t)i;
-    const double* restrict t = s->torque + 3 * (size_t)i;
+    double* restrict x = pos + 3 * (size_t)i;
+    double* restrict v = vel + 3 * (size_t)i;
+    double* restrict w = omega + 3 * (size_t)i;
+    double* restrict q = quat + 4 * (size_t)i;
+    const double* restrict f = force + 3 * (size_t)i;
+    const double* restrict t = torque + 3 * (size_t)i;
     double r = radius[i], r3 = r * r * r, r5 = r3 * r * r;
     if (isotropic) {
       double dw = dt / (inertia * r5);

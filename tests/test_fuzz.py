@@ -9,9 +9,6 @@ import random
 from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
-import pytest
-
-from vibro.core import params
 from vibro.core.scene import BUILTIN, declared, load, read_spec
 from vibro.errors import VibroError
 from vibro.ui.cli import main

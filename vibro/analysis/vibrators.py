@@ -39,7 +39,9 @@ def summarize_vibrators(scene: Scene, rec: Record) -> dict:
     pos = np.column_stack([rec[f"{scene.machine['trough']}.pos_{c}_m"] for c in "xyz"])
     swing = np.ptp(pos[len(pos) // 2:], axis=0)
     moving = [axis for axis in range(3) if swing[axis] >= MOVING_AXIS * swing.max()]
-    loaded = any(getattr(type(f), "TYPE", "") == "bulk_load" for f in scene.forces)
+    from vibro.analysis.summary import bulk_load   # summary imports this module
+
+    loaded = bulk_load(scene) is not None
     steady = periodic.steady_all([pos[:, axis] for axis in moving], window,
                                  periodic.LOADED_TOL if loaded else 0.01)
     seg = steady.last(round(periodic.SUMMARY_WINDOW_S / dt))

@@ -149,9 +149,8 @@ class Simulation:
         positions = np.empty((keep, hi - lo, 3))  # xpos of the bodies lo..hi-1, every step
         orientations = np.empty((keep, hi - lo, 4))  # their xquat
         times = np.empty(keep)
-        frame_keep = (keep + every - 1) // every if every else 0
+        nframes = (keep + every - 1) // every if every else 0   # this call's ring of 3D frames
         frames_all = (keep_all + every - 1) // every if every else 0
-        nframes = frame_keep if keep < n or not every else (n + every - 1) // every
         lowest, highest = np.full(nsignal, np.inf), np.full(nsignal, -np.inf)   # over the whole run
         body_pos = np.empty((nframes, nbody, 3))
         frame_times = np.empty(nframes)

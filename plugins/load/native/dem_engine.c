@@ -901,14 +901,14 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
 // contact force
 
 typedef struct {
-  double estar, gstar, beta, friction, rolling;
+  double estar, gstar, friction, rolling;
   int cap_spring_only;  // LIGGGHTS: the Coulomb limit caps the spring, the dashpot comes on top
   double damp_n, damp_t;  // -2 sqrt(5/6) beta sqrt(2 E*) and with sqrt(8 G*): the dashpots over sqrt(m sqrt(R dn))
 } Law;
 
 static Law make_law(double estar, double gstar, double beta, double friction, double rolling, int cap_spring_only) {
   const double sqrt_five_sixths = 0.91287092917527685576;
-  Law law = {estar, gstar, beta, friction, rolling, cap_spring_only,
+  Law law = {estar, gstar, friction, rolling, cap_spring_only,
              -2 * sqrt_five_sixths * beta * sqrt(2 * estar), -2 * sqrt_five_sixths * beta * sqrt(8 * gstar)};
   return law;
 }

@@ -7,7 +7,7 @@ import json
 from vibro.ui.cli import main
 
 REQUIRED = ("duration_s", "supply_frequency_hz", "dominant_frequency_hz", "double_amplitude_mm",
-            "trough_double_amplitude_mm", "phase_deg", "current_rms_a", "current_peak_a", "force_peak_n",
+            "trough_double_amplitude_mm", "phase_deg", "current_rms_a", "current_peak_a", "force_peak_n", "force_min_n",
             "gap_min_mm", "impacts", "steady_state", "energy_balance_error")
 
 

@@ -1,7 +1,7 @@
 """Exciter with frequency separation of operating vibrations: a middle core between two
 U-cores, flux through gap A (delta - x) or gap B (delta + x), seed 000 Part III section 4.
 
-Ref: seed 000 eq. III.8 and Fig. III.3. The printed equations are garbled; two readings:
+Ref: seed 000 eq. III.8 and Fig. III.3. The printed equations are garbled; three readings:
 
 ``switching`` (eq. III.8 as printed): one flux Phi, W dPhi/dt = U - r R(g) Phi / W with the
     reluctance of the gap that attracts, F = +-Phi^2 / (2 mu0 S) ("+" from side A, "-" from B);
@@ -9,6 +9,16 @@ Ref: seed 000 eq. III.8 and Fig. III.3. The printed equations are garbled; two r
 ``parallel``: the middle core's flux splits between both gaps as between parallel reluctances,
     Phi_A = Phi g_B / (g_A + g_B), Phi_B = Phi g_A / (g_A + g_B), the coil sees their parallel
     reluctance, and the net pull is (Phi_A^2 - Phi_B^2) / (2 mu0 S) towards A.
+``relay``: the flux closes through the smaller of the two gaps at every instant, so the circuit's
+    gap is delta - |x| and the "+-" of III.8 is sign(x): F = sign(x) Phi^2 / (2 mu0 S). Fed by a
+    voltage, the flux hardly depends on the gap, so the pull is a relay of the pulse train: its
+    mean acts as a negative stiffness that falls with the amplitude (the soft characteristic of
+    section 4) and its ripple feeds the half-frequency motion.
+
+All three: W dPhi/dt = U - r R(g) Phi / W with R(g) = g / (mu0 S); the diode keeps Phi >= 0
+(sign Phi of III.8); the supply's angle w t + phase is a state, advanced by w dt each step, so a
+change of frequency in a run (a sweep with continuation, the run-up of a frequency converter)
+keeps the voltage continuous.
 
 x is the armature's displacement from its reference position along the actuator (towards
 side A); at rest the gaps are delta -+ offset (the "initial structural difference").
@@ -29,12 +39,15 @@ from vibro.core.params import Param
 @register("two_gap_electromagnet")
 class TwoGapElectromagnet(ForceModel):
     PARAMS = (
-        Param("model", "-", "switching (eq. III.8 as printed) | parallel (flux split)", "switching",
-              choices=("switching", "parallel")),
+        Param("model", "-", "switching (eq. III.8 as printed) | parallel (flux split) | relay (the smaller gap, "
+              "instant by instant)", "switching", choices=("switching", "parallel", "relay")),
         Param("supply", "-", "halfwave (diode 8 of Fig. III.3) | ac (no diode)", "halfwave", choices=("halfwave", "ac")),
         Param("voltage_v", "V", "RMS supply voltage", minimum=0.0),
         Param("frequency_hz", "Hz", "supply frequency", 50.0, minimum=0.0, exclusive=True),
         Param("phase_deg", "deg", "supply phase at t = 0", 0.0),
+        Param("run_up_from_hz", "Hz", "a run-up: the supply starts at this frequency and rises linearly to "
+              "frequency_hz over run_up_s (0: no run-up)", 0.0, minimum=0.0),
+        Param("run_up_s", "s", "duration of the run-up from run_up_from_hz", 0.0, minimum=0.0),
         Param("turns", "-", "coil turns W", minimum=0.0, exclusive=True),
         Param("resistance_ohm", "ohm", "coil resistance r", minimum=0.0, exclusive=True),
         Param("gap_m", "m", "each gap delta with the armature centred", minimum=0.0, exclusive=True),
@@ -58,19 +71,29 @@ class TwoGapElectromagnet(ForceModel):
         self.per_gap = 1.0 / (MU0 * p["pole_area_m2"])           # R = g / (mu0 S) [A/Wb per m]
         self.pull = 1.0 / (2.0 * MU0 * p["pole_area_m2"])        # F = Phi^2 / (2 mu0 S) [N/Wb^2]
         self._switching = p["model"] == "switching"
+        self._relay = p["model"] == "relay"
         self._delta, self._offset, self._turns, self._r = p["gap_m"], p["offset_m"], p["turns"], p["resistance_ohm"]
         self._length, self._velocity, self._ctrl = data.actuator_length, data.actuator_velocity, data.ctrl
+        self._run_up = p["run_up_s"] > 0 and p["run_up_from_hz"] > 0
+        self._omega_from = 2.0 * math.pi * p["run_up_from_hz"]
 
     def reset(self, data: mujoco.MjData) -> None:
         self.flux, self.side, self.force, self.current, self.voltage = 0.0, 1.0, 0.0, 0.0, 0.0
         self.gap = self._delta - self._offset
         self._last_sign = 1.0
+        self.angle = self.omega * data.time + self.phase   # the supply's angle w t + phase [rad]
+        self.start_s = float(data.time)                      # switch-on, where a run-up starts
 
     def retune(self, model: mujoco.MjModel, data: mujoco.MjData, params: dict) -> None:
-        """New parameters mid-run; the supply phase w t + phase stays continuous."""
-        angle = self.omega * data.time + self.phase
+        """New parameters mid-run; the supply's angle (a state) goes on from where it is."""
         super().retune(model, data, params)
-        self.phase = angle - self.omega * data.time
+
+    def supply_omega(self, t: float) -> float:
+        """The supply's angular frequency at time t [rad/s]: frequency_hz, or on the run-up."""
+        if not self._run_up:
+            return self.omega
+        share = min(max((t - self.start_s) / self.p["run_up_s"], 0.0), 1.0)
+        return self._omega_from + share * (self.omega - self._omega_from)
 
     def _gaps(self, x: float) -> tuple[float, float]:
         shift = x + self._offset
@@ -78,11 +101,15 @@ class TwoGapElectromagnet(ForceModel):
 
     def _reluctance(self, x: float) -> float:
         gap_a, gap_b = self._gaps(x)
+        if self._relay:
+            return self.per_gap * min(gap_a, gap_b)
         if self._switching:
             return self.per_gap * (gap_a if self.side > 0 else gap_b)
         return self.per_gap * gap_a * gap_b / max(gap_a + gap_b, 1e-12)
 
     def _net_pull(self, flux: float, x: float) -> float:
+        if self._relay:   # towards the smaller gap: A (+) when the armature is on A's side
+            return (1.0 if x + self._offset >= 0.0 else -1.0) * self.pull * flux * flux
         if self._switching:
             return self.side * self.pull * flux * flux
         gap_a, gap_b = self._gaps(x)
@@ -96,9 +123,9 @@ class TwoGapElectromagnet(ForceModel):
         if self.flux == 0.0 or (not self.diode and self.flux * self._last_sign <= 0.0):
             self.side = 1.0 if x + self._offset >= 0.0 else -1.0  # a new pulse: the smaller gap
         self.gap = self._gaps(x)[0]
-        t = data.time
-        self.voltage = self.amplitude * math.sin(self.omega * t + self.phase)
-        u_mid = self.amplitude * math.sin(self.omega * (t + 0.5 * dt) + self.phase)
+        omega = self.supply_omega(data.time + 0.5 * dt)
+        self.voltage = self.amplitude * math.sin(self.angle)
+        u_mid = self.amplitude * math.sin(self.angle + 0.5 * omega * dt)
         r_mid = self._reluctance(x_mid)
         a = 0.5 * dt * self._r * r_mid / (turns * turns)
         flux, flux_next = self.flux, (self.flux * (1.0 - a) + dt * u_mid / turns) / (1.0 + a)
@@ -110,6 +137,7 @@ class TwoGapElectromagnet(ForceModel):
         self._ctrl[self.aid] = self.force
         self._last_sign = 1.0 if flux >= 0.0 else -1.0
         self.flux = flux_next
+        self.angle = math.remainder(self.angle + omega * dt, 2.0 * math.pi)
 
     def sample(self) -> tuple[float, ...]:
         return (self.gap, self.flux, self.current, self.force, self.voltage)

@@ -189,6 +189,7 @@ def _summarize_machine(scene: Scene, rec: Record, axis: np.ndarray | None) -> di
         out["current_rms_a"] = periodic.rms(current)
         out["current_peak_a"] = float(np.max(np.abs(current)))
     out["force_peak_n"] = float(np.max(rec[f"{name}.force_n"][seg]))
+    out["force_min_n"] = float(np.min(rec[f"{name}.force_n"][seg]))   # < 0 with force_peak_n > 0: pulls both ways
     out.update(exciter.summary())
     out["gap_min_mm"] = rec.minimum(f"{name}.gap_m") * 1e3   # over the whole run
     out.update(_energy(rec, name, seg, dt))

@@ -23,7 +23,7 @@ from vibro.core.simulation import Simulation
 from vibro.analysis.summary import exciter_axis, summarize
 
 COLUMNS = ("direction", "value", "double_amplitude_mm", "dominant_frequency_hz", "frequency_ratio", "phase_deg",
-           "current_rms_a", "force_peak_n", "impacts", "steady_state", "point_time_s",
+           "current_rms_a", "force_peak_n", "force_min_n", "impacts", "steady_state", "point_time_s",
            "transverse_double_amplitude_mm", "vertical_double_amplitude_mm", "rocking_amplitude_rad",
            "torsion_amplitude_rad", "yaw_amplitude_rad")
 

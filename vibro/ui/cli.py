@@ -413,7 +413,7 @@ def format_summary(s: dict) -> str:
             f"(ratio {fmt('frequency_ratio', '', '.3f')}), {state}",
             f"  double amplitude {fmt('double_amplitude_mm', ' mm')} relative, trough {fmt('trough_double_amplitude_mm', ' mm')}"
             f" along exciter axis, throw number {fmt('throw_number', '', '.3f')}, phase lag {fmt('phase_deg', ' deg', '.1f')}",
-            f"  current {fmt('current_rms_a', ' A')} rms / {fmt('current_peak_a', ' A')} peak, force peak {fmt('force_peak_n', ' N')}",
+            f"  current {fmt('current_rms_a', ' A')} rms / {fmt('current_peak_a', ' A')} peak, force {fmt('force_min_n', '')} to {fmt('force_peak_n', ' N')}",
             f"  gap min {fmt('gap_min_mm', ' mm')}, impacts {s.get('impacts', 0)}, "
             f"power {fmt('electrical_power_w', ' W')} in, energy balance error {fmt('energy_balance_error', '', '.2e')}",
         ]

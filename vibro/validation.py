@@ -165,6 +165,23 @@ def seed_half_kilowatt() -> list[dict]:
                 working_mode_hz(scene), 24.8, 0.005, "seed 000 Part III section 7: omega0/(2 pi) = 24.8 Hz")]
 
 
+def two_gap_exciter() -> list[dict]:
+    """The two-gap exciter (relay reading of eq. III.8) against seed 000 Part III section 4."""
+    rows = []
+    for scene, assignments, ratio, source in (
+            ("two_gap_25hz.xml", ["magnet.frequency_hz=41"], 0.5,
+             "seed 000 Fig. III.5a: switched on at 41 Hz, the half-frequency mode"),
+            ("two_gap_25hz.xml", ["magnet.frequency_hz=47"], 1.0,
+             "seed 000 Fig. III.5c: at 47 Hz the forced motion at the pulse frequency"),
+            ("two_gap_27p5hz.xml", [], 0.5,
+             "seed 000 section 4: retuned to 27.5 Hz, the mode at 50 Hz (here after a run-up)")):
+        summary, _ = run(load(SCENES / scene, assignments), 6.0)
+        where = f"two-gap exciter ({scene.removesuffix('.xml')}, {summary['supply_frequency_hz']:g} Hz)"
+        rows.append(row(where, "response / supply frequency", summary["frequency_ratio"], ratio, 0.01, source,
+                        absolute=True))
+    return rows
+
+
 def feeder_tuning() -> list[dict]:
     scene = load(SCENES / "em_feeder_50hz.xml")
     return [row("50 Hz feeder (em_feeder_50hz)", "working mode along the exciter axis [Hz]", working_mode_hz(scene),
@@ -321,6 +338,7 @@ CASES = {
     "flux_transient": flux_transient,
     "energy_balance": energy_balance,
     "seed_half_kilowatt": seed_half_kilowatt,
+    "two_gap_exciter": two_gap_exciter,
     "feeder_tuning": feeder_tuning,
     "inertial_conveyor": inertial_conveyor,
     "suspension_decay": suspension_decay,

@@ -22,6 +22,7 @@ from vibro.analysis.sweep import Curve, run_curve
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 from vibro.analysis.summary import exciter_axis, summarize
+from vibro.errors import SceneError
 
 SCENE = ROOT / "scenes" / "two_gap_25hz.xml"
 SCENE_27 = ROOT / "scenes" / "two_gap_27p5hz.xml"
@@ -171,3 +172,8 @@ def test_parallel_reading_without_the_diode_forms_no_half_frequency_mode():
     summary, _ = run_file(SCENE, 6.0, [SEED_VOLTAGE, "magnet.model=parallel", "magnet.frequency_hz=46",
                                        "magnet.supply=ac"])
     assert summary["double_amplitude_mm"] < 0.01
+
+
+def test_a_run_up_without_its_starting_frequency_is_refused():
+    with pytest.raises(SceneError, match=r"two_gap_25hz.xml.*run_up_s = 1 s needs .*run_up_from_hz \(given 0 Hz\)"):
+        run_file(SCENE, 0.1, ["magnet.run_up_s=1"])

@@ -16,9 +16,11 @@ Ref: seed 000 eq. III.8 and Fig. III.3. The printed equations are garbled; three
     section 4) and its ripple feeds the half-frequency motion.
 
 All three: W dPhi/dt = U - r R(g) Phi / W with R(g) = g / (mu0 S); the diode keeps Phi >= 0
-(sign Phi of III.8); the supply's angle w t + phase is a state, advanced by w dt each step, so a
-change of frequency in a run (a sweep with continuation, the run-up of a frequency converter)
-keeps the voltage continuous.
+(sign Phi of III.8). The supply's phase is a state: U = U0 sin(w t + phase), with the phase
+set anew whenever the frequency changes in a run (a sweep with continuation) so that the angle
+goes on from where it was, and on a run-up (a frequency converter's soft start, w rising
+linearly from w_a over T) the angle is the integral of w, w_a s + (w - w_a) s^2 / (2 T). The
+voltage stays continuous through every change.
 
 x is the armature's displacement from its reference position along the actuator (towards
 side A); at rest the gaps are delta -+ offset (the "initial structural difference").
@@ -34,6 +36,7 @@ from vibro.plugins.base import ForceModel
 from vibro.plugins.exciters.electromagnet import MU0
 from vibro.plugins.registry import register
 from vibro.core.params import Param
+from vibro.errors import SceneError
 
 
 @register("two_gap_electromagnet")
@@ -46,8 +49,8 @@ class TwoGapElectromagnet(ForceModel):
         Param("frequency_hz", "Hz", "supply frequency", 50.0, minimum=0.0, exclusive=True),
         Param("phase_deg", "deg", "supply phase at t = 0", 0.0),
         Param("run_up_from_hz", "Hz", "a run-up: the supply starts at this frequency and rises linearly to "
-              "frequency_hz over run_up_s (0: no run-up)", 0.0, minimum=0.0),
-        Param("run_up_s", "s", "duration of the run-up from run_up_from_hz", 0.0, minimum=0.0),
+              "frequency_hz over run_up_s", 0.0, minimum=0.0),
+        Param("run_up_s", "s", "duration of the run-up from run_up_from_hz (0: no run-up)", 0.0, minimum=0.0),
         Param("turns", "-", "coil turns W", minimum=0.0, exclusive=True),
         Param("resistance_ohm", "ohm", "coil resistance r", minimum=0.0, exclusive=True),
         Param("gap_m", "m", "each gap delta with the armature centred", minimum=0.0, exclusive=True),
@@ -74,26 +77,42 @@ class TwoGapElectromagnet(ForceModel):
         self._relay = p["model"] == "relay"
         self._delta, self._offset, self._turns, self._r = p["gap_m"], p["offset_m"], p["turns"], p["resistance_ohm"]
         self._length, self._velocity, self._ctrl = data.actuator_length, data.actuator_velocity, data.ctrl
-        self._run_up = p["run_up_s"] > 0 and p["run_up_from_hz"] > 0
+        if p["run_up_s"] > 0 and p["run_up_from_hz"] == 0:
+            raise SceneError(f"{self.source}: magnet {self.name!r}: a run-up over run_up_s = {p['run_up_s']:g} s needs "
+                             f"the frequency it starts from, run_up_from_hz (given 0 Hz)")
+        self._run_up = p["run_up_s"] > 0
         self._omega_from = 2.0 * math.pi * p["run_up_from_hz"]
 
     def reset(self, data: mujoco.MjData) -> None:
         self.flux, self.side, self.force, self.current, self.voltage = 0.0, 1.0, 0.0, 0.0, 0.0
         self.gap = self._delta - self._offset
         self._last_sign = 1.0
-        self.angle = self.omega * data.time + self.phase   # the supply's angle w t + phase [rad]
-        self.start_s = float(data.time)                      # switch-on, where a run-up starts
+        self.start_s = float(data.time)                    # switch-on, where a run-up starts
+        self.phase = math.radians(self.p["phase_deg"])
+        if self._run_up:   # the phase after the run-up, continuing the angle at its end
+            end = self.start_s + self.p["run_up_s"]
+            self.phase = self._run_up_angle(self.p["run_up_s"]) - self.omega * end
 
     def retune(self, model: mujoco.MjModel, data: mujoco.MjData, params: dict) -> None:
-        """New parameters mid-run; the supply's angle (a state) goes on from where it is."""
+        """New parameters mid-run; the supply's angle goes on from where it is (a retune ends a
+        run-up: the new frequency holds from now)."""
+        angle = self.supply_angle(data.time)
         super().retune(model, data, params)
+        self._run_up = False
+        self.phase = angle - self.omega * data.time
 
-    def supply_omega(self, t: float) -> float:
-        """The supply's angular frequency at time t [rad/s]: frequency_hz, or on the run-up."""
-        if not self._run_up:
-            return self.omega
-        share = min(max((t - self.start_s) / self.p["run_up_s"], 0.0), 1.0)
-        return self._omega_from + share * (self.omega - self._omega_from)
+    def supply_angle(self, t: float) -> float:
+        """The supply's angle at time t [rad]: w t + phase, or its integral on the run-up."""
+        since = t - self.start_s
+        if self._run_up and since < self.p["run_up_s"]:
+            return self._run_up_angle(since)
+        return self.omega * t + self.phase
+
+    def _run_up_angle(self, since: float) -> float:
+        """The angle `since` seconds into the run-up: w_a t0 + phase + w_a s + (w - w_a) s^2 / (2 T)."""
+        start = math.radians(self.p["phase_deg"]) + self._omega_from * self.start_s
+        rise = (self.omega - self._omega_from) / (2.0 * self.p["run_up_s"])
+        return start + self._omega_from * since + rise * since * since
 
     def _gaps(self, x: float) -> tuple[float, float]:
         shift = x + self._offset
@@ -123,9 +142,8 @@ class TwoGapElectromagnet(ForceModel):
         if self.flux == 0.0 or (not self.diode and self.flux * self._last_sign <= 0.0):
             self.side = 1.0 if x + self._offset >= 0.0 else -1.0  # a new pulse: the smaller gap
         self.gap = self._gaps(x)[0]
-        omega = self.supply_omega(data.time + 0.5 * dt)
-        self.voltage = self.amplitude * math.sin(self.angle)
-        u_mid = self.amplitude * math.sin(self.angle + 0.5 * omega * dt)
+        self.voltage = self.amplitude * math.sin(self.supply_angle(data.time))
+        u_mid = self.amplitude * math.sin(self.supply_angle(data.time + 0.5 * dt))
         r_mid = self._reluctance(x_mid)
         a = 0.5 * dt * self._r * r_mid / (turns * turns)
         flux, flux_next = self.flux, (self.flux * (1.0 - a) + dt * u_mid / turns) / (1.0 + a)
@@ -137,7 +155,6 @@ class TwoGapElectromagnet(ForceModel):
         self._ctrl[self.aid] = self.force
         self._last_sign = 1.0 if flux >= 0.0 else -1.0
         self.flux = flux_next
-        self.angle = math.remainder(self.angle + omega * dt, 2.0 * math.pi)
 
     def sample(self) -> tuple[float, ...]:
         return (self.gap, self.flux, self.current, self.force, self.voltage)

@@ -9,7 +9,9 @@ One model per module, registered by name, grouped by what it is:
 - ``drives``    -- motors and prescribed motions: induction motors, servo-held rotors, the
   kinematic trough drive;
 - ``load``      -- the bulk material and its trough: particles, their contact law, open troughs;
-- ``human``     -- the operator: hand-arm chains holding a tool.
+- ``human``     -- the operator: hand-arm chains holding a tool;
+- ``control``   -- controllers that drive an exciter from sensors: resonance tracking and
+  amplitude regulation.
 """
 
 import importlib
@@ -18,13 +20,14 @@ import importlib
 # first use of the registry (PEP 562), so that `import vibro.plugins.load.dem` alone (the
 # particle engine's entry point, run by `import mujoco`) stays light.
 BUILTIN = (
+    "control.feeder_controller",
     "drives.induction_motor", "drives.kinematic_drive", "drives.prescribed_rotor",
     "elastic.bushing", "elastic.counterweighted_plates", "elastic.cubic_spring", "elastic.elastic_axis",
     "elastic.elastic_bottom", "elastic.torsion_frames",
     "exciters.current_magnet", "exciters.design_errors", "exciters.electromagnet", "exciters.harmonic_force",
     "exciters.impact_forcing", "exciters.regulating_magnet", "exciters.two_gap_electromagnet",
     "human.hand_arm",
-    "load.bulk_load", "load.open_trough",
+    "load.added_mass", "load.bulk_load", "load.open_trough",
 )
 
 __all__ = ["ForceModel", "Param", "REGISTRY", "lookup", "register"]

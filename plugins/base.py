@@ -4,7 +4,8 @@ A force model is one module in ``plugins/`` (or a user's own file) holding a
 subclass of :class:`ForceModel` registered by name. The step loop owns time:
 
 1. ``configure(spec)`` -- optional edits of the scene before it is compiled.
-2. ``bind(model, data)`` -- resolve names to ids once.
+2. ``bind(model, data)`` -- resolve names to ids once; then ``link(scene)`` -- optional: find
+   the other force models this one works with (a controller's exciter).
 3. ``reset(data)`` -- set the model's own state (flux, currents) to its initial value.
 4. ``apply(data)`` -- once per step, between ``mj_step1`` and ``mj_step2``:
    ``data.time`` is the current time and positions/velocities are current.
@@ -59,6 +60,10 @@ class ForceModel:
 
     def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         raise NotImplementedError
+
+    def link(self, scene) -> None:
+        """After every model of the scene is bound: find the models this one works with
+        (``scene.force(name)``); default: none."""
 
     def reset(self, data: mujoco.MjData) -> None:
         """Reset internal state (default: stateless)."""

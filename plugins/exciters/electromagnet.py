@@ -257,11 +257,24 @@ class Electromagnet(ForceModel):
         p = self.p
         return reluctance(gap, p["poles"], p["pole_area_m2"], p["iron_path_m"], p["iron_permeability"])
 
+    def supply_angle(self, t: float) -> float:
+        """The supply's angle w t + phase at time t [rad]."""
+        return self.omega * t + self.phase
+
+    def set_supply(self, t: float, frequency_hz: float, voltage_v: float) -> None:
+        """A new supply frequency and voltage from time t on (a controller's frequency converter),
+        the angle continuous at t."""
+        angle = self.supply_angle(t)
+        self.omega = 2.0 * math.pi * frequency_hz
+        self.phase = angle - self.omega * t
+        self.amplitude = voltage_v * (1.0 if self._dc else math.sqrt(2.0))
+        self.p = dict(self.p, frequency_hz=frequency_hz, voltage_v=voltage_v)
+
     def supply_voltage(self, t: float) -> float:
         """Source voltage U(t) [V] after the rectifier, before the coil."""
         if self._dc:
             return self.amplitude
-        u = self.amplitude * math.sin(self.omega * t + self.phase)
+        u = self.amplitude * math.sin(self.supply_angle(t))
         return abs(u) if self._fullwave else u
 
     def reset(self, data: mujoco.MjData) -> None:
@@ -397,7 +410,7 @@ class Electromagnet(ForceModel):
 
     def retune(self, model: mujoco.MjModel, data: mujoco.MjData, params: dict) -> None:
         """New parameters mid-run; the supply (forcing) phase w t + phase stays continuous."""
-        angle = self.omega * data.time + self.phase
+        angle = self.supply_angle(data.time)
         super().retune(model, data, params)
         self.phase = angle - self.omega * data.time
 

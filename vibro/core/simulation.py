@@ -92,6 +92,8 @@ class Simulation:
         self.frame_every = max(1, round(1.0 / (frame_rate_hz * self.dt))) if frame_rate_hz > 0 else 0
         for force in scene.forces:
             force.bind(self.model, self.data)
+        for force in scene.forces:
+            force.link(scene)
         self.bodies = [b for b in (scene.machine["trough"], scene.machine["reactive_mass"])
                        if mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) >= 0]
         # 3D frames hold the machine's bodies; a bulk load records its particles itself

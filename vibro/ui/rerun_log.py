@@ -32,7 +32,7 @@ VISIBLE_GROUPS = 3  # geoms of groups 0..2 are drawn (MuJoCo's default visible g
 DEFAULT_RGBA = (0.5, 0.5, 0.5, 1.0)  # MuJoCo's geom rgba when none is given
 PLANE_THICKNESS = 0.005  # [m] planes are drawn as boxes this thick, top face on the plane
 
-#: signal name (after ``<instance>.``) -> (group, factor to the group's unit)
+#: signal name (after ``<instance>.``) -> (group, factor to the group's unit[, sub-entity])
 SIGNALS = {
     "gap_m": ("gap_mm", 1e3),
     "flux_wb": ("flux_mwb", 1e3),
@@ -41,6 +41,11 @@ SIGNALS = {
     "supply_voltage_v": ("voltage_v", 1.0),
     "speed_hz": ("rotor_speed_hz", 1.0),
     "torque_nm": ("rotor_torque_nm", 1.0),
+    "setpoint_double_amplitude_mm": ("controller_amplitude_mm", 1.0, "setpoint"),
+    "double_amplitude_mm": ("controller_amplitude_mm", 1.0, "measured"),
+    "frequency_hz": ("controller_frequency_hz", 1.0),
+    "voltage_v": ("controller_voltage_v", 1.0),
+    "phase_deg": ("controller_phase_deg", 1.0),
 }
 #: reference-point signals of a hand-arm model, "<point>_<axis>_<unit>" -> (group, factor)
 POINT_SIGNAL = re.compile(r"^(handle|m\d)_([xyz])_(m|m_s|m_s2)$")
@@ -64,6 +69,10 @@ TITLES = {
     "point_acceleration_m_s2": "hand-arm reference points: acceleration [m/s^2]",
     "point_velocity_m_s": "hand-arm reference points: velocity [m/s]",
     "point_displacement_mm": "hand-arm reference points: displacement [mm]",
+    "controller_amplitude_mm": "controller: setpoint and measured double amplitude [mm]",
+    "controller_frequency_hz": "controller: supply frequency [Hz]",
+    "controller_voltage_v": "controller: supply voltage, RMS [V]",
+    "controller_phase_deg": "controller: displacement behind the pull [deg]",
 }
 
 
@@ -392,7 +401,7 @@ def log_signals(rec: rr.RecordingStream, record: Record, axis: np.ndarray | None
 def _group(signal: str) -> tuple[str, float, str] | None:
     """(plot group, factor to its unit, sub-entity) of a force model's signal, None if not plotted."""
     if signal in SIGNALS:
-        return SIGNALS[signal] + ("",)
+        return (SIGNALS[signal] + ("",))[:3]
     match = POINT_SIGNAL.match(signal)
     if match:
         return POINT_GROUPS[match[3]] + (f"{match[1]}_{match[2]}",)

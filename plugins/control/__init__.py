@@ -1,0 +1,1 @@
+"""Controllers that drive an exciter from MuJoCo sensors."""

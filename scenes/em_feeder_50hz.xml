@@ -86,6 +86,7 @@
         <geom name="bracket" class="machine" type="box" size="0.02 0.05 0.025" pos="0.012 0 -0.068" material="steel"/>
         <site name="armature" class="machine" size="0.006" pos="0.002349 0 -0.089145" euler="0 70 0"/>
         <geom name="armature_plate" class="stop" type="box" size="0.03 0.06 0.006" pos="0.007987 0 -0.087093" euler="0 70 0"/>
+        <site name="trough_accelerometer" class="machine" size="0.005"/>
         <site name="spring1_top" class="machine" pos="0.2576 0.07 -0.0663"/>
         <site name="spring2_top" class="machine" pos="0.2576 -0.07 -0.0663"/>
         <site name="spring3_top" class="machine" pos="-0.1824 0.07 -0.0663"/>
@@ -116,5 +117,7 @@
   <sensor>
     <actuatorfrc name="magnet_force" actuator="magnet"/>
     <actuatorpos name="magnet_gap" actuator="magnet"/>
+    <!-- the trough's acceleration at its origin, for a controller (em_feeder_controlled.xml) -->
+    <accelerometer name="trough_accelerometer" site="trough_accelerometer"/>
   </sensor>
 </mujoco>

@@ -1,5 +1,5 @@
 """The feeder controller (plugins/control/feeder_controller.py) on scenes/em_feeder_controlled.xml:
-the 50 Hz feeder, a 3 kg load (20 % of the trough) put on at 2 s."""
+the 50 Hz feeder, a 3 kg load (20 % of the trough) put on at 1 s."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from vibro.errors import SceneError
 
 SCENE = ROOT / "scenes" / "em_feeder_controlled.xml"
 SETPOINT_MM = 0.8
-CHANGE_S = 2.0
+CHANGE_S = 1.0
 NO_LOAD_STEP = "load_step.at_s=100"
 
 
@@ -33,7 +33,7 @@ def fundamental_double_amplitude_mm(scene, record, axis, t0, t1, frequency_hz) -
     return 2 * math.hypot(a, b) * 1e3
 
 
-def run(assignments=(), seconds=4.0):
+def run(assignments=(), seconds=3.0):
     """(summary, record, scene) of a run of the scene."""
     scene = load(SCENE, list(assignments))
     return simulate(scene, seconds) + (scene,)
@@ -66,8 +66,8 @@ def test_controller_holds_the_amplitude_within_2_percent_and_settles_in_half_a_s
     summary, record, scene = controlled
     c = summary["controller"]
     axis = scene.force("controller").axis
-    before = fundamental_double_amplitude_mm(scene, record, axis, 1.0, CHANGE_S, c["after_changes"][0]["frequency_hz"])
-    after = fundamental_double_amplitude_mm(scene, record, axis, 3.0, 4.0, c["frequency_hz"])
+    before = fundamental_double_amplitude_mm(scene, record, axis, 0.7, CHANGE_S, c["after_changes"][0]["frequency_hz"])
+    after = fundamental_double_amplitude_mm(scene, record, axis, 2.0, 3.0, c["frequency_hz"])
     assert before == pytest.approx(SETPOINT_MM, rel=0.02)
     assert after == pytest.approx(SETPOINT_MM, rel=0.02)
     assert c["after_changes"][1]["settling_time_s"] < 0.5
@@ -82,8 +82,8 @@ def test_on_fixed_mains_the_same_load_step_changes_the_amplitude(controlled):
     # Tolerance: the open-loop change beyond 5 %, the closed-loop one under 2 %.
     open_loop, record, scene = run(["controller.enabled=0"])
     axis = scene.force("controller").axis
-    before = fundamental_double_amplitude_mm(scene, record, axis, 1.0, CHANGE_S, 50.0)
-    after = fundamental_double_amplitude_mm(scene, record, axis, 3.0, 4.0, 50.0)
+    before = fundamental_double_amplitude_mm(scene, record, axis, 0.7, CHANGE_S, 50.0)
+    after = fundamental_double_amplitude_mm(scene, record, axis, 2.0, 3.0, 50.0)
     assert open_loop["supply_frequency_hz"] == 50.0
     assert abs(after / before - 1.0) > 0.05
     closed = controlled[0]["controller"]["after_changes"]
@@ -94,7 +94,7 @@ def test_a_setpoint_too_large_for_the_gap_is_limited_without_an_impact():
     # Reference: the issue: with a setpoint the gap cannot give, the controller limits and the
     # armature never strikes (impacts = 0), naming the limit. 3 mm asked with 800 V allowed:
     # the gap limit (0.4 mm) acts. Tolerance: exact (counts and names).
-    summary, _ = run_file(SCENE, 4.0, ["controller.setpoint_double_amplitude_mm=3", "controller.voltage_max_v=800",
+    summary, _ = run_file(SCENE, 3.0, ["controller.setpoint_double_amplitude_mm=3", "controller.voltage_max_v=800",
                                        "controller.current_max_a=5"])
     assert "gap" in summary["controller"]["limited"]
     assert summary["impacts"] == 0

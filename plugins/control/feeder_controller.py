@@ -76,6 +76,8 @@ class FeederController(ForceModel):
         Param("gap_min_m", "m", "smallest air gap allowed: below it the voltage is cut", 0.0, minimum=0.0),
         Param("gap_cut", "-", "share of the voltage taken off when the gap limit acts", 0.15, minimum=0.0,
               maximum=1.0),
+        Param("steady_after_s", "s", "the summary's steady state begins this long after the lock and after each "
+              "load change", 0.5, minimum=0.0),
     )
     SIGNALS = (("setpoint_double_amplitude_mm", "mm"), ("double_amplitude_mm", "mm"), ("frequency_hz", "Hz"),
                ("voltage_v", "V"), ("phase_deg", "deg"))
@@ -230,8 +232,8 @@ class FeederController(ForceModel):
             out.update(double_amplitude_mm=float(last[:, 1].mean() * 1e3), frequency_hz=float(rows[-1, 2]),
                        voltage_v=float(rows[-1, 3]), phase_deg=float(last[:, 4].mean()),
                        current_rms_a=float(last[:, 5].mean()), gap_min_mm=float(rows[:, 6].min() * 1e3))
-        out["after_changes"] = [settling(rows, start, end, setpoint, self.p["phase_setpoint_deg"])
-                                for start, end in self._intervals(rows)]
+        out["after_changes"] = [settling(rows, start, end, setpoint, self.p["phase_setpoint_deg"],
+                                         self.p["steady_after_s"]) for start, end in self._intervals(rows)]
         if out["after_changes"]:
             last_change = out["after_changes"][-1]
             out["settling_time_s"] = last_change["settling_time_s"]
@@ -264,17 +266,17 @@ class FeederController(ForceModel):
 
 
 def settling(rows: np.ndarray, start: float, end: float, setpoint: float, phase_setpoint: float,
-             band: float = SETTLE_BAND) -> dict:
+             steady_after_s: float, band: float = SETTLE_BAND) -> dict:
     """After a change at ``start`` (up to ``end``): the time until the amplitude stays within
     +-band of the setpoint (None: it does not), and the worst deviation over the steady part,
-    the interval's second half [%]."""
+    from ``steady_after_s`` after the change on [%]."""
     part = rows[(rows[:, 0] > start) & (rows[:, 0] <= end)]
     if not len(part):
         return {"from_s": start, "settling_time_s": None, "amplitude_error_pct": None}
     outside = np.flatnonzero(np.abs(part[:, 1] - setpoint) > band * setpoint)
     settled_at = None if len(outside) and outside[-1] == len(part) - 1 else (
         float(part[outside[-1] + 1, 0] - start) if len(outside) else 0.0)
-    steady = part[part[:, 0] >= 0.5 * (start + end)]
+    steady = part[part[:, 0] >= min(start + steady_after_s, part[-1, 0])]
     return {"from_s": start, "settling_time_s": settled_at,
             "amplitude_error_pct": float(np.max(np.abs(steady[:, 1] - setpoint)) / setpoint * 100),
             "double_amplitude_mm": float(steady[:, 1].mean() * 1e3), "frequency_hz": float(steady[-1, 2]),

@@ -109,3 +109,26 @@ def test_loaded_feeder_trough_carries_the_bed():
     figures = summary["load"]
     assert figures["normal_force_n"] == pytest.approx(figures["load_weight_normal_n"], rel=0.03)
     assert summary["dominant_frequency_hz"] == pytest.approx(50.0, rel=0.01)
+
+
+def test_an_inflow_brings_its_particles_in_at_its_rate_and_weighs_on_the_bottom():
+    # Reference: the inflow's definition: 60 more spheres, 600 a second from 0.1 s on, so all
+    # are in by 0.2 s; then the bottom carries the weight of all 210 (Newton, 5 % as above).
+    scene = load(KINEMATIC, DEM + ["load.inflow_count=60", "load.inflow_per_s=600", "load.inflow_from_s=0.1"])
+    sim = Simulation(scene, frame_rate_hz=0)
+    bulk = scene.force("load")
+    sim.run(0.0995)
+    assert bulk.released == 0 and np.all(bulk.dem.flag[150:] == 0)
+    sim.run(0.05)
+    assert bulk.released == pytest.approx(30, abs=1)
+    summary, _ = simulate(scene, 0.5)
+    figures = summary["load"]
+    assert figures["load_count"] == 210 and figures["inflow_released"] == 60
+    assert figures["load_mass_kg"] == pytest.approx(float(bulk.mass.sum()), rel=1e-12)
+    assert figures["load_mass_at_start_kg"] == pytest.approx(float(bulk.mass[:150].sum()), rel=1e-12)
+    assert figures["normal_force_n"] == pytest.approx(figures["load_weight_normal_n"], rel=0.05)
+
+
+def test_an_inflow_on_mujoco_contacts_is_refused():
+    with pytest.raises(SceneError, match=r"inflow_count=10 needs engine=dem"):
+        load(KINEMATIC, ["load.engine=mujoco", "load.count=20", "load.inflow_count=10"])

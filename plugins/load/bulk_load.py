@@ -23,7 +23,10 @@ at the inlet end. Every probe is in this frame, velocities relative to the troug
 - Feed: ``recirculate`` -- a particle that leaves the discharge end re-enters at rest on
   top of the bed within ``hopper_length_m`` of the inlet; ``periodic`` -- it re-enters at
   the inlet with its y, height (raised if that spot is taken) and velocity; ``batch`` --
-  it is parked far away, out of the simulation.
+  it is parked far away, out of the simulation. An inflow (engine dem) raises the load during
+  the run: ``inflow_count`` more particles, parked at first, enter at the inlet as the
+  recirculated ones do (or anywhere along the trough, ``inflow_region``), ``inflow_per_s`` a
+  second from ``inflow_from_s`` on.
 - Probes, each step: mean velocity along the trough, particle-steps spent in flight (a gap
   in contact longer than ``TOUCH_STEPS`` steps, counted on landing),
   normal force of the load on the bottom, mass passed through the section ``section_m``
@@ -84,6 +87,12 @@ class BulkLoad(ForceModel):
         Param("fill_start_m", "m", "start of the filled region, from the inlet end", 0.0, minimum=0.0),
         Param("fill_length_m", "m", "length of the filled region; 0: the whole bottom", 0.0, minimum=0.0),
         Param("feed", "-", "what happens to a particle leaving the discharge end", "recirculate", choices=FEEDS),
+        Param("inflow_count", "-", "engine dem: particles fed in during the run on top of count (0: none)", 0.0,
+              minimum=0.0, integer=True),
+        Param("inflow_per_s", "1/s", "engine dem: particles a second the inflow brings in", 0.0, minimum=0.0),
+        Param("inflow_from_s", "s", "engine dem: when the inflow starts", 0.0, minimum=0.0),
+        Param("inflow_region", "-", "engine dem: where the inflow lands: within hopper_length_m of the inlet, or "
+              "anywhere along the trough (the bed deepens evenly)", "inlet", choices=("inlet", "trough")),
         Param("hopper_length_m", "m", "inlet region where recirculated particles re-enter", 0.03,
               minimum=0.0, exclusive=True),
         Param("section_m", "m", "mass-flow section: this far upstream of the discharge end", 0.01, minimum=0.0),
@@ -118,7 +127,8 @@ class BulkLoad(ForceModel):
     # -- scene -------------------------------------------------------------------------------
     def configure(self, spec: mujoco.MjSpec) -> None:
         p = self.p
-        self.n = int(p["count"])
+        self.n_fill = int(p["count"])
+        self.n = self.n_fill + int(p["inflow_count"])
         bottom = spec.geom(p["bottom"])
         if bottom is None or bottom.type != mujoco.mjtGeom.mjGEOM_BOX:
             raise SceneError(f"{self.source}: {self.name!r}: bottom={p['bottom']!r} must name a box geom "
@@ -128,6 +138,9 @@ class BulkLoad(ForceModel):
         if self.engine == "dem":
             self._configure_engine(spec, bottom, timestep)
             return
+        if self.n > self.n_fill:
+            raise SceneError(f"{self.source}: {self.name!r}: inflow_count={self.n - self.n_fill} needs engine=dem "
+                             f"(this load runs on {self.engine!r})")
         contact_time = p["contact_time_s"] or contact_law.default_contact_time(timestep)
         for key in ("restitution", "wall_restitution"):
             if p[key] >= 1.0:
@@ -209,7 +222,7 @@ class BulkLoad(ForceModel):
                 "set sim.timestep_s")
         origin, frame, length, width = _bottom_frame(spec, bottom)
         self.length, self.width = length, width
-        self.poured = origin + self._pour(length, width) @ frame.T
+        self.poured = np.vstack([origin + self._pour(length, width) @ frame.T, self._parking(self.n - self.n_fill)])
         # the periodic feed on a trough that does not move: the engine's own periodic boundary
         # along the trough (contacts across the seam, as LIGGGHTS's), no re-feeding in Python
         self.periodic = p["feed"] == "periodic" and body.name != "world" and _is_static(spec, body)
@@ -265,15 +278,21 @@ class BulkLoad(ForceModel):
             raise SceneError(f"{self.source}: {self.name!r}: fill region {start:g}..{start + span:g} m does not "
                              f"fit the bottom ({length:g} x {width:g} m) for particles of {2 * bound:g} m")
         nx, ny = int(span // pitch), int(width // pitch)
-        sites_needed = math.ceil(self.n / LATTICE_FILL)
+        sites_needed = math.ceil(self.n_fill / LATTICE_FILL)
         nz = math.ceil(sites_needed / (nx * ny))
         ix, iy, iz = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
         sites = np.column_stack([start + (ix.ravel() + 0.5) * pitch + (span - nx * pitch) / 2,
                                  -width / 2 + (iy.ravel() + 0.5) * pitch + (width - ny * pitch) / 2,
                                  bound * 1.05 + iz.ravel() * pitch])
-        chosen = sites[np.sort(rng.choice(len(sites), self.n, replace=False))]
+        chosen = sites[np.sort(rng.choice(len(sites), self.n_fill, replace=False))]
         chosen += rng.uniform(-0.05, 0.05, chosen.shape) * bound  # gaps stay >= 0.02 r
         return chosen
+
+    def _parking(self, count: int) -> np.ndarray:
+        """Positions far from the trough for ``count`` particles out of the simulation."""
+        first = self.n - count
+        return np.array([[PARK_DISTANCE + 3 * self._bounding_radius().max() * i, PARK_DISTANCE, PARK_DISTANCE]
+                         for i in range(first, self.n)]).reshape(count, 3)
 
     def _add_particles(self, spec, world: np.ndarray, law) -> None:
         p = self.p
@@ -389,6 +408,8 @@ class BulkLoad(ForceModel):
         self.passed = 0.0
         self.reentered = 0
         self.parked = np.zeros(self.n, dtype=bool)
+        self.parked[self.n_fill:] = True             # the inflow, until it enters
+        self.released = 0
         self.steps = 0
         self.last_contact = np.zeros(self.n, dtype=np.int64)
         self.flight_steps = 0
@@ -476,7 +497,7 @@ class BulkLoad(ForceModel):
             bed.pos[:] = self.poured
             bed.quat[:] = getattr(self, "initial_quats", [1.0, 0.0, 0.0, 0.0])
             bed.vel[:] = bed.omega[:] = 0.0
-            bed.flag[:] = 3.0
+            bed.flag[:] = self._start_flags()
             bed.header[0:8] = 0.0
             machine, machine_v = data.qpos.copy(), data.qvel.copy()
             steps = int(self.p["settle_s"] / model.opt.timestep)
@@ -497,7 +518,7 @@ class BulkLoad(ForceModel):
         bed.radius[:] = self.radii
         bed.pos[:], bed.quat[:] = saved["pos"], saved["quat"]
         bed.vel[:] = bed.omega[:] = 0.0
-        bed.flag[:] = 3.0                             # active, no contact history
+        bed.flag[:] = self._start_flags()             # active, no contact history; the inflow parked
         bed.header[0:8] = drive
         mujoco.mj_forward(model, data)
 
@@ -556,6 +577,8 @@ class BulkLoad(ForceModel):
             out = ~self.parked & self._outside(x)
             if out.any():
                 self._reenter(np.flatnonzero(out), x, frame, data)
+        if self.released < self.n - self.n_fill:
+            self._inflow(data)
         self.velocity = float(bed.value("probe_velocity"))
         if self.steps % self.snapshot_every == 0:
             x, v, _ = self._relative(data)
@@ -569,7 +592,7 @@ class BulkLoad(ForceModel):
         self.snap_time.append(data.time)
         self.snap_x.append(travel.astype(np.float32))
         self.snap_z.append(np.where(live, x[:, 2], np.nan).astype(np.float32))
-        self.snap_local.append(x[:, 0].astype(np.float32))
+        self.snap_local.append(np.where(live, x[:, 0], np.nan).astype(np.float32))
         self.snap_vz.append(self.velocities[:, 2].astype(np.float32))
         self.frames.append((data.time, self.positions.astype(np.float32), v[:, 0].astype(np.float32)))
         most = max(100, int(SNAPSHOT_BUDGET_BYTES // (32 * self.n)))   # 32 bytes a particle a snapshot
@@ -663,11 +686,7 @@ class BulkLoad(ForceModel):
                 target[0] = min(max(target[0], self.top[i]), self.length)
                 keep_velocity = True
             else:
-                hopper = min(self.p["hopper_length_m"], self.length)
-                half = self.width / 2 - self.top[i]
-                target = np.array([rng.uniform(self.top[i], max(hopper - self.top[i], self.top[i] * 1.01)),
-                                   rng.uniform(-half, half), self.top[i]])
-                keep_velocity = False
+                target, keep_velocity = self._inlet_target(i, rng), False
             target[2] = self._free_height(i, target, x)
             travel = x[i, 0] - target[0]
             x[i] = target                       # later placements in this step see this one
@@ -681,6 +700,41 @@ class BulkLoad(ForceModel):
                 if self.moving_trough:
                     self.velocities[i] = self._vel6[3:]
             self.reentered += 1
+
+    def _inlet_target(self, i: int, rng, reach_m: float | None = None) -> np.ndarray:
+        """A place for particle i at rest on the bottom within the hopper length of the inlet (or
+        within ``reach_m`` of it)."""
+        hopper = min(self.p["hopper_length_m"] if reach_m is None else reach_m, self.length)
+        half = self.width / 2 - self.top[i]
+        return np.array([rng.uniform(self.top[i], max(hopper - self.top[i], self.top[i] * 1.01)),
+                         rng.uniform(-half, half), self.top[i]])
+
+    def _inflow(self, data: mujoco.MjData) -> None:
+        """The inflow particles due by now enter at the inlet, at rest with the trough, on top of
+        what lies there (the recirculated particles' placement)."""
+        p = self.p
+        since = float(data.time) - p["inflow_from_s"]
+        due = min(self.n - self.n_fill, int(since * p["inflow_per_s"] + 1e-9)) if since >= 0 else 0
+        if due <= self.released:
+            return
+        x, _, (origin, axes) = self._relative(data)
+        rng = np.random.default_rng(int(p["seed"]) * 2_000_003 + self.steps)
+        for i in range(self.n_fill + self.released, self.n_fill + due):
+            target = self._inlet_target(i, rng, self.length if p["inflow_region"] == "trough" else None)
+            self.parked[i] = False
+            target[2] = self._free_height(i, target, x)
+            x[i] = target
+            self.positions[i] = origin + axes @ target
+            self.dem.flag[i] = 3.0
+            self.dem.along[i] = target[0]
+            self._stop(i)
+            if self.moving_trough:
+                self.velocities[i] = self._vel6[3:]
+        self.released = due
+
+    def _start_flags(self) -> np.ndarray:
+        """The engine's flags at the start: the bed active (no contact history), the inflow parked."""
+        return np.where(np.arange(self.n) < self.n_fill, 3.0, 0.0)
 
     def _stop(self, i: int) -> None:
         """Particle i at rest, turning included."""
@@ -710,8 +764,13 @@ class BulkLoad(ForceModel):
 
     def summary(self) -> dict:
         reentered = self.reentered + (int(self.dem.value("probe_wraps")) if self.engine == "dem" else 0)
-        return {"load_count": self.n, "load_mass_kg": self.total_mass, "load_shape": self.p["shape"],
-                "load_feed": self.p["feed"], "load_engine": self.engine, "particles_reentered": reentered}
+        fed = self.n_fill + self.released           # the load now: the bed and what the inflow brought
+        out = {"load_count": fed, "load_mass_kg": float(self.mass[:fed].sum()),
+               "load_shape": self.p["shape"], "load_feed": self.p["feed"], "load_engine": self.engine,
+               "particles_reentered": reentered}
+        if self.n > self.n_fill:
+            out.update(inflow_released=self.released, load_mass_at_start_kg=float(self.mass[:self.n_fill].sum()))
+        return out
 
 
 # -- shapes ------------------------------------------------------------------------------------

@@ -1,0 +1,169 @@
+"""The feeder controller against the same machine on fixed mains (plugins/control/feeder_controller.py).
+
+1. scenes/em_feeder_controlled.xml, 3 s, a 3 kg load (20 % of the trough) put on at 1 s:
+   controlled and open loop (controller.enabled=0: 50 Hz, 230 V). The trough's double amplitude
+   along the exciter axis before (0.7-1.0 s) and after (2.0-3.0 s) the step, fitted to the recorded
+   motion at the supply frequency (not the controller's own estimate); the frequencies tracked
+   against the working mode of the machine as loaded (vibro modes); settling times.
+2. A setpoint the gap cannot give (3 mm, 800 V allowed): the limit that acts, impacts.
+3. Step tests on the locked machine (vibro.analysis.control): the plant's phase and amplitude
+   responses, the loops' gain margins, and the phase loop run at 0.8 and 1.3 times its critical
+   gain (held / not held).
+4. scenes/em_feeder_controlled_loaded.xml, 6 s: a bed of 1000 spheres that doubles from 2 s to
+   3 s (spheres dropped along the whole trough); transport velocity (the bed's mean velocity
+   along the trough), mass flow through the section and the mass flow per kilogram of load,
+   before (1-2 s) and after (4-6 s), controlled and open loop, and open loop with no inflow (how
+   much the bed's transport drifts at a constant load).
+
+    python bench/controller.py [--skip-bed]
+
+Writes bench/results/controller.json (about 2 minutes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from vibro.analysis import control  # noqa: E402
+from vibro.analysis.summary import simulate, trough_positions  # noqa: E402
+from vibro.core.scene import load  # noqa: E402
+
+LUMPED = ROOT / "scenes" / "em_feeder_controlled.xml"
+BED = ROOT / "scenes" / "em_feeder_controlled_loaded.xml"
+BEFORE, AFTER = (0.7, 1.0), (2.0, 3.0)
+BED_BEFORE, BED_AFTER, BED_SECONDS = (1.0, 2.0), (4.0, 6.0), 6.0
+
+
+def fitted_double_amplitude_mm(scene, record, axis, window, frequency_hz) -> float:
+    """2 |X| of a sine at frequency_hz fitted (with a constant) to the trough's motion along the axis."""
+    keep = (record.time >= window[0]) & (record.time <= window[1])
+    along = trough_positions(scene, record)[keep] @ axis
+    w = 2 * math.pi * frequency_hz * record.time[keep]
+    (a, b, _), *_ = np.linalg.lstsq(np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)]), along, rcond=None)
+    return 2 * math.hypot(a, b) * 1e3
+
+
+def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, object, object]:
+    scene = load(path, assignments)
+    summary, record = simulate(scene, seconds)
+    return summary, record, scene
+
+
+def load_step() -> dict:
+    out = {}
+    for label, assignments in (("controlled", []), ("fixed mains", ["controller.enabled=0"])):
+        summary, record, scene = run(LUMPED, 3.0, assignments)
+        c = summary["controller"]
+        axis = scene.force("controller").axis
+        before_f = c["after_changes"][0]["frequency_hz"] if label == "controlled" else 50.0
+        after_f = c["frequency_hz"] if label == "controlled" else 50.0
+        before = fitted_double_amplitude_mm(scene, record, axis, BEFORE, before_f)
+        after = fitted_double_amplitude_mm(scene, record, axis, AFTER, after_f)
+        out[label] = {"double_amplitude_before_mm": before, "double_amplitude_after_mm": after,
+                      "change_pct": (after / before - 1) * 100, "frequency_before_hz": before_f,
+                      "frequency_after_hz": after_f, "resonance_after_hz": c["resonance_hz"],
+                      "settling_times_s": [a["settling_time_s"] for a in c["after_changes"]],
+                      "amplitude_error_pct": c.get("amplitude_error_pct"), "voltage_v": c.get("voltage_v"),
+                      "limited": c["limited"], "impacts": summary["impacts"]}
+        print(f"{label}: {before:.4f} -> {after:.4f} mm ({out[label]['change_pct']:+.1f} %), "
+              f"{before_f:.3f} -> {after_f:.3f} Hz (loaded mode {c['resonance_hz']:.3f} Hz), "
+              f"settling {out[label]['settling_times_s']}", flush=True)
+    return out
+
+
+def gap_limit() -> dict:
+    summary, _, _ = run(LUMPED, 3.0, ["controller.setpoint_double_amplitude_mm=3", "controller.voltage_max_v=800",
+                                      "controller.current_max_a=5"])
+    c = summary["controller"]
+    out = {"setpoint_mm": 3.0, "limited": c["limited"], "double_amplitude_mm": c["double_amplitude_mm"],
+           "gap_min_mm": summary["gap_min_mm"], "impacts": summary["impacts"], "voltage_v": c["voltage_v"]}
+    print(f"gap limit: {out}", flush=True)
+    return out
+
+
+def stability() -> dict:
+    test = control.step_tests(str(LUMPED), ["load_step.at_s=100"])
+    found = control.margins(test, 0.01, 60.0, 1500.0)
+    critical = found["frequency_gain_critical_hz_deg"]
+    trials = []
+    for factor in (0.8, 1.3):
+        summary, _, _ = run(LUMPED, 3.0, ["load_step.at_s=100", f"controller.frequency_gain_hz_deg={factor * critical}"])
+        c = summary["controller"]
+        trials.append({"factor": factor, "frequency_gain_hz_deg": factor * critical, "phase_held": c["phase_held"],
+                       "phase_error_rms_deg": c["after_changes"][0]["phase_error_rms_deg"],
+                       "predicted_margin": control.margins(test, factor * critical, 60.0, 1500.0)[
+                           "frequency_loop_gain_margin"]})
+    for factor in (10.0, 14.0):   # the amplitude loop's gains scaled (margin from the step test above)
+        summary, _, _ = run(LUMPED, 3.0, ["load_step.at_s=100", f"controller.amplitude_kp_v={60.0 * factor}",
+                                          f"controller.amplitude_ki_v_s={1500.0 * factor}"])
+        c = summary["controller"]
+        trials.append({"amplitude_gain_factor": factor, "amplitude_error_pct": c["amplitude_error_pct"],
+                       "predicted_margin": control.margins(test, 0.01, 60.0 * factor, 1500.0 * factor)[
+                           "amplitude_loop_gain_margin"], "limited": c["limited"]})
+    out = {"operating_point": test.operating_point, "period_s": test.period_s,
+           "phase_response_deg_per_hz": test.phase_response_deg.tolist(),
+           "amplitude_response_mm_per_v": (test.amplitude_response_m * 1e3).tolist(), **found, "trials": trials}
+    print(f"stability: {found}; trials {trials}", flush=True)
+    return out
+
+
+def bed() -> dict:
+    out = {}
+    for label, assignments in (("controlled", []), ("fixed mains", ["controller.enabled=0"]),
+                               ("fixed mains, no inflow", ["controller.enabled=0", "load.inflow_count=0"])):
+        summary, record, scene = run(BED, BED_SECONDS, assignments)
+        bulk = scene.force("load")
+        row = {"load_kg_before": float(bulk.mass[:bulk.n_fill].sum()), "load_kg_after": summary["load"]["load_mass_kg"]}
+        axis = scene.force("controller").axis
+        for name, window in (("before", BED_BEFORE), ("after", BED_AFTER)):
+            keep = (record.time >= window[0]) & (record.time <= window[1])
+            passed = record["load.passed_mass_kg"][keep]
+            frequency = summary["controller"]["frequency_hz"] if label == "controlled" else 50.0   # fixed mains: 50 Hz
+            if name == "before" and label == "controlled":
+                frequency = summary["controller"]["after_changes"][0]["frequency_hz"]
+            row[f"transport_velocity_{name}_mm_s"] = float(record["load.velocity_m_s"][keep].mean() * 1e3)
+            row[f"mass_flow_{name}_kg_h"] = float((passed[-1] - passed[0]) / (window[1] - window[0]) * 3600)
+            row[f"double_amplitude_{name}_mm"] = fitted_double_amplitude_mm(scene, record, axis, window, frequency)
+        for name, mass in (("before", row["load_kg_before"]), ("after", row["load_kg_after"])):
+            row[f"mass_flow_per_kg_{name}_1_h"] = row[f"mass_flow_{name}_kg_h"] / mass
+        row["transport_change_pct"] = (row["transport_velocity_after_mm_s"] / row["transport_velocity_before_mm_s"] - 1) * 100
+        row["amplitude_change_pct"] = (row["double_amplitude_after_mm"] / row["double_amplitude_before_mm"] - 1) * 100
+        row["frequency_hz"] = summary["controller"].get("frequency_hz")
+        row["wall_s"] = summary["wall_time_s"]
+        out[label] = row
+        print(f"bed, {label}: {row}", flush=True)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 40 s)")
+    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "controller.json"))
+    args = parser.parse_args(argv)
+    import mujoco
+
+    start = time.perf_counter()
+    result = {"machine": {"platform": platform.platform(), "python": platform.python_version()},
+              "versions": {"mujoco": mujoco.__version__, "numpy": np.__version__},
+              "load_step": load_step(), "gap_limit": gap_limit(), "stability": stability()}
+    if not args.skip_bed:
+        result["bed"] = bed()
+    result["wall_s"] = time.perf_counter() - start
+    Path(args.out).write_text(json.dumps(result, indent=1))
+    print(f"wrote {args.out} ({result['wall_s']:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -23,9 +23,7 @@ Writes bench/results/controller.json (about 2 minutes).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import platform
 import sys
 import time
 from pathlib import Path
@@ -34,6 +32,9 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+import report  # noqa: E402
 
 from vibro.analysis import control  # noqa: E402
 from vibro.analysis.summary import simulate, trough_positions  # noqa: E402
@@ -151,17 +152,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 40 s)")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "controller.json"))
     args = parser.parse_args(argv)
-    import mujoco
-
     start = time.perf_counter()
-    result = {"machine": {"platform": platform.platform(), "python": platform.python_version()},
-              "versions": {"mujoco": mujoco.__version__, "numpy": np.__version__},
-              "load_step": load_step(), "gap_limit": gap_limit(), "stability": stability()}
+    figures = {"load_step": load_step(), "gap_limit": gap_limit(), "stability": stability()}
     if not args.skip_bed:
-        result["bed"] = bed()
-    result["wall_s"] = time.perf_counter() - start
-    Path(args.out).write_text(json.dumps(result, indent=1))
-    print(f"wrote {args.out} ({result['wall_s']:.0f} s)")
+        figures["bed"] = bed()
+    report.write(args.out, figures, start)
     return 0
 
 

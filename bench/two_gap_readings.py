@@ -17,8 +17,6 @@ Writes bench/results/two_gap_readings.json (about 5 minutes on two cores).
 from __future__ import annotations
 
 import argparse
-import json
-import platform
 import sys
 import time
 from pathlib import Path
@@ -27,6 +25,9 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+import report  # noqa: E402
 
 from vibro.analysis import sweep  # noqa: E402
 from vibro.analysis.summary import simulate  # noqa: E402
@@ -100,19 +101,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--step", type=float, default=1.0, help="frequency step of the curves [Hz]")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "two_gap_readings.json"))
     args = parser.parse_args(argv)
-    import mujoco
-
     start = time.perf_counter()
-    result = {
-        "machine": {"platform": platform.platform(), "python": platform.python_version()},
-        "versions": {"mujoco": mujoco.__version__, "numpy": np.__version__},
-        "curves": curves(args.step),
-        "switch_on": switch_on([41.0, 44.0, 45.0, 46.0, 46.5, 47.0]),
-        "without_diode": without_diode([float(f) for f in np.arange(36.0, 47.01, 1.0)]),
-    }
-    result["wall_s"] = time.perf_counter() - start
-    Path(args.out).write_text(json.dumps(result, indent=1))
-    print(f"wrote {args.out} ({result['wall_s']:.0f} s)")
+    report.write(args.out, {"curves": curves(args.step), "switch_on": switch_on([41.0, 44.0, 45.0, 46.0, 46.5, 47.0]),
+                            "without_diode": without_diode([float(f) for f in np.arange(36.0, 47.01, 1.0)])}, start)
     return 0
 
 

@@ -101,6 +101,16 @@ def test_a_setpoint_too_large_for_the_gap_is_limited_without_an_impact():
     assert summary["controller"]["double_amplitude_mm"] < 3.0
 
 
+def test_a_current_limit_holds_the_coil_current_and_is_named():
+    # Reference: the limit's definition: the RMS coil current over a period no higher than
+    # current_max_a (0.15 A, where 0.8 mm needs about 0.18 A); the amplitude falls short of the
+    # setpoint. Tolerance: the summary's RMS current (over whole periods) within 3 % of the limit.
+    summary, _ = run_file(SCENE, 3.0, ["controller.current_max_a=0.15"])
+    assert "current" in summary["controller"]["limited"]
+    assert summary["current_rms_a"] == pytest.approx(0.15, rel=0.03)
+    assert summary["controller"]["double_amplitude_mm"] < 0.95 * SETPOINT_MM
+
+
 def test_the_stability_margin_from_a_step_test_predicts_the_unstable_gain():
     # Reference: SDOF theory for the plant's phase slope at resonance, dphi/df = 180 / (pi zeta
     # f0) deg/Hz with zeta 0.034 and f0 = 52.0 Hz (the scene's design, vibro modes): 32.4 deg/Hz

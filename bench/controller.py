@@ -13,7 +13,7 @@
    3 s (spheres dropped along the whole trough); transport velocity (the bed's mean velocity
    along the trough), mass flow through the section and the mass flow per kilogram of load,
    before (1-2 s) and after (4-6 s), controlled and open loop, and open loop with no inflow (how
-   much the bed's transport drifts at a constant load).
+   much the bed's transport drifts at a constant load), that one also over 16 s second by second.
 
     python bench/controller.py [--skip-bed]
 
@@ -144,6 +144,23 @@ def bed() -> dict:
         row["wall_s"] = summary["wall_time_s"]
         out[label] = row
         print(f"bed, {label}: {row}", flush=True)
+    out["constant load, 16 s"] = drift()
+    return out
+
+
+def drift(seconds: float = 16.0) -> dict:
+    """The bed at a constant load on fixed mains: its transport velocity second by second."""
+    summary, record, _ = run(BED, seconds, ["controller.enabled=0", "load.inflow_count=0"])
+    velocity, passed = record["load.velocity_m_s"], record["load.passed_mass_kg"]
+    seconds_rows = []
+    for start in range(int(seconds)):
+        keep = (record.time >= start) & (record.time < start + 1)
+        seconds_rows.append({"from_s": start, "transport_velocity_mm_s": float(velocity[keep].mean() * 1e3),
+                             "mass_flow_kg_h": float((passed[keep][-1] - passed[keep][0]) * 3600)})
+    later = [r["transport_velocity_mm_s"] for r in seconds_rows[1:]]
+    out = {"per_second": seconds_rows, "transport_velocity_min_mm_s": min(later),
+           "transport_velocity_max_mm_s": max(later), "wall_s": summary["wall_time_s"]}
+    print(f"bed at a constant load: {min(later):.1f}-{max(later):.1f} mm/s over 1-{seconds:g} s", flush=True)
     return out
 
 

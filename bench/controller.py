@@ -9,15 +9,15 @@
 3. Step tests on the locked machine (vibro.analysis.control): the plant's phase and amplitude
    responses, the loops' gain margins, and the phase loop run at 0.8 and 1.3 times its critical
    gain (held / not held).
-4. scenes/em_feeder_controlled_loaded.xml, 6 s: a bed of 1000 spheres that doubles from 2 s to
-   3 s (spheres dropped along the whole trough); transport velocity (the bed's mean velocity
-   along the trough), mass flow through the section and the mass flow per kilogram of load,
-   before (1-2 s) and after (4-6 s), controlled and open loop, and open loop with no inflow (how
-   much the bed's transport drifts at a constant load), that one also over 16 s second by second.
+4. scenes/em_feeder_controlled_loaded.xml with a deeper bed, 14 s: 2500 spheres (3.3 kg), and
+   1000 more (+40 %) dropped along the trough from 8 s to 9 s, setpoint 0.6 mm; transport velocity (the bed's mean
+   velocity along the trough), mass flow through the section and per kilogram of load, before
+   (5-8 s) and after (11-14 s), controlled, on fixed mains, and on fixed mains at a constant load
+   (how much the bed's transport drifts by itself).
 
     python bench/controller.py [--skip-bed]
 
-Writes bench/results/controller.json (about 2 minutes).
+Writes bench/results/controller.json (about 8 minutes; --skip-bed: 15 s).
 """
 
 from __future__ import annotations
@@ -43,7 +43,11 @@ from vibro.core.scene import load  # noqa: E402
 LUMPED = ROOT / "scenes" / "em_feeder_controlled.xml"
 BED = ROOT / "scenes" / "em_feeder_controlled_loaded.xml"
 BEFORE, AFTER = (0.7, 1.0), (2.0, 3.0)
-BED_BEFORE, BED_AFTER, BED_SECONDS = (1.0, 2.0), (4.0, 6.0), 6.0
+# a bed deep enough (2500 spheres, 1.5 layers) for its transport to settle by 5 s; 1000 more from 8 s to 9 s
+# (its damping needs more than 230 V for 0.8 mm at resonance: the setpoint here is 0.6 mm)
+DEEP_BED = ["load.count=2500", "load.inflow_count=1000", "load.inflow_per_s=1000", "load.inflow_from_s=8",
+            "controller.setpoint_double_amplitude_mm=0.6"]
+BED_BEFORE, BED_AFTER, BED_SECONDS = (5.0, 8.0), (11.0, 14.0), 14.0
 
 
 def fitted_double_amplitude_mm(scene, record, axis, window, frequency_hz) -> float:
@@ -53,6 +57,12 @@ def fitted_double_amplitude_mm(scene, record, axis, window, frequency_hz) -> flo
     w = 2 * math.pi * frequency_hz * record.time[keep]
     (a, b, _), *_ = np.linalg.lstsq(np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)]), along, rcond=None)
     return 2 * math.hypot(a, b) * 1e3
+
+
+def window_frequency(record, window) -> float:
+    """The controller's supply frequency, mean over the window [Hz]."""
+    keep = (record.time >= window[0]) & (record.time <= window[1])
+    return float(record["controller.frequency_hz"][keep].mean())
 
 
 def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, object, object]:
@@ -67,8 +77,8 @@ def load_step() -> dict:
         summary, record, scene = run(LUMPED, 3.0, assignments)
         c = summary["controller"]
         axis = scene.force("controller").axis
-        before_f = c["after_changes"][0]["frequency_hz"] if label == "controlled" else 50.0
-        after_f = c["frequency_hz"] if label == "controlled" else 50.0
+        before_f, after_f = (window_frequency(record, BEFORE), window_frequency(record, AFTER)) if label == "controlled" \
+            else (50.0, 50.0)
         before = fitted_double_amplitude_mm(scene, record, axis, BEFORE, before_f)
         after = fitted_double_amplitude_mm(scene, record, axis, AFTER, after_f)
         out[label] = {"double_amplitude_before_mm": before, "double_amplitude_after_mm": after,
@@ -122,51 +132,37 @@ def stability() -> dict:
 def bed() -> dict:
     out = {}
     for label, assignments in (("controlled", []), ("fixed mains", ["controller.enabled=0"]),
-                               ("fixed mains, no inflow", ["controller.enabled=0", "load.inflow_count=0"])):
-        summary, record, scene = run(BED, BED_SECONDS, assignments)
+                               ("fixed mains, constant load", ["controller.enabled=0", "load.inflow_count=0"])):
+        summary, record, scene = run(BED, BED_SECONDS, DEEP_BED + assignments)
         bulk = scene.force("load")
         row = {"load_kg_before": float(bulk.mass[:bulk.n_fill].sum()), "load_kg_after": summary["load"]["load_mass_kg"]}
         axis = scene.force("controller").axis
+        velocity, passed = record["load.velocity_m_s"], record["load.passed_mass_kg"]
         for name, window in (("before", BED_BEFORE), ("after", BED_AFTER)):
             keep = (record.time >= window[0]) & (record.time <= window[1])
-            passed = record["load.passed_mass_kg"][keep]
-            frequency = summary["controller"]["frequency_hz"] if label == "controlled" else 50.0   # fixed mains: 50 Hz
-            if name == "before" and label == "controlled":
-                frequency = summary["controller"]["after_changes"][0]["frequency_hz"]
-            row[f"transport_velocity_{name}_mm_s"] = float(record["load.velocity_m_s"][keep].mean() * 1e3)
-            row[f"mass_flow_{name}_kg_h"] = float((passed[-1] - passed[0]) / (window[1] - window[0]) * 3600)
+            frequency = window_frequency(record, window) if label == "controlled" else 50.0
+            row[f"frequency_{name}_hz"] = frequency
+            row[f"transport_velocity_{name}_mm_s"] = float(velocity[keep].mean() * 1e3)
+            row[f"mass_flow_{name}_kg_h"] = float((passed[keep][-1] - passed[keep][0]) / (window[1] - window[0]) * 3600)
             row[f"double_amplitude_{name}_mm"] = fitted_double_amplitude_mm(scene, record, axis, window, frequency)
         for name, mass in (("before", row["load_kg_before"]), ("after", row["load_kg_after"])):
             row[f"mass_flow_per_kg_{name}_1_h"] = row[f"mass_flow_{name}_kg_h"] / mass
-        row["transport_change_pct"] = (row["transport_velocity_after_mm_s"] / row["transport_velocity_before_mm_s"] - 1) * 100
-        row["amplitude_change_pct"] = (row["double_amplitude_after_mm"] / row["double_amplitude_before_mm"] - 1) * 100
+        for key, unit in (("transport_velocity", "mm_s"), ("mass_flow", "kg_h"), ("double_amplitude", "mm")):
+            row[f"{key}_change_pct"] = (row[f"{key}_after_{unit}"] / row[f"{key}_before_{unit}"] - 1) * 100
+        row["per_second"] = [{"from_s": t, "transport_velocity_mm_s":
+                              float(velocity[(record.time >= t) & (record.time < t + 1)].mean() * 1e3)}
+                             for t in range(int(BED_SECONDS))]
         row["frequency_hz"] = summary["controller"].get("frequency_hz")
+        row["limited"] = summary["controller"]["limited"]
         row["wall_s"] = summary["wall_time_s"]
         out[label] = row
-        print(f"bed, {label}: {row}", flush=True)
-    out["constant load, 16 s"] = drift()
-    return out
-
-
-def drift(seconds: float = 16.0) -> dict:
-    """The bed at a constant load on fixed mains: its transport velocity second by second."""
-    summary, record, _ = run(BED, seconds, ["controller.enabled=0", "load.inflow_count=0"])
-    velocity, passed = record["load.velocity_m_s"], record["load.passed_mass_kg"]
-    seconds_rows = []
-    for start in range(int(seconds)):
-        keep = (record.time >= start) & (record.time < start + 1)
-        seconds_rows.append({"from_s": start, "transport_velocity_mm_s": float(velocity[keep].mean() * 1e3),
-                             "mass_flow_kg_h": float((passed[keep][-1] - passed[keep][0]) * 3600)})
-    later = [r["transport_velocity_mm_s"] for r in seconds_rows[1:]]
-    out = {"per_second": seconds_rows, "transport_velocity_min_mm_s": min(later),
-           "transport_velocity_max_mm_s": max(later), "wall_s": summary["wall_time_s"]}
-    print(f"bed at a constant load: {min(later):.1f}-{max(later):.1f} mm/s over 1-{seconds:g} s", flush=True)
+        print(f"bed, {label}: " + ", ".join(f"{k} {v:.4g}" for k, v in row.items() if isinstance(v, float)), flush=True)
     return out
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 40 s)")
+    parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 7 minutes)")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "controller.json"))
     args = parser.parse_args(argv)
     start = time.perf_counter()

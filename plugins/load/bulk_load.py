@@ -356,6 +356,8 @@ class BulkLoad(ForceModel):
         self._top_min = float(self.top.min())
         self.section = self.length - p["section_m"]
         self.snapshot_every = max(1, round(1.0 / (p["snapshot_hz"] * model.opt.timestep)))
+        if self.n > self.n_fill:   # the inflow changes the load: a controller sees when
+            self.load_change_s = float(p["inflow_from_s"])
         self._vel6 = np.zeros(6)
         self.moving_trough = model.body_weldid[model.geom_bodyid[self.bottom]] != 0  # not welded to the world
 

@@ -17,7 +17,7 @@
 
     python bench/controller.py [--skip-bed]
 
-Writes bench/results/controller.json (about 8 minutes; --skip-bed: 15 s).
+Writes bench/results/controller.json (about 5 minutes; --skip-bed: 15 s).
 """
 
 from __future__ import annotations
@@ -162,7 +162,7 @@ def bed() -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 7 minutes)")
+    parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 5 minutes)")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "controller.json"))
     args = parser.parse_args(argv)
     start = time.perf_counter()

@@ -10,8 +10,9 @@
     vibro run scenes/em_feeder_controlled_loaded.xml                             # controlled
     vibro run scenes/em_feeder_controlled_loaded.xml --set controller.enabled=0  # fixed mains
 
-  The scene's 2 s show the controller lock on the bed; bench/controller.py runs 6 s and compares
-  the two (transport velocity and mass flow before and after the load grows).
+  The scene's 2 s show the controller lock on the bed. This sparse bed's transport does not
+  settle (docs/validation.md); bench/controller.py compares the two on a deeper one (2500 + 1000
+  spheres, 14 s: transport velocity and mass flow before and after the load grows).
 -->
 <mujoco model="em_feeder_controlled_loaded">
   <include file="em_feeder_50hz.xml"/>

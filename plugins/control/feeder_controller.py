@@ -207,10 +207,11 @@ class FeederController(ForceModel):
             voltage = max(voltage, 0.0)
             if limit is None:
                 self.integral = integral
-            else:   # held at the limit: the integral follows the applied voltage (no wind-up)
-                self.integral = voltage - p["amplitude_kp_v"] * relative if limit != "voltage" else self.integral
-                if limit not in self.limits:
-                    self.limits.append(limit)
+            elif limit != "voltage":   # cut by the current or the gap: the integral follows the cut voltage
+                self.integral = voltage - p["amplitude_kp_v"] * relative
+            # (at the voltage limit the integral holds: no wind-up)
+            if limit is not None and limit not in self.limits:
+                self.limits.append(limit)
             self.voltage = voltage
         step = max(-p["search_step_hz"], min(p["search_step_hz"], -change))
         self.frequency = max(p["frequency_min_hz"], min(p["frequency_max_hz"], self.frequency + step))

@@ -156,6 +156,11 @@ def test_an_exciter_that_is_not_an_electromagnet_is_refused():
         Simulation(load(SCENE, ["controller.exciter=load_step"]), frame_rate_hz=0)
 
 
+def test_a_magnet_without_its_diode_is_refused():
+    with pytest.raises(SceneError, match=r"controller 'controller': the magnet 'magnet' has supply='ac'; .*halfwave"):
+        Simulation(load(SCENE, ["magnet.supply=ac"]), frame_rate_hz=0)
+
+
 def test_the_controller_streams_its_series_to_rerun(tmp_path):
     from rerun.chunk import RrdReader
 

@@ -106,6 +106,10 @@ class FeederController(ForceModel):
         if magnet is None or not hasattr(magnet, "set_supply"):
             raise SceneError(f"{self.source}: controller {self.name!r}: exciter={self.p['exciter']!r} is not an "
                              "electromagnet of this scene")
+        if magnet.p["supply"] != "halfwave":   # ac and a bridge pull at twice the supply frequency, dc not at all
+            raise SceneError(f"{self.source}: controller {self.name!r}: the magnet {magnet.name!r} has "
+                             f"supply={magnet.p['supply']!r}; the controller drives a magnet fed through a diode "
+                             "(supply=halfwave), whose pull and motion are at the supply frequency")
         from vibro.analysis.summary import exciter_axis
 
         self.magnet = magnet

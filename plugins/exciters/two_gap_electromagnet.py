@@ -86,6 +86,8 @@ class TwoGapElectromagnet(ForceModel):
     def reset(self, data: mujoco.MjData) -> None:
         self.flux, self.side, self.force, self.current, self.voltage = 0.0, 1.0, 0.0, 0.0, 0.0
         self.gap = self._delta - self._offset
+        self.smaller_gap_min = self.gap
+        self.impacts, self._armed = 0, True   # closings of the smaller gap (a pole struck), once each
         self._last_sign = 1.0
         self.start_s = float(data.time)                    # switch-on, where a run-up starts
         self.phase = math.radians(self.p["phase_deg"])
@@ -141,7 +143,9 @@ class TwoGapElectromagnet(ForceModel):
         x_mid = x + 0.5 * dt * float(self._velocity[self.aid])
         if self.flux == 0.0 or (not self.diode and self.flux * self._last_sign <= 0.0):
             self.side = 1.0 if x + self._offset >= 0.0 else -1.0  # a new pulse: the smaller gap
-        self.gap = self._gaps(x)[0]
+        gap_a, gap_b = self._gaps(x)
+        self.gap = gap_a
+        self._count_impact(min(gap_a, gap_b))
         self.voltage = self.amplitude * math.sin(self.supply_angle(data.time))
         u_mid = self.amplitude * math.sin(self.supply_angle(data.time + 0.5 * dt))
         r_mid = self._reluctance(x_mid)
@@ -156,5 +160,18 @@ class TwoGapElectromagnet(ForceModel):
         self._last_sign = 1.0 if flux >= 0.0 else -1.0
         self.flux = flux_next
 
+    def _count_impact(self, smaller: float) -> None:
+        """An impact when the smaller gap closes, counted again once it has opened to 5 % of delta."""
+        self.smaller_gap_min = min(self.smaller_gap_min, smaller)
+        if smaller <= 0.0 and self._armed:
+            self.impacts += 1
+            self._armed = False
+        elif smaller > 0.05 * self._delta:
+            self._armed = True
+
     def sample(self) -> tuple[float, ...]:
         return (self.gap, self.flux, self.current, self.force, self.voltage)
+
+    def summary(self) -> dict:
+        """Pole strikes on either side and the smaller gap's least value (``gap_min_mm`` is gap A's)."""
+        return {"impacts": self.impacts, "smaller_gap_min_mm": self.smaller_gap_min * 1e3}

@@ -290,9 +290,9 @@ class BulkLoad(ForceModel):
 
     def _parking(self, count: int) -> np.ndarray:
         """Positions far from the trough for ``count`` particles out of the simulation."""
-        first = self.n - count
-        return np.array([[PARK_DISTANCE + 3 * self._bounding_radius().max() * i, PARK_DISTANCE, PARK_DISTANCE]
-                         for i in range(first, self.n)]).reshape(count, 3)
+        spacing = 3 * float(self._bounding_radius().max())
+        return np.array([[PARK_DISTANCE + spacing * i, PARK_DISTANCE, PARK_DISTANCE]
+                         for i in range(self.n - count, self.n)]).reshape(count, 3)
 
     def _add_particles(self, spec, world: np.ndarray, law) -> None:
         p = self.p

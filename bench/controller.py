@@ -23,7 +23,6 @@ Writes bench/results/controller.json (about 5 minutes; --skip-bed: 15 s).
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from pathlib import Path
@@ -37,7 +36,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 import report  # noqa: E402
 
 from vibro.analysis import control  # noqa: E402
-from vibro.analysis.summary import simulate, trough_positions  # noqa: E402
+from vibro.analysis.summary import simulate  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 
 LUMPED = ROOT / "scenes" / "em_feeder_controlled.xml"
@@ -48,15 +47,6 @@ BEFORE, AFTER = (0.7, 1.0), (2.0, 3.0)
 DEEP_BED = ["load.count=2500", "load.inflow_count=1000", "load.inflow_per_s=1000", "load.inflow_from_s=8",
             "controller.setpoint_double_amplitude_mm=0.6"]
 BED_BEFORE, BED_AFTER, BED_SECONDS = (5.0, 8.0), (11.0, 14.0), 14.0
-
-
-def fitted_double_amplitude_mm(scene, record, axis, window, frequency_hz) -> float:
-    """2 |X| of a sine at frequency_hz fitted (with a constant) to the trough's motion along the axis."""
-    keep = (record.time >= window[0]) & (record.time <= window[1])
-    along = trough_positions(scene, record)[keep] @ axis
-    w = 2 * math.pi * frequency_hz * record.time[keep]
-    (a, b, _), *_ = np.linalg.lstsq(np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)]), along, rcond=None)
-    return 2 * math.hypot(a, b) * 1e3
 
 
 def window_frequency(record, window) -> float:
@@ -79,8 +69,8 @@ def load_step() -> dict:
         axis = scene.force("controller").axis
         before_f, after_f = (window_frequency(record, BEFORE), window_frequency(record, AFTER)) if label == "controlled" \
             else (50.0, 50.0)
-        before = fitted_double_amplitude_mm(scene, record, axis, BEFORE, before_f)
-        after = fitted_double_amplitude_mm(scene, record, axis, AFTER, after_f)
+        before = control.trough_double_amplitude_mm(scene, record, axis, BEFORE, before_f)
+        after = control.trough_double_amplitude_mm(scene, record, axis, AFTER, after_f)
         out[label] = {"double_amplitude_before_mm": before, "double_amplitude_after_mm": after,
                       "change_pct": (after / before - 1) * 100, "frequency_before_hz": before_f,
                       "frequency_after_hz": after_f, "resonance_after_hz": c["resonance_hz"],
@@ -144,7 +134,7 @@ def bed() -> dict:
             row[f"frequency_{name}_hz"] = frequency
             row[f"transport_velocity_{name}_mm_s"] = float(velocity[keep].mean() * 1e3)
             row[f"mass_flow_{name}_kg_h"] = float((passed[keep][-1] - passed[keep][0]) / (window[1] - window[0]) * 3600)
-            row[f"double_amplitude_{name}_mm"] = fitted_double_amplitude_mm(scene, record, axis, window, frequency)
+            row[f"double_amplitude_{name}_mm"] = control.trough_double_amplitude_mm(scene, record, axis, window, frequency)
         for name, mass in (("before", row["load_kg_before"]), ("after", row["load_kg_after"])):
             row[f"mass_flow_per_kg_{name}_1_h"] = row[f"mass_flow_{name}_kg_h"] / mass
         for key, unit in (("transport_velocity", "mm_s"), ("mass_flow", "kg_h"), ("double_amplitude", "mm")):

@@ -10,7 +10,7 @@ import pytest
 
 from conftest import ROOT, run_file
 from vibro.analysis import control
-from vibro.analysis.summary import simulate, trough_positions
+from vibro.analysis.summary import simulate
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 from vibro.errors import SceneError
@@ -19,18 +19,6 @@ SCENE = ROOT / "scenes" / "em_feeder_controlled.xml"
 SETPOINT_MM = 0.8
 CHANGE_S = 1.0
 NO_LOAD_STEP = "load_step.at_s=100"
-
-
-def fundamental_double_amplitude_mm(scene, record, axis, t0, t1, frequency_hz) -> float:
-    """The trough's double amplitude along the axis at frequency_hz over [t0, t1], by a least-
-    squares fit of a sine, a cosine and a constant to the recorded positions (independent of
-    the controller's own estimate)."""
-    keep = (record.time >= t0) & (record.time <= t1)
-    along = trough_positions(scene, record)[keep] @ axis
-    w = 2 * math.pi * frequency_hz * record.time[keep]
-    basis = np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)])
-    (a, b, _), *_ = np.linalg.lstsq(basis, along, rcond=None)
-    return 2 * math.hypot(a, b) * 1e3
 
 
 def run(assignments=(), seconds=3.0):
@@ -66,8 +54,9 @@ def test_controller_holds_the_amplitude_within_2_percent_and_settles_in_half_a_s
     summary, record, scene = controlled
     c = summary["controller"]
     axis = scene.force("controller").axis
-    before = fundamental_double_amplitude_mm(scene, record, axis, 0.7, CHANGE_S, c["after_changes"][0]["frequency_hz"])
-    after = fundamental_double_amplitude_mm(scene, record, axis, 2.0, 3.0, c["frequency_hz"])
+    before = control.trough_double_amplitude_mm(scene, record, axis, (0.7, CHANGE_S),
+                                                c["after_changes"][0]["frequency_hz"])
+    after = control.trough_double_amplitude_mm(scene, record, axis, (2.0, 3.0), c["frequency_hz"])
     assert before == pytest.approx(SETPOINT_MM, rel=0.02)
     assert after == pytest.approx(SETPOINT_MM, rel=0.02)
     assert c["after_changes"][1]["settling_time_s"] < 0.5
@@ -82,8 +71,8 @@ def test_on_fixed_mains_the_same_load_step_changes_the_amplitude(controlled):
     # Tolerance: the open-loop change beyond 5 %, the closed-loop one under 2 %.
     open_loop, record, scene = run(["controller.enabled=0"])
     axis = scene.force("controller").axis
-    before = fundamental_double_amplitude_mm(scene, record, axis, 0.7, CHANGE_S, 50.0)
-    after = fundamental_double_amplitude_mm(scene, record, axis, 2.0, 3.0, 50.0)
+    before = control.trough_double_amplitude_mm(scene, record, axis, (0.7, CHANGE_S), 50.0)
+    after = control.trough_double_amplitude_mm(scene, record, axis, (2.0, 3.0), 50.0)
     assert open_loop["supply_frequency_hz"] == 50.0
     assert abs(after / before - 1.0) > 0.05
     closed = controlled[0]["controller"]["after_changes"]

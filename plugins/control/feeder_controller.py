@@ -221,6 +221,14 @@ class FeederController(ForceModel):
         self.frequency = max(p["frequency_min_hz"], min(p["frequency_max_hz"], self.frequency + step))
         self.magnet.set_supply(t, self.frequency, self.voltage)
 
+    def hold(self, t: float, frequency_hz: float, voltage_v: float) -> None:
+        """Stop acting and hold the supply at these values from t on (a step test), a new
+        measuring period starting at t."""
+        self.mode, self.frequency, self.voltage = "open loop", frequency_hz, voltage_v
+        self.magnet.set_supply(t, frequency_hz, voltage_v)
+        self._period_start = self.magnet.supply_angle(t)
+        self._clear_sums()
+
     def sample(self) -> tuple[float, ...]:
         return (self.p["setpoint_double_amplitude_mm"] if self.mode != "open loop" else 0.0,
                 self.double_amplitude * 1e3, self.frequency, self.voltage, self.phase)

@@ -85,6 +85,16 @@ def inductance_force(current_a: float, l0_h: float, gap0_m: float, x_m: float) -
     return 0.5 * l0_h * gap0_m * current_a**2 / (gap0_m - x_m) ** 2
 
 
+def count_impact(magnet, gap: float) -> None:
+    """One impact each time ``gap`` closes, counted again once it has opened to 5 % of the
+    magnet's ``gap_m`` (``magnet.impacts``, ``magnet._armed``)."""
+    if gap <= 0.0 and magnet._armed:
+        magnet.impacts += 1
+        magnet._armed = False
+    elif gap > 0.05 * magnet.p["gap_m"]:
+        magnet._armed = True
+
+
 @register("electromagnet")
 class Electromagnet(ForceModel):
     """Single-gap electromagnetic exciter fed by AC, through a diode, a bridge, or DC."""
@@ -402,11 +412,7 @@ class Electromagnet(ForceModel):
         return self._a * (-q - self._c * math.log1p(-q / self._c))
 
     def _count_impact(self, gap: float) -> None:
-        if gap <= 0.0 and self._armed:
-            self.impacts += 1
-            self._armed = False
-        elif gap > 0.05 * self.p["gap_m"]:
-            self._armed = True
+        count_impact(self, gap)
 
     def retune(self, model: mujoco.MjModel, data: mujoco.MjData, params: dict) -> None:
         """New parameters mid-run; the supply (forcing) phase w t + phase stays continuous."""

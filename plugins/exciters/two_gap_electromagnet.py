@@ -33,7 +33,7 @@ import math
 import mujoco
 
 from vibro.plugins.base import ForceModel
-from vibro.plugins.exciters.electromagnet import MU0
+from vibro.plugins.exciters.electromagnet import MU0, count_impact
 from vibro.plugins.registry import register
 from vibro.core.params import Param
 from vibro.errors import SceneError
@@ -161,13 +161,9 @@ class TwoGapElectromagnet(ForceModel):
         self.flux = flux_next
 
     def _count_impact(self, smaller: float) -> None:
-        """An impact when the smaller gap closes, counted again once it has opened to 5 % of delta."""
+        """An impact when the smaller gap closes (either pole struck), as the single-gap magnet's."""
         self.smaller_gap_min = min(self.smaller_gap_min, smaller)
-        if smaller <= 0.0 and self._armed:
-            self.impacts += 1
-            self._armed = False
-        elif smaller > 0.05 * self._delta:
-            self._armed = True
+        count_impact(self, smaller)
 
     def sample(self) -> tuple[float, ...]:
         return (self.gap, self.flux, self.current, self.force, self.voltage)

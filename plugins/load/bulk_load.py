@@ -222,7 +222,7 @@ class BulkLoad(ForceModel):
                 "set sim.timestep_s")
         origin, frame, length, width = _bottom_frame(spec, bottom)
         self.length, self.width = length, width
-        self.poured = np.vstack([origin + self._pour(length, width) @ frame.T, self._parking(self.n - self.n_fill)])
+        self.poured = np.vstack([origin + self._pour(length, width) @ frame.T, self._parking(self.n_fill, self.n)])
         # the periodic feed on a trough that does not move: the engine's own periodic boundary
         # along the trough (contacts across the seam, as LIGGGHTS's), no re-feeding in Python
         self.periodic = p["feed"] == "periodic" and body.name != "world" and _is_static(spec, body)
@@ -288,11 +288,12 @@ class BulkLoad(ForceModel):
         chosen += rng.uniform(-0.05, 0.05, chosen.shape) * bound  # gaps stay >= 0.02 r
         return chosen
 
-    def _parking(self, count: int) -> np.ndarray:
-        """Positions far from the trough for ``count`` particles out of the simulation."""
+    def _parking(self, first: int, end: int) -> np.ndarray:
+        """Places far from the trough, apart, for the inflow's particles first..end-1 (out of the
+        engine until they enter)."""
         spacing = 3 * float(self._bounding_radius().max())
         return np.array([[PARK_DISTANCE + spacing * i, PARK_DISTANCE, PARK_DISTANCE]
-                         for i in range(self.n - count, self.n)]).reshape(count, 3)
+                         for i in range(first, end)]).reshape(end - first, 3)
 
     def _add_particles(self, spec, world: np.ndarray, law) -> None:
         p = self.p

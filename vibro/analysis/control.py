@@ -28,6 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vibro.analysis import periodic
+from vibro.analysis.summary import trough_positions
+from vibro.core import checkpoint
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 
@@ -55,48 +58,39 @@ def step_tests(scene_path: str, assignments: list[str] | None = None, settle_s: 
     control = scene.force(controller)
     if control.mode != "locked":
         raise RuntimeError(f"{scene_path}: the controller has not locked after {settle_s} s ({control.mode})")
-    state = _state(sim, scene)
+    state = checkpoint.capture(sim)
     base = {"frequency_hz": control.frequency, "voltage_v": control.voltage, "phase_deg": control.phase,
             "double_amplitude_mm": control.double_amplitude * 1e3}
-    phase = _response(sim, scene, control, state, periods, df=frequency_step_hz, dv=0.0, column=4)
-    amplitude = _response(sim, scene, control, state, periods, df=0.0, dv=voltage_step_v, column=1)
+    phase = _response(sim, control, state, periods, df=frequency_step_hz, dv=0.0, column=4)
+    amplitude = _response(sim, control, state, periods, df=0.0, dv=voltage_step_v, column=1)
     return StepTest(1.0 / base["frequency_hz"], frequency_step_hz, phase, voltage_step_v, amplitude,
                     control.p["setpoint_double_amplitude_mm"] * 1e-3, base)
 
 
-def _state(sim: Simulation, scene) -> tuple:
-    import mujoco
-
-    spec = mujoco.mjtState.mjSTATE_INTEGRATION
-    full = np.empty(mujoco.mj_stateSize(sim.model, spec))
-    mujoco.mj_getState(sim.model, sim.data, full, spec)
-    return full, [f.get_state() for f in scene.forces]
-
-
-def _response(sim: Simulation, scene, control, state, periods: int, df: float, dv: float, column: int) -> np.ndarray:
-    """From the saved state: hold the supply one period, step it, record ``periods`` periods."""
-    import mujoco
-
-    full, models = state
-    mujoco.mj_setState(sim.model, sim.data, full, mujoco.mjtState.mjSTATE_INTEGRATION)
-    for force, saved in zip(scene.forces, models):
-        force.set_state(saved)
+def _response(sim: Simulation, control, state: dict, periods: int, df: float, dv: float, column: int) -> np.ndarray:
+    """From the captured state: hold the supply one period, step it, record ``periods`` periods."""
+    checkpoint.put_back(sim, state)
     control.mode = "open loop"
     start = len(control.history)
     while len(control.history) < start + 2:          # one whole period on the held supply
         sim.run(sim.dt * 20)
     before = control.history[-1][column]
-    control.frequency += df
-    control.voltage += dv
-    t = float(sim.data.time)
-    control.magnet.set_supply(t, control.frequency, control.voltage)
-    control._period_start = control.magnet.supply_angle(t)
-    control._clear_sums()
+    control.hold(float(sim.data.time), control.frequency + df, control.voltage + dv)
     mark = len(control.history)
     while len(control.history) < mark + periods:
         sim.run(sim.dt * 50)
     values = np.array([row[column] for row in control.history[mark:mark + periods]])
     return (values - before) / (df if df else dv)
+
+
+def trough_double_amplitude_mm(scene, record, axis: np.ndarray, window: tuple[float, float],
+                               frequency_hz: float) -> float:
+    """The trough's double amplitude along ``axis`` at ``frequency_hz`` over the window [s], fitted
+    to the recorded motion (periodic.harmonic): the machine's own figure, not the controller's."""
+    keep = (record.time >= window[0]) & (record.time <= window[1])
+    along = trough_positions(scene, record)[keep] @ axis
+    return 2 * abs(periodic.harmonic(along, float(scene.model.opt.timestep), frequency_hz,
+                                     float(record.time[keep][0]))) * 1e3
 
 
 def roots(response: np.ndarray, denominator: np.ndarray, numerator: np.ndarray) -> np.ndarray:

@@ -22,14 +22,25 @@ FORMAT = 1
 SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
+def capture(sim) -> dict:
+    """What continues the run: MuJoCo's integration state and every force model's own state."""
+    state = np.empty(mujoco.mj_stateSize(sim.model, SPEC))
+    mujoco.mj_getState(sim.model, sim.data, state, SPEC)
+    return {"state": state, "forces": {force.name: force.get_state() for force in sim.scene.forces}}
+
+
+def put_back(sim, captured: dict) -> None:
+    """Return the run to what :func:`capture` took (the same Simulation, or one of the same scene)."""
+    mujoco.mj_setState(sim.model, sim.data, captured["state"], SPEC)   # the next mj_step1 computes the rest
+    for force in sim.scene.forces:
+        force.set_state(captured["forces"][force.name])
+
+
 def save(path: str | Path, sim, record, assignments: list[str], duration_s: float) -> None:
     """Write the run's checkpoint to ``path`` (replacing it whole: a run killed while writing
     leaves the previous one)."""
-    state = np.empty(mujoco.mj_stateSize(sim.model, SPEC))
-    mujoco.mj_getState(sim.model, sim.data, state, SPEC)
     payload = {"format": FORMAT, "mujoco": mujoco.__version__, "scene": str(sim.scene.path),
-               "assignments": list(assignments), "duration_s": float(duration_s), "state": state,
-               "forces": {force.name: force.get_state() for force in sim.scene.forces}, "record": record}
+               "assignments": list(assignments), "duration_s": float(duration_s), **capture(sim), "record": record}
     path = Path(path)
     part = path.with_name(path.name + ".part")
     with open(part, "wb") as out:
@@ -59,10 +70,8 @@ def restore(sim, payload: dict, path: str | Path) -> None:
     state = payload["state"]
     if state.size != mujoco.mj_stateSize(sim.model, SPEC):
         raise SceneError(f"--resume {path}: its state does not fit {sim.scene.path} (the scene changed since)")
-    mujoco.mj_setState(sim.model, sim.data, state, SPEC)   # the next mj_step1 computes the rest
     names = {force.name for force in sim.scene.forces}
     if set(payload["forces"]) != names:
         raise SceneError(f"--resume {path}: its force models {sorted(payload['forces'])} are not the scene's "
                          f"{sorted(names)} (the scene changed since)")
-    for force in sim.scene.forces:
-        force.set_state(payload["forces"][force.name])
+    put_back(sim, payload)

@@ -9,8 +9,12 @@ from pathlib import Path
 
 import pytest
 
-from vibro.core.scene import from_spec, load
-from vibro.analysis.summary import simulate
+from vibro.ui.headless import prefer_egl
+
+prefer_egl()   # before MuJoCo's import: the render tests draw offscreen (EGL) without a display
+
+from vibro.core.scene import from_spec, load  # noqa: E402
+from vibro.analysis.summary import simulate  # noqa: E402
 
 # the settled beds of the tests go to a cache of this session, never the user's ~/.cache/vibro
 _CACHE = tempfile.mkdtemp(prefix="vibro-test-cache-")

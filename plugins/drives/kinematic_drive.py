@@ -100,6 +100,10 @@ class KinematicDrive(ForceModel):
     def sample(self) -> tuple[float, ...]:
         return (self.s * self.cos_beta, self.s * self.sin_beta)
 
+    def lab_displacement(self) -> np.ndarray:
+        """The trough's displacement in the lab at the current step [m] (world axes)."""
+        return self.s * self.direction
+
     def summary(self) -> dict:
         return {"drive_amplitude_mm": self.p["amplitude_m"] * 1e3, "drive_frequency_hz": self.p["frequency_hz"],
                 "vibration_angle_deg": self.p["angle_deg"], "tilt_deg": self.p["tilt_deg"]}

@@ -283,5 +283,7 @@ def _energy(rec: Record, name: str, seg: slice, dt: float) -> dict:
 
 
 def versions() -> dict:
-    return {"mujoco": mujoco.__version__, "numpy": np.__version__, "python": platform.python_version(),
+    from vibro import __version__
+
+    return {"vibro": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__, "python": platform.python_version(),
             "machine": platform.machine(), "system": platform.system()}

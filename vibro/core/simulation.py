@@ -125,13 +125,14 @@ class Simulation:
         return names, units
 
     def run(self, duration_s: float, progress: bool = False, budget_bytes: float = RECORD_BUDGET_BYTES,
-            checkpoint=None, checkpoint_steps: int = 0, history: Record | None = None) -> Record:
+            checkpoint=None, checkpoint_steps: int = 0, history: Record | None = None, watch=None) -> Record:
         """Simulate ``duration_s`` seconds from the current state and return the record (of the
         last steps that fit in ``budget_bytes``, see RECORD_BUDGET_BYTES).
 
         checkpoint: called with the record so far every ``checkpoint_steps`` steps (a whole
         number of 3D-frame intervals, see checkpoint_interval). history: the record of the run
-        before this call (a resumed run), joined in front of this one's."""
+        before this call (a resumed run), joined in front of this one's. watch: (steps, callable):
+        called with the MjData every ``steps`` steps, its positions current (a video's frames)."""
         m, d = self.model, self.data
         n = int(round(duration_s / self.dt))
         names, units = self.channels()
@@ -165,6 +166,7 @@ class Simulation:
         clear = any(f.ADDS_APPLIED_FORCES for f in forces)
         observers = [f for f in forces if f.OBSERVES]
         rows = [b - lo for b in ids]
+        watch_every, watcher = watch if watch is not None else (0, None)
 
         def assemble(done: int, wall: float) -> Record:
             """The record of the first ``done`` steps of this call (the kept ones, oldest first)."""
@@ -207,6 +209,8 @@ class Simulation:
                     wrap_pos[f] = wrap
                     frame_times[f] = d.time
                     frame += 1
+                if watch_every and i % watch_every == 0:
+                    watcher(d)
                 step2(m, d)
                 for force in observers:
                     force.observe(d)

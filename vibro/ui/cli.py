@@ -13,12 +13,17 @@ import json
 import math
 import sys
 
-import mujoco
-import numpy as np
+from vibro.ui.headless import prefer_egl
 
-from vibro.errors import DivergenceError, VibroError
-from vibro.core.scene import Scene, load
-from vibro.ui.checks import output_file, positive, positive_count, writer
+prefer_egl()   # before MuJoCo's import: pictures and videos render headless
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+from vibro import __version__  # noqa: E402
+from vibro.errors import DivergenceError, VibroError  # noqa: E402
+from vibro.core.scene import Scene, load  # noqa: E402
+from vibro.ui.checks import number, output_file, positive, positive_count, writer  # noqa: E402
 
 INTERRUPTED = 130   # the shell's code for a process ended by Ctrl-C (128 + SIGINT)
 
@@ -49,6 +54,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="vibro", description="Simulate vibratory conveying machines (MuJoCo).")
+    parser.add_argument("--version", action="version", version=version_line())
     sub = parser.add_subparsers(required=True, metavar="COMMAND")
 
     run = sub.add_parser("run", help="simulate a scene headless and summarise the steady state")
@@ -69,8 +75,25 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--resume", metavar="PATH",
                      help="continue the run of a checkpoint (its scene, --set values and duration; bit for bit)")
     run.add_argument("--exaggerate", type=positive, default=1.0,
-                     help="scale the bodies' displacements in the 3D recording (default 1 = true scale)")
+                     help="scale the bodies' displacements in the 3D recording and the video (default 1 = true scale)")
+    run.add_argument("--video", metavar="PATH.mp4", help="render the run offscreen into an H.264 video")
+    run.add_argument("--video-fps", type=positive, default=30.0, metavar="FPS", help="video frames per second (30)")
+    run.add_argument("--video-size", default="1280x720", metavar="WxH", help="video size in pixels (1280x720)")
+    run.add_argument("--video-speed", type=positive, default=1.0, metavar="X",
+                     help="simulated seconds per second of video (1 = real time; 0.05 shows each period of a "
+                          "50 Hz vibration in 12 frames)")
+    run.add_argument("--video-camera", metavar="NAME",
+                     help="a <camera> of the scene (default: a free camera framing the machine)")
     run.set_defaults(command=cmd_run)
+
+    picture = sub.add_parser("picture", help="an offscreen picture of a scene: its settled state, the bed included")
+    _scene_args(picture)
+    picture.add_argument("--out", required=True, metavar="PATH.png", help="the picture (.png)")
+    picture.add_argument("--size", default="1280x720", metavar="WxH", help="size in pixels (1280x720)")
+    picture.add_argument("--camera", metavar="NAME", help="a <camera> of the scene (default: a free camera)")
+    picture.add_argument("--at", type=number(0.0, exclusive=False), default=0.0, metavar="S",
+                         help="simulate this long first [s] (default 0: the state the run starts from)")
+    picture.set_defaults(command=cmd_picture)
 
     modes = sub.add_parser("modes", help="natural frequencies and mode shapes about the static equilibrium")
     _scene_args(modes)
@@ -175,6 +198,11 @@ def cmd_run(args) -> int:
     output_file(args.json, "--json")
     output_file(args.csv, "--csv")
     output_file(args.checkpoint, "--checkpoint")
+    if args.video:
+        from vibro.ui import video
+
+        output_file(args.video, "--video", video.SUFFIXES)
+        size = _size(args.video_size, "--video-size")
     payload = None
     if args.resume:
         if args.scene or args.assignments:
@@ -209,7 +237,16 @@ def cmd_run(args) -> int:
     if args.checkpoint:
         steps = checkpoint_interval(sim, args.checkpoint_every)
         save = lambda so_far: checkpoint.save(args.checkpoint, sim, so_far, args.assignments, duration)  # noqa: E731
-    record = sim.run(remaining, progress=True, checkpoint=save, checkpoint_steps=steps, history=history)
+    recorder = _video_recorder(args, scene, sim, size, remaining) if args.video else None
+    try:
+        record = sim.run(remaining, progress=True, checkpoint=save, checkpoint_steps=steps, history=history,
+                         watch=(recorder.steps_per_frame, recorder) if recorder else None)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    if recorder is not None:
+        print(f"vibro: {args.video}: {recorder.written} frames at {args.video_fps:g} fps, "
+              f"{recorder.speed:.4g} simulated s per video s", file=sys.stderr)
     summary = summarize(scene, record, axis)
     summary["interrupted"] = record.meta.get("interrupted", False)
     if history is not None:
@@ -235,6 +272,64 @@ def cmd_run(args) -> int:
               "the summary above is of that part", file=sys.stderr)
         return INTERRUPTED
     return 0
+
+
+def version_line() -> str:
+    from vibro.analysis.summary import versions
+
+    v = versions()
+    return f"vibro {__version__} (mujoco {v['mujoco']}, numpy {v['numpy']}, python {v['python']})"
+
+
+def _size(text: str, flag: str) -> tuple[int, int]:
+    from vibro.ui.render import parse_size
+
+    return parse_size(text, flag)
+
+
+def _video_recorder(args, scene: Scene, sim, size, duration: float):
+    """The video of the run, its renderer made (and checked) before the run starts."""
+    from vibro.ui.render import View
+    from vibro.ui.video import VideoRecorder
+
+    drive = scene.force(scene.machine["exciter"])
+    shift = (lambda t: drive.lab_displacement()) if hasattr(drive, "lab_displacement") else None
+    view = View(scene.model, *size, camera=args.video_camera, exaggerate=args.exaggerate,
+                trough=scene.machine["trough"], shift=shift, source=str(scene.path))
+    label = f"displacements x{args.exaggerate:g}" if args.exaggerate != 1 else ""
+    return VideoRecorder(args.video, view, args.video_fps, args.video_speed, sim.dt, duration, label=label,
+                         metadata=f"{version_line()}; {scene.path}")
+
+
+def cmd_picture(args) -> int:
+    from vibro.core.simulation import Simulation
+    from vibro.ui.render import View
+
+    output_file(args.out, "--out", (".png",))
+    size = _size(args.size, "--size")
+    scene = load(args.scene, args.assignments)
+    view = View(scene.model, *size, camera=args.camera, trough=scene.machine["trough"], source=str(scene.path))
+    sim = Simulation(scene, frame_rate_hz=0)
+    if args.at > 0:
+        sim.run(args.at)
+        mujoco.mj_forward(sim.model, sim.data)
+    save_png(args.out, view.frame(sim.data), {"Software": version_line(), "Source": str(scene.path)})
+    view.close()
+    print(f"{args.out}: {scene.path} at {sim.data.time:.4g} s, {size[0]}x{size[1]}")
+    return 0
+
+
+def save_png(path: str, pixels, text: dict) -> None:
+    """A PNG with text chunks (the versions that made it, the scene)."""
+    from PIL import Image, PngImagePlugin
+
+    info = PngImagePlugin.PngInfo()
+    for key, value in text.items():
+        info.add_text(key, value)
+    try:
+        Image.fromarray(pixels).save(path, pnginfo=info)
+    except OSError as exc:
+        raise VibroError(f"--out {path}: cannot be written ({exc.strerror or exc})") from None
 
 
 def _measure(args, summary: dict) -> dict:

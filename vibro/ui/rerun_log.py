@@ -97,6 +97,9 @@ def open_stream(application: str = "vibro", save: str | None = None, spawn: bool
         rec.save(str(save), default_blueprint=layout)
     elif spawn:
         rec.spawn(default_blueprint=layout)
+    from vibro.analysis.summary import versions
+
+    rec.send_property("versions", rr.AnyValues(**versions()))   # vibro, mujoco, numpy, python
     return rec
 
 

@@ -1,0 +1,87 @@
+"""The synchronizing torque M_sync(alpha) of the inertial conveyor's two vibrators (seed 001
+section 3, Table 2) against Blekhman's first approximation.
+
+1. The lab bench (scenes/inertial_conveyor.xml, eta10 = 0.132 m): M_sync(alpha) = (T_1 - T_2)/2
+   time-stepped at 8 phase differences with both rotors on a prescribed motion at 24.9 Hz
+   (vibro.analysis.sync_torque.synchronizing_torque), and the first approximation's curve every
+   5 deg (vibro.references.blekhman.vibrational_torque: linear steady response of the body on
+   its isolators, no time stepping). Seed 001 gives only the maximum, 1.2 N m.
+2. Table 2 (resultant through the centre of mass, the principal axes turned by nu): M_sync,max
+   time-stepped (4 alphas a row, as `vibro validate --case table2_sync_torque`), the first
+   approximation with the rotors carried by the body and without them (`carry_rotors=False`),
+   beside the paper's values (vibro.validation.TABLE2).
+
+    python bench/sync_torque_curve.py
+
+Writes bench/results/sync_torque_curve.json; about 45 s on one core.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import vibro  # noqa: E402
+from vibro.analysis.summary import versions  # noqa: E402
+from vibro.analysis.sync_torque import synchronizing_torque  # noqa: E402
+from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
+from vibro.references.blekhman import vibrational_torque  # noqa: E402
+from vibro.validation import TABLE2  # noqa: E402
+
+SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
+OUT = ROOT / "bench" / "results" / "sync_torque_curve.json"
+SPEED_HZ = 24.9
+PAPER_LAB_NM = 1.2      # seed 001 section 3: "centre of mass 0.132 m above the line of action"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=str(OUT))
+    args = parser.parse_args(argv)
+    started = time.perf_counter()
+    stepped = synchronizing_torque(SCENE, [], SPEED_HZ, count=8)
+    theory = vibrational_torque(SCENE, SPEED_HZ, alphas_deg=np.arange(0.0, 360.0 + 1e-9, 5.0))
+    print(f"lab bench: time-stepped {stepped['synchronizing_torque_nm']:.3f} N m, first approximation "
+          f"{theory['synchronizing_torque_nm']:.3f} N m", flush=True)
+    rows = []
+    for gamma, nu, xi10, eta10, paper in TABLE2:
+        spec = conveyor_variant(SCENE, gamma, nu, xi10, eta10)
+        ours = synchronizing_torque(spec, [], SPEED_HZ, count=4)["synchronizing_torque_nm"]
+        carried = vibrational_torque(spec, SPEED_HZ)["synchronizing_torque_nm"]
+        alone = vibrational_torque(spec, SPEED_HZ, carry_rotors=False)["synchronizing_torque_nm"]
+        rows.append({"gamma_deg": gamma, "nu_deg": nu, "xi10_m": xi10, "eta10_m": eta10, "paper_nm": paper,
+                     "time_stepped_nm": ours, "first_approximation_nm": carried,
+                     "first_approximation_body_alone_nm": alone})
+        print(f"gamma {gamma:4.1f} nu {nu:4.1f}: paper {paper:.2f}, ours {ours:.3f}, first approximation "
+              f"{carried:.3f}, body alone {alone:.3f} N m", flush=True)
+    result = {
+        "versions": {**versions(), "vibro": vibro.__version__},
+        "scene": str(SCENE.relative_to(ROOT)), "speed_hz": SPEED_HZ,
+        "lab_bench": {
+            "time_stepped": {"alpha_deg": stepped["curve"]["alpha_deg"],
+                             "half_difference_nm": stepped["curve"]["half_difference_nm"],
+                             "synchronizing_torque_nm": stepped["synchronizing_torque_nm"],
+                             "fit_residual_nm": stepped["fit_residual_nm"]},
+            "first_approximation": {"alpha_deg": theory["curve"]["alpha_deg"],
+                                    "half_difference_nm": theory["curve"]["half_difference_nm"],
+                                    "synchronizing_torque_nm": theory["synchronizing_torque_nm"]},
+            "paper_synchronizing_torque_nm": PAPER_LAB_NM,
+        },
+        "table2": rows,
+        "wall_s": time.perf_counter() - started,
+    }
+    Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
+    print(f"wrote {args.out} ({result['wall_s']:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -64,7 +64,7 @@ SNAPSHOT_BUDGET_BYTES = 256e6   # the 200 Hz snapshots a run keeps, its last one
 ARENA_BASE = 16 << 20        # [bytes] mjData arena: base ...
 ARENA_PER_PARTICLE = 16 << 10  # ... plus this per particle (contacts and constraint rows of a dense bed)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
-SETTLE_VERSION = 3        # part of the settled-bed cache key: raise it when the settling changes
+SETTLE_VERSION = 4        # part of the settled-bed cache key: raise it when the settling changes
 
 
 @register("bulk_load")
@@ -502,13 +502,15 @@ class BulkLoad(ForceModel):
             bed.vel[:] = bed.omega[:] = 0.0
             bed.flag[:] = self._start_flags()
             bed.header[0:8] = 0.0
-            machine, machine_v = data.qpos.copy(), data.qvel.copy()
+            machine = data.qpos.copy()
+            data.qvel[:] = 0.0
             steps = int(self.p["settle_s"] / model.opt.timestep)
             check = max(1, int(0.01 / model.opt.timestep))
-            for i in range(0, steps, check):
-                mujoco.mj_step(model, data, nstep=min(check, steps - i))
-                data.qpos[:], data.qvel[:] = machine, machine_v
-                if (i + check) * model.opt.timestep > 0.1 and np.abs(bed.vel).max() < SETTLED_SPEED:
+            for i in range(steps):   # the machine held at rest every step: a jolt would throw the bed
+                mujoco.mj_step(model, data)
+                data.qpos[:] = machine
+                data.qvel[:] = 0.0
+                if (i + 1) % check == 0 and (i + 1) * model.opt.timestep > 0.1 and np.abs(bed.vel).max() < SETTLED_SPEED:
                     break
             saved = {"pos": bed.pos.copy(), "quat": bed.quat.copy()}
             try:

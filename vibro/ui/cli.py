@@ -303,7 +303,7 @@ def _video_recorder(args, scene: Scene, sim, size, duration: float):
 
 def cmd_picture(args) -> int:
     from vibro.core.simulation import Simulation
-    from vibro.ui.render import View
+    from vibro.ui.render import View, save_png
 
     output_file(args.out, "--out", (".png",))
     size = _size(args.size, "--size")
@@ -313,23 +313,10 @@ def cmd_picture(args) -> int:
     if args.at > 0:
         sim.run(args.at)
         mujoco.mj_forward(sim.model, sim.data)
-    save_png(args.out, view.frame(sim.data), {"Software": version_line(), "Source": str(scene.path)})
+    save_png(args.out, view.frame(sim.data), {"Software": version_line(), "Source": str(scene.path)}, "--out")
     view.close()
     print(f"{args.out}: {scene.path} at {sim.data.time:.4g} s, {size[0]}x{size[1]}")
     return 0
-
-
-def save_png(path: str, pixels, text: dict) -> None:
-    """A PNG with text chunks (the versions that made it, the scene)."""
-    from PIL import Image, PngImagePlugin
-
-    info = PngImagePlugin.PngInfo()
-    for key, value in text.items():
-        info.add_text(key, value)
-    try:
-        Image.fromarray(pixels).save(path, pnginfo=info)
-    except OSError as exc:
-        raise VibroError(f"--out {path}: cannot be written ({exc.strerror or exc})") from None
 
 
 def _measure(args, summary: dict) -> dict:

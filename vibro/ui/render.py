@@ -32,6 +32,20 @@ def parse_size(text: str, flag: str) -> tuple[int, int]:
     return width, height
 
 
+def save_png(path: str, pixels: np.ndarray, text: dict, flag: str) -> None:
+    """A PNG with text chunks (the versions that made it, the scene); ``flag`` names the option
+    in the error when it cannot be written."""
+    from PIL import Image, PngImagePlugin
+
+    info = PngImagePlugin.PngInfo()
+    for key, value in text.items():
+        info.add_text(key, value)
+    try:
+        Image.fromarray(pixels).save(path, pnginfo=info)
+    except OSError as exc:
+        raise VibroError(f"{flag} {path}: cannot be written ({exc.strerror or exc})") from None
+
+
 class View:
     """A camera on one model, rendering RGB frames of an ``MjData``.
 

@@ -85,3 +85,8 @@ def test_sweep_command_writes_csv_and_plot(tmp_path, feeder_path):
     for hz in (49.0, 50.0, 51.0):
         assert amplitude[("up", hz)] == pytest.approx(amplitude[("down", hz)], rel=0.02)
     assert png.stat().st_size > 10_000
+    from PIL import Image
+
+    from vibro import __version__
+
+    assert Image.open(png).info["Software"].startswith(f"vibro {__version__}, mujoco ")   # who made the figure

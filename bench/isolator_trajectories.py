@@ -81,8 +81,8 @@ def main(argv: list[str] | None = None) -> int:
     for name, variant in CONFIGS.items():
         runs[name] = run(variant, args.seconds)
         for site, p in runs[name]["point_trajectories"].items():
-            print(f"{name}: {site} {p['longitudinal_double_amplitude_mm']:.2f} / {p['vertical_double_amplitude_mm']:.2f}"
-                  f" mm at {p['angle_deg']:.1f} deg", flush=True)
+            print(f"{name}: {site} {p['longitudinal_double_amplitude_mm']:.2f} / "
+                  f"{p['vertical_double_amplitude_mm']:.2f} mm at {p['angle_deg']:.1f} deg", flush=True)
     free_body = 2 * M_W * E_M / (M_K + 2 * M_W) * 1e3
     result = {"versions": {**versions(), "vibro": vibro.__version__}, "scene": str(SCENE.relative_to(ROOT)),
               "seconds": args.seconds, "runs": runs,

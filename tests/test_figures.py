@@ -67,7 +67,8 @@ def test_every_registered_figure_is_written_as_a_png_with_its_provenance(written
         assert 900 <= width <= 1100 and 450 <= height <= 900, f"{name}: {width} x {height} px"
         assert text["Software"] == f"vibro {vibro.__version__}, mujoco {mujoco.__version__}", name
         sources = text["Source"].split(", ")
-        assert sources and all(s.startswith("bench/results/") and (ROOT / s).is_file() for s in sources), (name, sources)
+        assert sources, name
+        assert all(s.startswith("bench/results/") and (ROOT / s).is_file() for s in sources), (name, sources)
 
 
 def _shares_label(ax, which: str) -> bool:

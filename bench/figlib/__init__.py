@@ -9,7 +9,8 @@ import sys
 import time
 from pathlib import Path
 
-from . import machines, conveyor, bulk, hand_arm, plates  # noqa: F401,I001  (they register their figures, in this order)
+# the modules register their figures on import, in the order of the report
+from . import machines, conveyor, bulk, hand_arm, plates  # noqa: F401,I001
 from .core import DOCS_FIGURES, FIGURES, RESULTS, Context, ResultsError, save
 
 __all__ = ["FIGURES", "ResultsError", "draw", "main"]

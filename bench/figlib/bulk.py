@@ -50,14 +50,16 @@ def transport_gamma(ctx: Context):
         lig.append(_liggghts_seeds(peer, case))
         lig12.append(spread[case].num("transport_velocity_mm_s"))
     off = 0.035
-    for values, dx, color, marker, label in ((mj, -off, VIBRO_2, "s", "vibro, 1000-sphere bed, MuJoCo contacts (3 seeds)"),
-                                             (dem, 0.0, VIBRO_4, "D", "vibro.dem, 1000-sphere bed (3 seeds)")):
+    beds = ((mj, -off, VIBRO_2, "s", "vibro, 1000-sphere bed, MuJoCo contacts (3 seeds)"),
+            (dem, 0.0, VIBRO_4, "D", "vibro.dem, 1000-sphere bed (3 seeds)"))
+    for values, dx, color, marker, label in beds:
         means = [np.mean(v) for v in values]
         err = [np.ptp(v) / 2 for v in values]
         ax.errorbar(np.array(bed_g) + dx, means, yerr=err, fmt=marker, color=color, ms=5, capsize=2, zorder=5,
                     label=label)
     ax.errorbar(np.array(bed_g) + off, [np.mean(v) for v in lig], yerr=[np.ptp(v) / 2 for v in lig], fmt="*",
-                color="black", ms=8, capsize=2, zorder=3, label=f"{LIGGGHTS}, same bed, 48 % t_R, 2 seeds (bench/peers)")
+                color="black", ms=8, capsize=2, zorder=3,
+                label=f"{LIGGGHTS}, same bed, 48 % t_R, 2 seeds (bench/peers)")
     ax.plot(np.array(bed_g) + 2 * off, lig12, "x", color="black", ms=6, zorder=3,
             label=f"{LIGGGHTS}, same bed, 12 % t_R (bench/peers)")
     ax.axvline(1.0, color=REFERENCE_2, lw=0.6, ls=":")
@@ -104,15 +106,16 @@ def step_convergence(ctx: Context):
     spread = ctx.json("liggghts_spread01.json")
     fig, panels = axes(ncols=2, figsize=(6.5, 4.2))
     for ax, case in zip(panels, ("sliding", "hopping")):
-        runs = [r for r in conv["runs"] if r["case"] == case and r.num("contact_time_s") == 0.001 and r.num("seed") == 1]
+        runs = [r for r in conv["runs"]
+                if r["case"] == case and r.num("contact_time_s") == 0.001 and r.num("seed") == 1]
         runs.sort(key=lambda r: r.num("timestep_s"))
         lig = _liggghts_seeds(peer, case)
         lig12 = spread[case]
         ax.axhspan(lig12.num("transport_velocity_mm_s") - lig12.num("velocity_block_spread_mm_s"),
                    lig12.num("transport_velocity_mm_s") + lig12.num("velocity_block_spread_mm_s"), color="0.85",
                    zorder=0, label=f"{LIGGGHTS}, 12 % t_R, +- block spread (bench/peers)")
-        reference_line(ax, [peer.num("timestep_s") * 1e3] * len(lig), lig, f"{LIGGGHTS}, 48 % t_R, 2 seeds (bench/peers)",
-                       ls="none", marker="*", ms=8)
+        reference_line(ax, [peer.num("timestep_s") * 1e3] * len(lig), lig,
+                       f"{LIGGGHTS}, 48 % t_R, 2 seeds (bench/peers)", ls="none", marker="*", ms=8)
         dt = np.array([r.num("timestep_s") for r in runs]) * 1e3
         v = np.array([r.num("transport_velocity_mm_s") for r in runs])
         err = np.array([r.num("block_spread_mm_s") for r in runs])
@@ -144,9 +147,11 @@ def collision_time(ctx: Context):
         lig = spread[case]
         mean, band = lig.num("transport_velocity_mm_s"), lig.num("velocity_block_spread_mm_s")
         ax.axhspan(mean - band, mean + band, color="0.85", zorder=0)
-        ax.axhline(mean, color="black", lw=1.3, zorder=2, label=f"{LIGGGHTS}, Hertz, E = 1e7 Pa, 12 % t_R (bench/peers)")
+        ax.axhline(mean, color="black", lw=1.3, zorder=2,
+                   label=f"{LIGGGHTS}, Hertz, E = 1e7 Pa, 12 % t_R (bench/peers)")
         tc = np.array([r.num("contact_time_s") for r in runs]) * 1e3
-        vibro_line(ax, tc, [r.num("transport_velocity_mm_s") for r in runs], "vibro, MuJoCo contacts, 4 steps a collision")
+        vibro_line(ax, tc, [r.num("transport_velocity_mm_s") for r in runs],
+                   "vibro, MuJoCo contacts, 4 steps a collision")
         labels(ax, "collision time [ms]", VELOCITY, f"{case}, Γ = {runs[0].num('gamma'):g}")
     legend_below(fig, ncol=2)
     return fig

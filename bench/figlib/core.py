@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import re
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -44,7 +43,6 @@ VIBRO = "tab:blue"
 VIBRO_2 = "tab:orange"
 VIBRO_3 = "tab:green"
 VIBRO_4 = "tab:red"
-UNIT = re.compile(r"\[[^\[\]]+\]")
 
 
 class ResultsError(Exception):

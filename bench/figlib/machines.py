@@ -75,7 +75,8 @@ def rectified_resonances(ctx: Context):
     low, high = meta.nums("harmonic_balance_band_hz")
     ax.axvspan(low, high, color="0.9", zorder=0, label=f"harmonic-balance band {low:.1f}-{high:.1f} Hz (eq. II.104)")
     f = np.arange(7.0, 61.0 + 1e-9, 0.05)
-    reference_line(ax, f, linear_p2p(f, osc) * 1e3, "linear: Fourier series of the pull x receptance (seed 000 §II.14)")
+    reference_line(ax, f, linear_p2p(f, osc) * 1e3,
+                   "linear: Fourier series of the pull x receptance (seed 000 §II.14)")
     key = "magnet.frequency_hz"
     for rows, name, colors in ((hard, "hardening", (VIBRO, VIBRO_2)), (linear, "k3 = 0", (VIBRO_3, VIBRO_4))):
         up, down = _branches(rows, key)
@@ -121,7 +122,8 @@ def two_gap_switch_on(ctx: Context):
     data = ctx.json("two_gap_readings.json")["switch_on"]
     fig, ax = axes()
     book_f = [41.0, 46.0, 47.0]
-    reference_line(ax, book_f, [1.0, 1.0, 0.0], "seed 000 §III.4 (Fig. III.5): the mode forms at 41 and 46 Hz (drawn at 1), fails at 47 Hz (at 0)",
+    reference_line(ax, book_f, [1.0, 1.0, 0.0],
+                   "seed 000 §III.4 (Fig. III.5): the mode forms at 41 and 46 Hz (drawn at 1), fails at 47 Hz (at 0)",
                    marker="D", ls="none", ms=7, mfc="none", mew=1.5)
     for step, color, marker in (("0.0001 s", VIBRO, "o"), ("5e-05 s", VIBRO_2, "s")):
         rows = [(float(k.split(" Hz")[0]), v) for k, v in data.items() if k.endswith(f"step {step}")]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .core import VIBRO, VIBRO_2, VIBRO_3, VIBRO_4, Context, ResultsError, axes, figure, labels, legend_below, vibro_line
+from .core import (VIBRO, VIBRO_2, VIBRO_3, VIBRO_4, Context, ResultsError, axes, figure, labels, legend_below,
+                   vibro_line)
 
 RIGID_M = 0.01      # the benches' rigid bottom: a 10 mm plate (first mode 298 Hz)
 

@@ -2,7 +2,7 @@
 
 The 50 Hz electromagnetic feeder carrying 400 spheres (scenes/em_feeder_50hz_loaded.xml, r = 5 mm)
 and the inertial conveyor of seed 001 carrying 1000 (scenes/inertial_conveyor_loaded.xml,
-r = 7 mm), each with ``load.engine=mujoco`` (the scene's settings) and ``load.engine=dem``
+r = 7 mm, 10 s), each with ``load.engine=mujoco`` (the scene's settings) and ``load.engine=dem``
 (E = 1e7 Pa, nu = 0.3, the same e and mu; a step under half the Rayleigh time), three pour seeds
 each. Figures: the machine's response (trough double amplitude and response frequency, coil
 current; the conveyor's work-direction amplitude and rotor speed) and the load's (transport
@@ -11,7 +11,7 @@ where the difference of their seed means is within the seeds' spread.
 
     python bench/dem_machines.py [--machines feeder conveyor] [--seeds 1 2 3]
 
-Writes bench/results/dem_machines.json (about 10 minutes on 2 cores).
+Writes bench/results/dem_machines.json (about 15 minutes on 2 cores).
 """
 
 from __future__ import annotations
@@ -35,13 +35,15 @@ from vibro.analysis.summary import simulate, versions  # noqa: E402
 MACHINES = {
     "feeder": (ROOT / "scenes" / "em_feeder_50hz_loaded.xml", 1.5,
                {"mujoco": ["load.engine=mujoco", "sim.timestep_s=2e-4"], "dem": ["sim.timestep_s=1e-4"]}),
-    "conveyor": (ROOT / "scenes" / "inertial_conveyor_loaded.xml", 4.0,
+    # the conveyor's settled bed takes about 5 s to reach its transport velocity: 10 s, the
+    # summary over the last 5
+    "conveyor": (ROOT / "scenes" / "inertial_conveyor_loaded.xml", 10.0,
                  {"mujoco": ["load.engine=mujoco", "sim.timestep_s=4e-4"], "dem": ["sim.timestep_s=2.5e-4"]}),
 }
 DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
 
 
-def figures(summary: dict) -> dict:
+def figures(summary: dict, record) -> dict:
     load = summary.get("load", {})
     out = {key: summary.get(key) for key in ("trough_double_amplitude_mm", "dominant_frequency_hz", "current_rms_a",
                                              "work_direction_double_amplitude_mm", "rotor_speed_hz")
@@ -51,6 +53,10 @@ def figures(summary: dict) -> dict:
     for key in ("transport_velocity_mm_s", "normal_force_n", "load_weight_normal_n", "airborne_fraction"):
         out[key] = load.get(key)
     out["section_velocity_mm_s"] = [s.get("velocity_mm_s") for s in load.get("section_profile", [])]
+    out["steady_from_s"] = summary.get("steady_from_s")
+    # the bed's mean velocity along the trough in each whole second of the run: the run-in
+    t, v = record.time, record["load.velocity_m_s"] * 1e3
+    out["velocity_by_second_mm_s"] = [float(v[(t >= a) & (t < a + 1)].mean()) for a in range(int(t[-1] + 1e-9))]
     return out
 
 
@@ -58,7 +64,7 @@ def compare(rows: dict) -> dict:
     """Per figure: each engine's seed mean and spread, and whether the means agree within the
     larger spread (at least 1 % of the mean)."""
     out = {}
-    keys = [k for k, v in rows["mujoco"][0].items() if isinstance(v, (int, float))]
+    keys = [k for k, v in rows["mujoco"][0].items() if isinstance(v, (int, float)) and k != "steady_from_s"]
     for key in keys:
         stats = {}
         for engine, runs in rows.items():
@@ -85,8 +91,8 @@ def main(argv: list[str] | None = None) -> int:
             for seed in args.seeds:
                 assignments = [f"load.seed={seed}"] + settings[engine] + (DEM if engine == "dem" else [])
                 start = time.perf_counter()
-                summary, _ = simulate(load(path, assignments), seconds)
-                row = dict(figures(summary), seed=seed, wall_s=time.perf_counter() - start)
+                summary, record = simulate(load(path, assignments), seconds)
+                row = dict(figures(summary, record), seed=seed, wall_s=time.perf_counter() - start)
                 rows[engine].append(row)
                 print(f"{machine} {engine:6} seed {seed}: {json.dumps({k: v for k, v in row.items() if k != 'seed'})}",
                       flush=True)

@@ -7,7 +7,8 @@
   time; MuJoCo's contacts with --set load.engine=mujoco --set sim.timestep_s=0.0004 (4 ms
   collisions, a tenth of the 25 Hz period: the settings of the conveyor tables).
   The rotors start at 24.9 Hz (the unloaded machine's steady speed) so that the run skips
-  the 13 s run-up; the suspension's transient has died out after about 2 s. The load acts
+  the 13 s run-up; the suspension's transient has died out after about 2 s, and the settled
+  bed reaches its transport velocity (about 260 mm/s) after about 5 s. The load acts
   back on the body through its contacts. Study: docs/validation.md, "Material on the
   inertial conveyor" (bench/conveyor_transport.py).
 -->
@@ -20,7 +21,7 @@
     <numeric name="vibro.sim.timestep_s" data="0.00025"/>
     <numeric name="vibro.load.youngs_modulus_pa" data="1e7"/>
     <numeric name="vibro.load.poisson_ratio" data="0.3"/>
-    <numeric name="vibro.sim.duration_s" data="6"/>
+    <numeric name="vibro.sim.duration_s" data="10"/>
     <numeric name="vibro.motor1.initial_speed_hz" data="24.9"/>
     <numeric name="vibro.motor2.initial_speed_hz" data="24.9"/>
     <text name="vibro.load.plugin" data="bulk_load"/>

@@ -117,12 +117,13 @@ def test_the_report_embeds_every_figure_and_docs_figures_holds_only_those():
     assert {f"{name}.png" for name in figures.FIGURES} <= set(IMAGE.findall(report))
     assert referenced - on_disk == set(), "referenced but not in docs/figures"
     assert on_disk - referenced == set(), "in docs/figures but referenced from no page of docs/"
-    lines = report.splitlines()
-    for i, line in enumerate(lines):       # every embedded figure has its italic caption on the next line
-        if IMAGE.search(line):
-            caption = lines[i + 1].strip()
-            assert caption.startswith("*") and caption.endswith("*") and len(caption) > 40, line
-    assert "python bench/figures.py" in "\n".join(lines[:30])
+    for md in DOCS.glob("*.md"):
+        lines = md.read_text().splitlines()
+        for i, line in enumerate(lines):   # every embedded figure has its italic caption on the next line
+            if IMAGE.search(line):
+                caption = lines[i + 1].strip()
+                assert caption.startswith("*") and caption.endswith("*") and len(caption) > 40, f"{md.name}: {line}"
+    assert "python bench/figures.py" in "\n".join(report.splitlines()[:30])
 
 
 def _run(*args: str) -> subprocess.CompletedProcess:

@@ -122,7 +122,7 @@ def run_liggghts(centres, radii, rolling: float, seconds: float, dt: float) -> d
                "-var", "E", repr(YOUNGS), "-var", "nu", repr(POISSON), "-var", "e", repr(RESTITUTION),
                "-var", "mu", repr(FRICTION)]
         start = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, env=liggghts_peer._env(), check=False)
+        proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, env=liggghts_peer.environment(), check=False)
         wall = time.perf_counter() - start
         log = (Path(wd) / "log.liggghts").read_text(errors="replace") if (Path(wd) / "log.liggghts").exists() else ""
         if proc.returncode != 0 or "PEER_DONE" not in log:

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import tempfile
 import time
@@ -98,18 +97,8 @@ def run_liggghts(case: str, seconds: float, layers: int, dt: float) -> dict:
                  "thermoN": steps_per_period * 5, "dumpN": every}
     variables.update({f"s{i + 1}": s for i, s in enumerate(liggghts_peer.prime_seeds(1))})
     with tempfile.TemporaryDirectory(prefix="liggghts_profile_") as wd:
-        cmd = [liggghts_peer.executable(), "-in", str(liggghts_peer.DECK), "-echo", "none", "-log", "log.liggghts",
-               "-nocite"]
-        for k, v in variables.items():
-            cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
-        start = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=wd, stdin=subprocess.DEVNULL, capture_output=True, text=True,
-                              env=liggghts_peer._env(), timeout=1800, check=False)
-        wall = time.perf_counter() - start
-        log = (Path(wd) / "log.liggghts").read_text(errors="replace")
-        if proc.returncode != 0 or "PEER_DONE" not in log:
-            raise RuntimeError(f"liggghts failed (rc {proc.returncode}):\n" + "\n".join(log.splitlines()[-20:]))
-        drive = liggghts_peer._parse_kv(next(line for line in log.splitlines() if line.startswith("PEER_DRIVE_START")))
+        log, wall = liggghts_peer.run_deck(variables, Path(wd), timeout_s=1800)
+        drive = liggghts_peer.marker(log, "PEER_DRIVE_START")
         steps, frames = _read_dump(Path(wd) / "dump.bed")
     end = int(drive["step"]) + int(round(variables["vib"] / dt))
     window = (steps > end - round(0.5 / dt)) & (steps <= end)

@@ -66,7 +66,7 @@ def version() -> str | None:
     try:  # in a scratch folder with no log: `liggghts -h` would write ./log.liggghts
         with tempfile.TemporaryDirectory(prefix="liggghts_v_") as wd:
             proc = subprocess.run([exe, "-log", "none", "-h"], cwd=wd, stdin=subprocess.DEVNULL,
-                                  capture_output=True, text=True, timeout=30, env=_env(), check=False)
+                                  capture_output=True, text=True, timeout=30, env=environment(), check=False)
     except (OSError, subprocess.TimeoutExpired):
         return None
     for line in proc.stdout.splitlines():
@@ -76,9 +76,10 @@ def version() -> str | None:
     return None
 
 
-def _env() -> dict:
+def environment() -> dict:
+    """The environment LIGGGHTS runs in: serial, on one core, no mpirun."""
     env = dict(os.environ)
-    env["OMP_NUM_THREADS"] = "1"  # serial run on one core, no mpirun
+    env["OMP_NUM_THREADS"] = "1"
     return env
 
 
@@ -136,6 +137,29 @@ LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps
 def _parse_kv(line: str) -> dict:
     words = line.split()[1:]
     return {words[i]: float(words[i + 1]) for i in range(0, len(words) - 1, 2)}
+
+
+def marker(log: str, tag: str) -> dict:
+    """The key-value pairs the deck prints on its ``tag`` line (PEER_SETTLED, PEER_DRIVE_START, ...)."""
+    return _parse_kv(next(line for line in log.splitlines() if line.startswith(tag)))
+
+
+def run_deck(variables: dict, workdir: Path, timeout_s: float = 3600.0) -> tuple[str, float]:
+    """Run the bed deck with these ``-var`` values in ``workdir``; its log and the process's wall
+    time [s]. A run that fails or does not reach PEER_DONE raises RuntimeError with the log's tail."""
+    cmd = [executable(), "-in", str(DECK), "-echo", "none", "-log", "log.liggghts", "-nocite"]
+    for k, v in variables.items():
+        cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
+    start = time.perf_counter()
+    with open(workdir / "screen.txt", "w") as screen:
+        proc = subprocess.run(cmd, cwd=workdir, stdin=subprocess.DEVNULL, stdout=screen,
+                              stderr=subprocess.STDOUT, env=environment(), timeout=timeout_s, check=False)
+    wall = time.perf_counter() - start
+    log = (workdir / "log.liggghts").read_text(errors="replace") if (workdir / "log.liggghts").exists() else ""
+    if proc.returncode != 0 or "PEER_DONE" not in log:
+        tail = "\n".join((log or (workdir / "screen.txt").read_text(errors="replace")).splitlines()[-30:])
+        raise RuntimeError(f"liggghts failed (rc {proc.returncode}) in {workdir}:\n{tail}")
+    return log, wall
 
 
 # --------------------------------------------------------------------------- case
@@ -203,25 +227,11 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
     own_tmp = workdir is None
     wd = Path(tempfile.mkdtemp(prefix="liggghts_bed_") if own_tmp else workdir)
     wd.mkdir(parents=True, exist_ok=True)
-    cmd = [exe, "-in", str(DECK), "-echo", "none", "-log", "log.liggghts", "-nocite"]
-    for k, v in variables.items():
-        cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
-    start = time.perf_counter()
-    with open(wd / "screen.txt", "w") as screen:
-        proc = subprocess.run(cmd, cwd=wd, stdin=subprocess.DEVNULL, stdout=screen,
-                              stderr=subprocess.STDOUT, env=_env(), timeout=timeout_s, check=False)
-    process_wall = time.perf_counter() - start
-    log = (wd / "log.liggghts").read_text(errors="replace") if (wd / "log.liggghts").exists() else ""
-    screen_text = (wd / "screen.txt").read_text(errors="replace")
-    if proc.returncode != 0 or "PEER_DONE" not in log:
-        tail = "\n".join((log or screen_text).splitlines()[-30:])
-        raise RuntimeError(f"liggghts failed (rc {proc.returncode}) in {wd}:\n{tail}")
+    log, process_wall = run_deck(variables, wd, timeout_s)
 
     loops = [m.groups() for m in LOOP_RE.finditer(log)]
     settle_loop, vib_loop = loops[0], loops[-1]
-    settled = _parse_kv(next(l for l in log.splitlines() if l.startswith("PEER_SETTLED")))
-    drive = _parse_kv(next(l for l in log.splitlines() if l.startswith("PEER_DRIVE_START")))
-    done = _parse_kv(next(l for l in log.splitlines() if l.startswith("PEER_DONE")))
+    settled, drive, done = (marker(log, tag) for tag in ("PEER_SETTLED", "PEER_DRIVE_START", "PEER_DONE"))
     steps = int(vib_loop[2])
     wall = float(vib_loop[0])
     if int(settled["atoms"]) != n:
@@ -307,7 +317,7 @@ def check_drive(amplitude: float = 3.976e-4, frequency_hz: float = 50.0, beta_de
         for k, v in {"A": amplitude, "f": frequency_hz, "beta": beta_deg, "alpha": alpha_deg,
                      "dt": timestep_s, "t0": t0, "tend": t_end, "out": "ff.txt"}.items():
             cmd += ["-var", k, repr(float(v)) if k != "out" else v]
-        subprocess.run(cmd, cwd=wd, stdin=subprocess.DEVNULL, env=_env(), check=True, timeout=300)
+        subprocess.run(cmd, cwd=wd, stdin=subprocess.DEVNULL, env=environment(), check=True, timeout=300)
         d = np.loadtxt(Path(wd) / "ff.txt", comments="#", ndmin=2)
     t = d[:, 0]
     w = 2.0 * math.pi * frequency_hz

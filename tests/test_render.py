@@ -173,5 +173,7 @@ def test_every_shipped_scene_is_pictured_in_the_readme():
         picture = ROOT / "docs" / "figures" / "scenes" / f"{path.stem}.png"
         assert f'src="docs/figures/scenes/{path.stem}.png"' in readme, path.name
         image = Image.open(picture)
-        assert np.asarray(image.convert("RGB"), float).std() > 10.0, picture.name
+        pixels = np.asarray(image.convert("RGB"), float)
+        # something is drawn: at least 5 % of the frame differs from the background's corner
+        assert (np.abs(pixels - pixels[0, 0]).sum(axis=2) > 30).mean() > 0.05, picture.name
         assert image.info["Source"] == f"scenes/{path.name}"

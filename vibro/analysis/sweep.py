@@ -224,11 +224,11 @@ def plot(path: str, rows: list[dict], param_name: str, quantity: str = "double_a
     axes.grid(True, alpha=0.3)
     axes.legend()
     figure.tight_layout()
-    figure.savefig(path, dpi=120, metadata=_metadata(path))
+    figure.savefig(path, dpi=120, metadata=figure_metadata(path))
     plt.close(figure)
 
 
-def _metadata(path: str) -> dict:
+def figure_metadata(path: str) -> dict:
     """The versions that made a figure, in the key its format keeps them under."""
     from vibro.analysis.summary import versions
 

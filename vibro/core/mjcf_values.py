@@ -62,6 +62,17 @@ def set_in_spec(spec: mujoco.MjSpec, name: str, value, where: str) -> None:
         setattr(found, spec_attribute, current)
 
 
+def get_from_spec(spec: mujoco.MjSpec, name: str, where: str) -> float:
+    """The value of mjcf.<name> in the spec."""
+    element, target, attribute = split(name, where)
+    found = getattr(spec, element)(target)
+    if found is None:
+        raise SceneError(f"{where}: the scene has no <{element} name=\"{target}\">")
+    spec_attribute, _, index = ATTRIBUTES[element][attribute]
+    value = getattr(found, spec_attribute)
+    return float(value if index is None else list(value)[index])
+
+
 def set_in_model(model: mujoco.MjModel, name: str, value, where: str) -> None:
     """Write mjcf.<name> = value into a compiled model (between steps)."""
     element, target, attribute = split(name, where)

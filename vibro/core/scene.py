@@ -30,6 +30,10 @@ SIM_PARAMS = (
           choices=("scene", "Euler", "implicitfast", "implicit", "RK4")),
     Param("midphase", "-", "MuJoCo's midphase (geom BVH of multi-geom bodies; default: the scene's flag)",
           "scene", choices=("scene", "enable", "disable")),
+    Param("initial_offset", "m, rad", "added to joints' start positions, 'JOINT:VALUE' or 'JOINT:INDEX:VALUE' "
+          "separated by spaces (a free decay from a displacement); none: 'none'", "none", text=True),
+    Param("initial_velocity", "m/s, rad/s", "added to joints' start velocities, 'JOINT:VALUE' or "
+          "'JOINT:INDEX:VALUE' separated by spaces (a free decay from a kick); none: 'none'", "none", text=True),
 )
 #: Which bodies and exciter the feeder summary talks about (``vibro.machine.*``).
 MACHINE_PARAMS = (

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from vibro.errors import DivergenceError
+from vibro.errors import DivergenceError, SceneError
 from vibro.core.scene import Scene
 
 CHECK_EVERY = 200  # steps between divergence checks
@@ -107,6 +107,8 @@ class Simulation:
         mujoco.mj_forward(self.model, self.data)
         for force in sorted(self.scene.forces, key=lambda f: f.SETS_INITIAL_STATE):  # a bulk load: on the started machine
             force.reset(self.data)
+        if initial_motion(self.scene, self.data):
+            mujoco.mj_forward(self.model, self.data)
 
     def channels(self) -> tuple[list[str], list[str]]:
         names, units = [], []
@@ -259,6 +261,44 @@ class Simulation:
         warning = mujoco.mjtWarning(bad[0]).name if bad else "non-finite velocity"
         raise DivergenceError(f"{where}: simulation diverged near t = {t:.6f} s: body {body!r} "
                               f"(dof {dof}, MuJoCo {warning})", t, body)
+
+
+def initial_motion(scene: Scene, data: mujoco.MjData) -> bool:
+    """Add ``sim.initial_offset`` and ``sim.initial_velocity`` to the start state (a free decay's
+    excitation); True if there was any. Entries: JOINT:VALUE or JOINT:INDEX:VALUE (INDEX: the
+    joint's position coordinate or dof, 0..5 for a free joint's x y z and rotations)."""
+    m, any_motion = scene.model, False
+    for param, target, address, count in (("initial_offset", data.qpos, m.jnt_qposadr, _QPOS_SIZE),
+                                          ("initial_velocity", data.qvel, m.jnt_dofadr, _DOF_SIZE)):
+        text = scene.sim.get(param, "none")
+        if text == "none":
+            continue
+        for entry in text.split():
+            where = f"{scene.path}: sim.{param} entry {entry!r}"
+            parts = entry.split(":")
+            if len(parts) not in (2, 3):
+                raise SceneError(f"{where}: expected JOINT:VALUE or JOINT:INDEX:VALUE")
+            joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, parts[0])
+            if joint < 0:
+                names = [m.joint(j).name for j in range(m.njnt)]
+                raise SceneError(f"{where}: no <joint name=\"{parts[0]}\">; joints: {', '.join(names)}")
+            try:
+                index, value = (int(parts[1]) if len(parts) == 3 else 0), float(parts[-1])
+            except ValueError:
+                raise SceneError(f"{where}: the index must be a whole number and the value a number") from None
+            size = count[int(m.jnt_type[joint])]
+            if not 0 <= index < size or not np.isfinite(value):
+                raise SceneError(f"{where}: index {index} is not one of the joint's 0..{size - 1}, "
+                                 "or the value is not finite")
+            target[int(address[joint]) + index] += value
+            any_motion = True
+    return any_motion
+
+
+_QPOS_SIZE = {int(mujoco.mjtJoint.mjJNT_FREE): 7, int(mujoco.mjtJoint.mjJNT_BALL): 4,
+              int(mujoco.mjtJoint.mjJNT_SLIDE): 1, int(mujoco.mjtJoint.mjJNT_HINGE): 1}
+_DOF_SIZE = {int(mujoco.mjtJoint.mjJNT_FREE): 6, int(mujoco.mjtJoint.mjJNT_BALL): 3,
+             int(mujoco.mjtJoint.mjJNT_SLIDE): 1, int(mujoco.mjtJoint.mjJNT_HINGE): 1}
 
 
 def _joined(before: Record, after: Record, keep: int, keep_frames: int) -> Record:

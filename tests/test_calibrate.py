@@ -103,12 +103,16 @@ def test_recovers_k_c_and_m_from_a_noisy_closed_form_decay(scene, tmp_path, caps
     # the misfit left is the noise: 2 % of each signal's spread
     relative, base = closed_form(np.arange(1001) / 1000.0)
     assert report["signal_rms_after"]["relative_m"] == pytest.approx(0.02 * relative.std(), rel=0.15)
-    assert report["warnings"] == []
-    # the fitted scene loads in vibro and carries the values
+    # k and m1 are strongly correlated here (both set the frequency) but told apart by the
+    # reactive mass's motion: noted, not refused
+    assert not any("cannot be told apart" in w or "not identifiable" in w for w in report["warnings"])
+    assert 0.95 < report["correlation"]["mjcf.joint.spring.stiffness"]["mjcf.body.trough.mass"] < 0.999
+    # the fitted scene loads in vibro and carries the values (MuJoCo writes 6 significant digits)
     fitted = load(fitted_scene)
     assert fitted.model.jnt_stiffness[fitted.model.joint("spring").id] == pytest.approx(
-        report["parameters"]["mjcf.joint.spring.stiffness"]["fitted"], rel=1e-9)
-    assert fitted.model.body("trough").mass[0] == pytest.approx(report["parameters"]["mjcf.body.trough.mass"]["fitted"])
+        report["parameters"]["mjcf.joint.spring.stiffness"]["fitted"], rel=1e-5)
+    assert fitted.model.body("trough").mass[0] == pytest.approx(
+        report["parameters"]["mjcf.body.trough.mass"]["fitted"], rel=1e-5)
     assert plot.stat().st_size > 10_000
     printed = capsys.readouterr().out
     assert "mjcf.joint.spring.stiffness: 90000 ->" in printed
@@ -129,7 +133,7 @@ def test_stiffness_and_mass_from_one_frequency_are_flagged(scene, tmp_path, caps
     assert any("not identifiable" in w for w in report["warnings"])
     assert any("cannot be told apart" in w and "stiffness" in w and "mass" in w for w in report["warnings"])
     corr = report["correlation"]["mjcf.joint.spring.stiffness"]["mjcf.body.trough.mass"]
-    assert abs(corr) > 0.98
+    assert abs(corr) > 0.999
     assert "warning: not identifiable" in capsys.readouterr().out
 
 

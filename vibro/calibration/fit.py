@@ -6,7 +6,8 @@ residual Jacobian J gives the covariance s^2 (J^T J)^-1 (s^2 = the residuals' su
 (m - n); with every figure's uncertainty given, s^2 = 1), the standard errors, 95 % confidence
 intervals (Student's t with m - n degrees of freedom, the normal's 1.96 without residual freedom)
 and the correlation matrix. Parameters whose effects the data cannot separate (|correlation| >
-0.98, or J of lower rank than the parameters) are named in a warning.
+0.999, or J of lower rank than the parameters) are named in a warning, strongly correlated ones
+(> 0.95) in a note.
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ from scipy import optimize, stats
 from vibro.calibration.experiment import Experiment
 from vibro.calibration.parameters import FitParameter
 
-CORRELATED = 0.98
+CORRELATED = 0.95     # |correlation| above which two parameters are reported as strongly correlated
+INSEPARABLE = 0.999   # ... and above which the data cannot tell them apart
 RANK_TOLERANCE = 1e-8   # singular values of J below this share of the largest count as zero
 
 
@@ -109,7 +111,8 @@ def _statistics(jac: np.ndarray, residual: np.ndarray, experiment: Experiment, n
     dof = m - n
     weighted = experiment.measurement.kind == "figures" and all(
         s.column in experiment.measurement.uncertainty for s in experiment.signals)
-    _, singular, vt = np.linalg.svd(jac, full_matrices=False)
+    _, singular, vt = np.linalg.svd(jac, full_matrices=True)       # vt: n x n, also with fewer residuals
+    singular = np.concatenate([singular, np.zeros(n - len(singular))])
     kept = singular > RANK_TOLERANCE * max(singular.max(initial=0.0), 1e-300)
     rank = int(kept.sum())
     unscaled = (vt.T * np.where(kept, 1.0 / np.where(kept, singular, 1.0) ** 2, 0.0)) @ vt   # pinv(J^T J)
@@ -134,9 +137,13 @@ def _statistics(jac: np.ndarray, residual: np.ndarray, experiment: Experiment, n
                        f"({', '.join(p.name for p in parameters)}); fix some, or measure more")
         for i in range(n):
             for j in range(i + 1, n):
-                if abs(correlation[i, j]) > CORRELATED:
+                r = correlation[i, j]
+                if abs(r) > INSEPARABLE:
                     out.append(f"{parameters[i].name} and {parameters[j].name} cannot be told apart from these "
-                               f"data (correlation {correlation[i, j]:+.4f})")
+                               f"data (correlation {r:+.4f})")
+                elif abs(r) > CORRELATED:
+                    out.append(f"{parameters[i].name} and {parameters[j].name} are strongly correlated "
+                               f"(correlation {r:+.4f}): their intervals hold only jointly")
         if np.isnan(variance):
             out.append(f"{m} residual(s) for {n} parameter(s): no degrees of freedom left for confidence "
                        "intervals; give the figures' uncertainty, or measure more")

@@ -176,3 +176,29 @@ def test_initial_motion_is_checked(scene):
         Simulation(load(scene, ["sim.initial_velocity=lid:0.1"]))
     with pytest.raises(SceneError, match="index 3 is not one of the joint's 0..0"):
         Simulation(load(scene, ["sim.initial_velocity=spring:3:0.1"]))
+
+
+def test_spring_rate_from_a_measured_resonance_curve(tmp_path):
+    """A sweep-format measurement: the 50 Hz feeder's up-sweep from a machine whose four springs
+    are 6 % stiffer (made by vibro's sweep, 1 % noise), fitted from the shipped scene with one
+    factor on the springs. Reference: the factor that made the data (1.06); tolerance 1 %."""
+    from vibro.analysis import sweep
+    from vibro.calibration.calibrate import calibrate
+
+    feeder = Path(__file__).resolve().parents[1] / "scenes" / "em_feeder_50hz.xml"
+    springs = tuple(f"mjcf.tendon.spring{i}.stiffness={255000.0 * 1.06!r}" for i in range(1, 5))
+    hz = (48.0, 50.0, 52.0, 54.0, 56.0)
+    rows = sweep.run_curve(sweep.Curve(str(feeder), springs, "magnet", "frequency_hz", hz, "up", 0.2, 1.0))
+    rng = np.random.default_rng(3)
+    for row in rows:
+        row["double_amplitude_mm"] *= 1.0 + 0.01 * rng.standard_normal()
+    data = tmp_path / "resonance.csv"
+    sweep.write_csv(str(data), rows, "magnet.frequency_hz")
+    result, run = calibrate(feeder, data, ["scale:mjcf.tendon.spring?.stiffness=0.8:1.25"],
+                            ["double_amplitude_mm=double_amplitude_mm"], chunk_s=0.2, max_s=1.0)
+    assert run.measurement.kind == "sweep" and run.measurement.swept == "magnet.frequency_hz"
+    assert [p.targets for p in result.parameters][0] == [f"mjcf.tendon.spring{i}.stiffness" for i in range(1, 5)]
+    assert result.fitted[0] == pytest.approx(1.06, rel=0.01)
+    low, high = result.ci95[0]
+    assert low <= 1.06 <= high
+    assert result.residual_after < 0.2 * result.residual_before

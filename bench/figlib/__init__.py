@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 # the modules register their figures on import, in the order of the report
-from . import machines, conveyor, bulk, hand_arm, plates  # noqa: F401,I001
+from . import machines, conveyor, bulk, hand_arm, plates, calibration  # noqa: F401,I001
 from .core import DOCS_FIGURES, FIGURES, RESULTS, Context, ResultsError, save
 
 __all__ = ["FIGURES", "ResultsError", "draw", "main"]

@@ -36,6 +36,13 @@ from vibro.core.simulation import Simulation
 from vibro.errors import VibroError
 
 DECAY_FIELDS = ("frequency_hz", "logarithmic_decrement", "damping_ratio")
+#: how the simulation meets each kind of measurement (written into the JSON report)
+ALIGNMENT = {
+    "record": "simulated signals linearly interpolated at the measured sample times; measured t = simulated t "
+              "+ time offset",
+    "sweep": "one simulated point per measured point, each direction in the measured order, with continuation",
+    "figures": "one simulated run; each figure from its summary key or from the free decay of its channel",
+}
 _SENSOR = re.compile(r"^sensor\.([^\[\]]+)(?:\[(\d+)\])?$")
 
 

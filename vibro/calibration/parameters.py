@@ -29,6 +29,7 @@ class FitParameter:
     (numbers or vectors); scale: a factor on them, else the single number itself."""
 
     text: str
+    label: str                 # NAME or scale:NAME as given, without the bounds
     targets: list[str]
     nominal: list[np.ndarray]
     scale: bool
@@ -37,7 +38,7 @@ class FitParameter:
 
     @property
     def name(self) -> str:
-        return ("scale:" if self.scale else "") + self.targets[0] if len(self.targets) == 1 else self.text
+        return self.label
 
     @property
     def nominal_value(self) -> float:
@@ -81,7 +82,7 @@ def parse(texts: list[str], scene_path: str | Path, fixed: list[str]) -> list[Fi
                              f"with --fit scale:{name}")
         centre = 1.0 if scale else float(nominal[0][0])
         low, high = _bounds(text, bounds, centre)
-        out.append(FitParameter(text, targets, nominal, scale, low, high))
+        out.append(FitParameter(text, ("scale:" if scale else "") + name, targets, nominal, scale, low, high))
     names = [p.name for p in out]
     if len(set(names)) != len(names):
         raise VibroError(f"--fit: a parameter is fitted twice ({', '.join(names)})")

@@ -173,28 +173,24 @@ def _sweep_quantities():
 
 
 def cmd_calibrate(args) -> int:
-    from vibro.calibration import experiment, fit, measured, output, parameters
+    from vibro.calibration import output
+    from vibro.calibration.calibrate import calibrate
+    from vibro.calibration.experiment import ALIGNMENT
 
     output_file(args.json, "--json")
     output_file(args.write, "--write", (".xml",))
     output_file(args.plot, "--plot", (".png", ".svg", ".pdf"))
-    data = measured.read(args.data)
-    signals = experiment.parse_signals(args.signal, data)
-    fitted = parameters.parse(args.fit, args.scene, args.assignments)
-    if data.kind == "sweep" and data.swept in {t for p in fitted for t in p.targets}:
-        raise VibroError(f"--fit: {data.swept} is the measured sweep's own parameter")
-    run = experiment.Experiment(args.scene, args.assignments, data, signals, args.duration, args.time_offset,
-                                args.chunk, args.max_point_time)
-    print(f"{args.scene}: fitting {', '.join(p.name for p in fitted)} to {args.data} ({data.kind}, "
-          f"{sum(len(s.measured) for s in signals)} measured values)", file=sys.stderr)
-    result = fit.run(fitted, run, args.max_simulations, progress=lambda line: print(line, file=sys.stderr))
-    print(format_calibration(result, data))
+    result, run = calibrate(args.scene, args.data, args.fit, args.signal, args.assignments, args.duration,
+                            args.time_offset, args.chunk, args.max_point_time, args.max_simulations,
+                            progress=lambda line: print(line, file=sys.stderr))
+    data = run.measurement
+    print(format_calibration(result))
     if args.json:
         from vibro.analysis.summary import versions
 
         report = result.as_dict()
         report.update(scene=str(args.scene), data=str(args.data), kind=data.kind, set=args.assignments,
-                      signals={s.column: s.channel for s in signals}, time_offset_s=args.time_offset,
+                      signals={s.column: s.channel for s in run.signals}, time_offset_s=args.time_offset,
                       alignment=ALIGNMENT[data.kind], versions=versions())
         _write_json(args.json, report)
     if args.write:
@@ -204,15 +200,7 @@ def cmd_calibrate(args) -> int:
     return 0
 
 
-ALIGNMENT = {
-    "record": "simulated signals linearly interpolated at the measured sample times; measured t = simulated t "
-              "+ time offset",
-    "sweep": "one simulated point per measured point, each direction in the measured order, with continuation",
-    "figures": "one simulated run; each figure from its summary key or from the free decay of its channel",
-}
-
-
-def format_calibration(result, data) -> str:
+def format_calibration(result) -> str:
     lines = [f"fitted in {result.runs} simulations ({result.wall_s:.1f} s): residual rms {result.residual_before:.4g} "
              f"-> {result.residual_after:.4g} (normalized)"]
     for p, value, std, (low, high) in zip(result.parameters, result.fitted, result.std, result.ci95):

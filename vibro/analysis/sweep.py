@@ -5,7 +5,7 @@ force models' own state such as the flux, with the supply phase kept continuous)
 Part II section 14 (eq. II.103-II.104 and the "correction" there): without it the two stable
 branches of a nonlinear system are not found. A point runs in chunks until two consecutive
 chunks agree (steady state, detected), or gives up at ``max_s``. Curves (directions, other
-settings) are independent runs and go to a process pool, one per core.
+settings) are independent runs and go to the study engine (Dask), one worker process per core.
 """
 
 from __future__ import annotations
@@ -144,44 +144,44 @@ def _journaled_curve(curve: Curve, progress: bool, journal: str) -> list[dict]:
     return rows
 
 
-def _ignore_interrupt() -> None:   # workers: Ctrl-C is the main process's to handle
-    import signal
+def sweep(curve_list: list[Curve], workers: int | None = None, progress: bool = False,
+          cluster: str | None = None) -> list[dict]:
+    """Run the curves: one in this process; several as tasks on the study engine (Dask: a local
+    cluster of one process per curve up to the cores, or the scheduler at ``cluster``).
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def sweep(curve_list: list[Curve], workers: int | None = None, progress: bool = False) -> list[dict]:
-    """Run the curves, in parallel when there are several (one process each, up to the cores).
-
-    Each finished point is journaled as it ends; Ctrl-C stops the workers at once and raises
-    SweepInterrupted with the points that had finished."""
+    Each finished point is journaled as it ends; Ctrl-C stops the curves at once and raises
+    SweepInterrupted with the points that had finished (on a remote cluster: the finished curves')."""
     import json
-    import multiprocessing
     import tempfile
+
+    from vibro.study import engine
 
     workers = min(len(curve_list), workers or os.cpu_count() or 1)
     with tempfile.TemporaryDirectory(prefix="vibro-sweep-") as folder:
         journals = [os.path.join(folder, f"curve{i}.jsonl") for i in range(len(curve_list))]
+        results: dict[int, list[dict]] = {}
         try:
-            if workers <= 1:
+            if workers <= 1 and not cluster:
                 return [row for curve, journal in zip(curve_list, journals)
                         for row in _journaled_curve(curve, progress, journal)]
-            pool = multiprocessing.get_context("spawn").Pool(workers, initializer=_ignore_interrupt)
-            try:
-                pending = pool.starmap_async(_journaled_curve, [(c, progress, j) for c, j in zip(curve_list, journals)])
-                while not pending.ready():   # a timed wait, so that Ctrl-C reaches this process
-                    pending.wait(0.2)
-                results = pending.get()
-            finally:
-                pool.terminate()
-                pool.join()
-            return [row for rows in results for row in rows]
+
+            def done(key: str, rows, error) -> None:
+                if error is not None:
+                    raise error if isinstance(error, VibroError) else VibroError(f"sweep curve {key}: {error}")
+                results[int(key)] = rows
+
+            with engine.client(cluster, workers) as connection:
+                engine.run(connection, [(str(i), _journaled_curve, (c, progress, j))
+                                        for i, (c, j) in enumerate(zip(curve_list, journals))], done)
+            return [row for i in range(len(curve_list)) for row in results[i]]
         except (KeyboardInterrupt, VibroError) as stop:
             rows = []
-            for journal in journals:
+            for i, journal in enumerate(journals):
                 if os.path.exists(journal):
                     with open(journal) as lines:
                         rows += [json.loads(line) for line in lines if line.endswith("\n")]
+                else:
+                    rows += results.get(i, [])
             raise SweepInterrupted(rows, stop if isinstance(stop, VibroError) else None) from None
 
 

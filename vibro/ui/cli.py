@@ -1,4 +1,4 @@
-"""Command line: ``vibro run | modes | info SCENE``.
+"""Command line: ``vibro run | picture | modes | sweep | calibrate | validate | info | frame``.
 
 Units on the command line are the scene's SI units (``--set magnet.gap_m=0.003``);
 ``--duration`` is in seconds. Exit codes: 0 ok, 1 a validation row failed, 2 bad input (a
@@ -113,7 +113,19 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--chunk", type=positive, default=0.5, help="simulated time per steadiness check [s]")
     sweep.add_argument("--max-point-time", type=positive, default=10.0, help="give a point up after this [s]")
     sweep.add_argument("--workers", type=positive_count, help="processes (default: one per core, at most one per curve)")
+    sweep.add_argument("--cluster", metavar="ADDRESS", help="run the curves on an existing Dask scheduler, "
+                       "e.g. tcp://host:8786")
     sweep.set_defaults(command=cmd_sweep)
+
+    study = sub.add_parser("study", help="a parameter study (grid, points, seeds) on Dask: resumable, on every core "
+                                         "or a cluster")
+    study.add_argument("study_file", metavar="STUDY.toml", help="the study file (see docs/user_guide.md, studies/)")
+    study.add_argument("--out", required=True, metavar="DIR", help="folder of the results (results.parquet, "
+                       "results.csv, summary.csv, plots/)")
+    study.add_argument("--resume", action="store_true", help="run only the points DIR does not hold yet")
+    study.add_argument("--cluster", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    study.add_argument("--workers", type=positive_count, help="local worker processes (default: one per core)")
+    study.set_defaults(command=cmd_study)
 
     validate = sub.add_parser("validate", help="run the validation cases: vibro beside analytic and seed references")
     validate.add_argument("--case", action="append",
@@ -217,6 +229,26 @@ def format_calibration(result) -> str:
             for i in range(len(names)) for j in range(i + 1, len(names))))
     lines += [f"  warning: {w}" for w in result.warnings]
     return "\n".join(lines)
+
+
+def cmd_study(args) -> int:
+    from vibro.study import runner, spec
+
+    study = spec.read(args.study_file)
+    tasks = study.tasks()
+    where = args.cluster or f"{args.workers or 'one per core'} local worker(s)"
+    print(f"{args.study_file}: {len(tasks)} runs ({len(tasks) // max(study.seeds, 1)} points x "
+          f"{max(study.seeds, 1)} seed(s)) of {study.scene.name}, {study.duration_s:g} s each, on {where}",
+          file=sys.stderr)
+    try:
+        store = runner.run(study, args.out, args.resume, args.cluster, args.workers)
+    except runner.StudyInterrupted as stop:
+        print(f"vibro: {stop}", file=sys.stderr)
+        return INTERRUPTED
+    failed = sum(1 for r in store.rows.values() if r.get("error"))
+    print(f"{args.out}: {len(store.rows)} runs in results.parquet / results.csv, summary.csv, plots/"
+          + (f"; {failed} failed (see the error column)" if failed else ""))
+    return 0
 
 
 def cmd_frame(args) -> int:
@@ -480,7 +512,7 @@ def cmd_sweep(args) -> int:
     print(f"sweeping {name} over {len(curve_list[0].values)} points, {len(curve_list)} curve(s)", file=sys.stderr)
     interrupted, failure = False, None
     try:
-        rows = sweep.sweep(curve_list, args.workers, progress=sys.stderr.isatty())
+        rows = sweep.sweep(curve_list, args.workers, progress=sys.stderr.isatty(), cluster=args.cluster)
     except sweep.SweepInterrupted as stop:   # keep the points that had finished
         rows, interrupted, failure = stop.rows, True, stop.error
     if args.out:

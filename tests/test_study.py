@@ -1,0 +1,172 @@
+"""vibro study on Dask: a real scheduler and two workers as separate processes, a study killed
+with SIGKILL and resumed, a failing point, bad study files; vibro sweep on the same cluster."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from vibro.ui.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+FEEDER = ROOT / "scenes" / "em_feeder_50hz.xml"
+
+
+def study_file(folder: Path, grid: str, duration: float = 0.3, extra: str = "") -> Path:
+    path = folder / "study.toml"
+    path.write_text(f'scene = "{FEEDER}"\nduration_s = {duration}\n'
+                    'collect = ["double_amplitude_mm", "throw_number", "load.none"]\n'
+                    f"{extra}\n[grid]\n{grid}\n")
+    return path
+
+
+def rows(folder: Path) -> list[dict]:
+    with open(folder / "results.csv") as handle:
+        return list(csv.DictReader(handle))
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    """`dask scheduler` and two `dask worker`s (w1, w2), each a process of its own."""
+    folder = tmp_path_factory.mktemp("dask")
+    scheduler_file = folder / "scheduler.json"
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    worker = [sys.executable, "-m", "distributed.cli.dask_worker"]
+    procs = [subprocess.Popen(dask + ["--scheduler-file", str(scheduler_file), "--port", "0", "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    for _ in range(100):
+        if scheduler_file.exists() and scheduler_file.stat().st_size:
+            break
+        time.sleep(0.1)
+    address = json.loads(scheduler_file.read_text())["address"]
+    for name in ("w1", "w2"):
+        procs.append(subprocess.Popen(worker + [address, "--nthreads", "1", "--name", name, "--no-dashboard",
+                                                "--nworkers", "1"], stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL))
+    from distributed import Client
+
+    with Client(address, timeout=30) as client:
+        client.wait_for_workers(2, timeout=60)
+    yield address
+    for proc in procs[::-1]:
+        proc.terminate()
+    for proc in procs:
+        proc.wait(timeout=30)
+
+
+def test_a_six_point_study_on_a_scheduler_and_two_workers(cluster, tmp_path, capsys):
+    study = study_file(tmp_path, '"magnet.voltage_v" = [150.0, 200.0, 230.0]\n"magnet.frequency_hz" = [49.0, 50.0]',
+                       duration=1.0)
+    out = tmp_path / "out"
+    assert main(["study", str(study), "--out", str(out), "--cluster", cluster]) == 0
+    table = rows(out)
+    assert len(table) == 6 and len({r["key"] for r in table}) == 6
+    assert {r["worker"] for r in table} == {"w1", "w2"}           # both workers ran points
+    assert all(r["host"] for r in table) and all(not r["error"] for r in table)
+    # the same point run by hand gives the same number (runs are deterministic)
+    from vibro.analysis.summary import simulate
+    from vibro.core.scene import load
+
+    by_hand, _ = simulate(load(FEEDER, ["magnet.voltage_v=200.0", "magnet.frequency_hz=50.0"]), 1.0)
+    row = next(r for r in table if float(r["magnet.voltage_v"]) == 200.0 and float(r["magnet.frequency_hz"]) == 50.0)
+    assert float(row["double_amplitude_mm"]) == by_hand["double_amplitude_mm"]
+    assert row["load.none"] == ""                                  # a key the summary lacks: empty
+    assert (out / "results.parquet").stat().st_size > 0
+    assert (out / "plots" / "double_amplitude_mm.png").exists()
+    import pyarrow.parquet as pq
+
+    assert pq.read_table(out / "results.parquet").num_rows == 6
+
+
+def test_sweep_runs_its_curves_on_the_cluster(cluster, tmp_path):
+    out = tmp_path / "afc.csv"
+    assert main(["sweep", str(FEEDER), "--param", "magnet.frequency_hz=49:50:1", "--out", str(out),
+                 "--cluster", cluster, "--max-point-time", "1"]) == 0
+    lines = out.read_text().splitlines()
+    assert len(lines) == 1 + 4 and {line.split(",")[0] for line in lines[1:]} == {"up", "down"}
+
+
+def test_killed_and_resumed_study_has_every_point_once_with_the_same_numbers(tmp_path):
+    grid = '"magnet.voltage_v" = [150.0, 170.0, 190.0, 210.0, 230.0]\n"magnet.frequency_hz" = [49.0, 51.0]'
+    study = study_file(tmp_path, grid, duration=0.5)
+    killed = tmp_path / "killed"
+    command = [sys.executable, "-m", "vibro.ui.cli", "study", str(study), "--out", str(killed), "--workers", "1"]
+    proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    journal = killed / "journal.jsonl"
+    deadline = time.time() + 120
+    while time.time() < deadline and (not journal.exists() or len(journal.read_text().splitlines()) < 3):
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done_before = len(journal.read_text().splitlines())
+    assert 3 <= done_before < 10
+    assert main(["study", str(study), "--out", str(killed), "--resume", "--workers", "1"]) == 0
+    whole = tmp_path / "whole"
+    assert main(["study", str(study), "--out", str(whole), "--workers", "1"]) == 0
+    resumed, uninterrupted = rows(killed), rows(whole)
+    assert len(resumed) == 10 and len({r["key"] for r in resumed}) == 10
+    assert len(journal.read_text().splitlines()) == 10                  # each point committed once
+    numbers = ("double_amplitude_mm", "throw_number")
+    assert [(r["key"], *[r[n] for n in numbers]) for r in resumed] == \
+        [(r["key"], *[r[n] for n in numbers]) for r in uninterrupted]
+
+
+def test_a_failing_point_is_recorded_and_the_others_run(tmp_path, capsys):
+    study = study_file(tmp_path, '"magnet.gap_m" = [0.002, -0.001, 0.0025]')
+    out = tmp_path / "out"
+    assert main(["study", str(study), "--out", str(out), "--workers", "1"]) == 0
+    table = rows(out)
+    assert [bool(r["error"]) for r in table] == [False, True, False]
+    assert "gap_m" in table[1]["error"] and table[1]["double_amplitude_mm"] == ""
+    assert float(table[2]["double_amplitude_mm"]) > 0
+    assert "1 failed" in capsys.readouterr().out
+
+
+def test_seeds_repeat_each_point_and_are_summarized(tmp_path):
+    bed = ROOT / "scenes" / "trough_dem.xml"
+    study = tmp_path / "study.toml"
+    study.write_text(f'scene = "{bed}"\nduration_s = 0.2\nseeds = 2\nset = ["load.count=200"]\n'
+                     'collect = ["load.transport_velocity_mm_s"]\n[grid]\n"drive.amplitude_m" = [0.0004]\n')
+    out = tmp_path / "out"
+    assert main(["study", str(study), "--out", str(out), "--workers", "1"]) == 0
+    table = rows(out)
+    assert [r["seed"] for r in table] == ["1", "2"] and not any(r["error"] for r in table)
+    values = [float(r["load.transport_velocity_mm_s"]) for r in table]
+    assert values[0] != values[1]                                   # two pours, two beds
+    with open(out / "summary.csv") as handle:
+        summary = list(csv.DictReader(handle))
+    assert len(summary) == 1 and summary[0]["load.transport_velocity_mm_s_count"] == "2"
+    assert float(summary[0]["load.transport_velocity_mm_s_mean"]) == pytest.approx(sum(values) / 2)
+    assert float(summary[0]["load.transport_velocity_mm_s_std"]) == pytest.approx(abs(values[0] - values[1]) / 2 ** 0.5)
+
+
+@pytest.mark.parametrize("text, message", [
+    ('scene = "nowhere.xml"\n[grid]\n"a.b" = [1]', "no such file"),
+    (f'scene = "{FEEDER}"\ncolour = 1\n[grid]\n"a.b" = [1]', "unknown key(s) colour"),
+    (f'scene = "{FEEDER}"\n[grid]\n"magnet.voltage_v" = "200:100:10"', "needs start <= stop"),
+    (f'scene = "{FEEDER}"\n', "nothing to run"),
+    (f'scene = "{FEEDER}"\n[grid\n', "not valid TOML"),
+])
+def test_bad_study_files(tmp_path, capsys, text, message):
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_an_existing_study_folder_needs_resume(tmp_path, capsys):
+    study = study_file(tmp_path, '"magnet.voltage_v" = [200.0]')
+    out = tmp_path / "out"
+    assert main(["study", str(study), "--out", str(out), "--workers", "1"]) == 0
+    assert main(["study", str(study), "--out", str(out), "--workers", "1"]) == 2
+    assert "--resume" in capsys.readouterr().err
+    assert main(["study", str(study), "--out", str(out), "--workers", "1", "--resume"]) == 0   # nothing left
+    assert len(rows(out)) == 1

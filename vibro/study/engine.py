@@ -1,0 +1,65 @@
+"""The distributed engine studies and sweeps run on: Dask distributed.
+
+Without an address a ``LocalCluster`` of single-threaded worker processes, one per core (or
+``workers``), or for one worker the same in this process. With ``cluster="tcp://host:8786"`` an
+existing scheduler and its workers (started with ``dask scheduler`` / ``dask worker``, or on a
+batch system with dask-jobqueue). Each task is a module-level function with plain arguments, so
+workers rebuild everything from the installed vibro.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import uuid
+from contextlib import contextmanager
+
+from vibro.errors import VibroError
+
+
+@contextmanager
+def client(cluster: str | None = None, workers: int | None = None):
+    """A dask.distributed Client, closed (and its local cluster stopped) on leaving."""
+    from distributed import Client, LocalCluster
+
+    for name in ("distributed", "distributed.worker", "distributed.scheduler", "distributed.nanny"):
+        logging.getLogger(name).setLevel(logging.ERROR)
+    if cluster:
+        try:
+            connection = Client(cluster, timeout=10)
+        except (OSError, TimeoutError) as exc:
+            raise VibroError(f"--cluster {cluster}: no scheduler answers there ({exc})") from None
+        try:
+            yield connection
+        finally:
+            connection.close()
+        return
+    count = workers or os.cpu_count() or 1
+    local = LocalCluster(n_workers=count, threads_per_worker=1, processes=count > 1, dashboard_address=":0")
+    connection = Client(local)
+    try:
+        yield connection
+    finally:
+        connection.close()
+        local.close()
+
+
+def run(connection, calls: list[tuple[str, object, tuple]], on_done) -> None:
+    """Submit ``calls`` (key, function, arguments) and hand each result to ``on_done(key, result,
+    error)`` as it finishes (error: the exception of a task that raised or whose worker died).
+    Ctrl-C cancels what is left and re-raises KeyboardInterrupt."""
+    from distributed import as_completed
+
+    batch = uuid.uuid4().hex[:8]   # task keys are the scheduler's, shared by every client of it
+    futures = {connection.submit(fn, *args, key=f"vibro-{batch}-{key}", pure=False): key for key, fn, args in calls}
+    try:
+        for future in as_completed(futures):
+            key = futures[future]
+            try:
+                result, error = future.result(), None
+            except Exception as exc:   # the task raised, or its worker died (KilledWorker)
+                result, error = None, exc
+            on_done(key, result, error)
+    except KeyboardInterrupt:
+        connection.cancel(list(futures))
+        raise

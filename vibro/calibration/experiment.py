@@ -127,8 +127,9 @@ class Experiment:
         sim = Simulation(scene, frame_rate_hz=0)
         axis = exciter_axis(scene, sim.model, sim.data)
         sensors = _SensorLog(scene.model, [_channel_of(s.channel) for s in self.signals])
-        steps = int(round(self.duration_s / sim.dt)) if self.duration_s else None
-        duration = (steps or 1) * sim.dt if steps else scene.sim["duration_s"]
+        duration = self.duration_s or scene.sim["duration_s"]
+        if self.measurement.kind == "record":
+            duration += sim.dt   # the record's steps start at t = 0: one more covers its last sample
         record = sim.run(duration, watch=(1, sensors) if sensors.wanted else None)
         times = record.time
         out = {}

@@ -61,7 +61,12 @@ class Fit:
         return out
 
     def assignments(self) -> list[str]:
-        return [a for p, v in zip(self.parameters, self.fitted) for a in p.assignments(float(v))]
+        return _assignments(self.parameters, self.fitted)
+
+
+def _assignments(parameters: list[FitParameter], values) -> list[str]:
+    """The --set assignments that put ``values`` (numbers or factors) into the scene."""
+    return [a for p, v in zip(parameters, values) for a in p.assignments(float(v))]
 
 
 def run(parameters: list[FitParameter], experiment: Experiment, max_simulations: int = 60,
@@ -71,13 +76,13 @@ def run(parameters: list[FitParameter], experiment: Experiment, max_simulations:
     x0 = np.array([p.nominal_value for p in parameters]) / reference
     low = np.array([p.low for p in parameters]) / reference
     high = np.array([p.high for p in parameters]) / reference
-    last = {}
+    runs: dict[bytes, dict] = {}   # x -> simulated signals: the optimizer's repeated points are not run again
 
     def simulated(x) -> dict:
-        values = x * reference
-        out = experiment.simulate([a for p, v in zip(parameters, values) for a in p.assignments(float(v))])
-        last["x"], last["simulated"] = x.copy(), out
-        return out
+        key = np.asarray(x, dtype=float).tobytes()
+        if key not in runs:
+            runs[key] = experiment.simulate(_assignments(parameters, x * reference))
+        return runs[key]
 
     def residual(x) -> np.ndarray:
         r = experiment.residual(simulated(x))
@@ -90,12 +95,12 @@ def run(parameters: list[FitParameter], experiment: Experiment, max_simulations:
     r0 = experiment.residual(before)
     result = optimize.least_squares(residual, x0, bounds=(low, high), diff_step=1e-3, x_scale=1.0,
                                     max_nfev=max_simulations, method="trf")
-    after = last["simulated"] if np.array_equal(last.get("x"), result.x) else simulated(result.x)
+    after = simulated(result.x)
     r1 = experiment.residual(after)
     fit_stats = _statistics(result.jac, r1, experiment, len(parameters))
     std = fit_stats["std"] * reference
     fitted = result.x * reference
-    warnings = fit_stats["warnings"](parameters)
+    warnings = _warnings(parameters, fit_stats)
     for p, x, lo, hi in zip(parameters, result.x, low, high):
         if np.isclose(x, lo, rtol=1e-6, atol=1e-12) or np.isclose(x, hi, rtol=1e-6, atol=1e-12):
             warnings.append(f"{p.name} ends at its bound {x * p.reference:g}: the best value may lie beyond; "
@@ -129,27 +134,31 @@ def _statistics(jac: np.ndarray, residual: np.ndarray, experiment: Experiment, n
     with np.errstate(invalid="ignore", divide="ignore"):
         correlation = unscaled / np.outer(diagonal, diagonal)
     t = float(stats.t.ppf(0.975, dof)) if dof > 0 and not weighted else 1.96
+    return {"std": std, "correlation": correlation, "dof": dof, "t": t, "rank": rank, "residuals": m,
+            "variance": variance}
 
-    def warnings(parameters: list[FitParameter]) -> list[str]:
-        out = []
-        if rank < n:
-            out.append(f"not identifiable: the data determine only {rank} combination(s) of the {n} parameters "
-                       f"({', '.join(p.name for p in parameters)}); fix some, or measure more")
-        for i in range(n):
-            for j in range(i + 1, n):
-                r = correlation[i, j]
-                if abs(r) > INSEPARABLE:
-                    out.append(f"{parameters[i].name} and {parameters[j].name} cannot be told apart from these "
-                               f"data (correlation {r:+.4f})")
-                elif abs(r) > CORRELATED:
-                    out.append(f"{parameters[i].name} and {parameters[j].name} are strongly correlated "
-                               f"(correlation {r:+.4f}): their intervals hold only jointly")
-        if np.isnan(variance):
-            out.append(f"{m} residual(s) for {n} parameter(s): no degrees of freedom left for confidence "
-                       "intervals; give the figures' uncertainty, or measure more")
-        return out
 
-    return {"std": std, "correlation": correlation, "dof": dof, "t": t, "warnings": warnings}
+def _warnings(parameters: list[FitParameter], fit_stats: dict) -> list[str]:
+    """What the data cannot say: parameters they cannot separate, strongly correlated ones, no
+    degrees of freedom left."""
+    n, rank, correlation = len(parameters), fit_stats["rank"], fit_stats["correlation"]
+    out = []
+    if rank < n:
+        out.append(f"not identifiable: the data determine only {rank} combination(s) of the {n} parameters "
+                   f"({', '.join(p.name for p in parameters)}); fix some, or measure more")
+    for i in range(n):
+        for j in range(i + 1, n):
+            r = correlation[i, j]
+            if abs(r) > INSEPARABLE:
+                out.append(f"{parameters[i].name} and {parameters[j].name} cannot be told apart from these "
+                           f"data (correlation {r:+.4f})")
+            elif abs(r) > CORRELATED:
+                out.append(f"{parameters[i].name} and {parameters[j].name} are strongly correlated "
+                           f"(correlation {r:+.4f}): their intervals hold only jointly")
+    if np.isnan(fit_stats["variance"]):
+        out.append(f"{fit_stats['residuals']} residual(s) for {n} parameter(s): no degrees of freedom left for "
+                   "confidence intervals; give the figures' uncertainty, or measure more")
+    return out
 
 
 def _rms(r: np.ndarray) -> float:

@@ -35,22 +35,20 @@ from vibro.analysis.summary import simulate, versions  # noqa: E402
 from vibro.calibration.calibrate import calibrate  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 from vibro.references import blekhman  # noqa: E402
+from vibro.validation import SEED001_DECAY  # noqa: E402
 
 OUT = ROOT / "bench" / "results" / "calibrate_seeds.json"
 CONVEYOR = ROOT / "scenes" / "inertial_conveyor.xml"
 FEEDER = ROOT / "scenes" / "em_feeder_50hz.xml"
-DECAY_DATA = ROOT / "scenes" / "measured" / "seed001_vertical_decay.csv"
 RESONANCE_DATA = ROOT / "bench" / "results" / "feeder_measured_resonance.csv"
-MOTORS_OFF = ["motor1.switch_on_s=1e9", "motor2.switch_on_s=1e9", "sim.initial_velocity=body:2:0.05"]
 REAL_SPRINGS = 1.06        # the "real" feeder of seed 000's study: springs 6 % stiffer than the scene's
 SWEEP_HZ = np.arange(46.0, 58.01, 1.0)
 
 
 def seed001() -> dict:
-    fitted, run = calibrate(CONVEYOR, DECAY_DATA, ["scale:isolators.stiffness=0.5:2", "isolators.beta_s=0.001:0.02"],
-                            ["frequency_hz=decay.trough.pos_z_m.frequency_hz",
-                             "logarithmic_decrement=decay.trough.pos_z_m.logarithmic_decrement"],
-                            MOTORS_OFF, duration_s=4.0, progress=print)
+    c = SEED001_DECAY   # the same calibration as `vibro validate --case isolator_calibration`
+    fitted, _ = calibrate(CONVEYOR, c["data"], c["fits"], c["signals"], c["fixed"], duration_s=c["duration_s"],
+                          progress=print)
     report = fitted.as_dict()
     report["simulated_before"] = {k: float(v[0]) for k, v in fitted.simulated_before.items()}
     report["simulated_after"] = {k: float(v[0]) for k, v in fitted.simulated_after.items()}

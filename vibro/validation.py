@@ -228,6 +228,38 @@ def free_decay(scene: Scene, duration_s: float, kick_m_s: float = 0.05) -> tuple
     return decay["logarithmic_decrement"], 1.0 / decay["frequency_hz"]
 
 
+#: seed 001's vertical free vibration as vibro calibrate reads it: the data, the experiment (motors
+#: off, a 0.05 m/s vertical kick, 4 s), the fitted isolator parameters and the signals
+SEED001_DECAY = {
+    "data": SCENES / "measured" / "seed001_vertical_decay.csv",
+    "fixed": ["motor1.switch_on_s=1e9", "motor2.switch_on_s=1e9", "sim.initial_velocity=body:2:0.05"],
+    "fits": ["scale:isolators.stiffness=0.5:2", "isolators.beta_s=0.001:0.02"],
+    "signals": ["frequency_hz=decay.trough.pos_z_m.frequency_hz",
+                "logarithmic_decrement=decay.trough.pos_z_m.logarithmic_decrement"],
+    "duration_s": 4.0,
+}
+
+
+def isolator_calibration() -> list[dict]:
+    """vibro calibrate on the conveyor's isolators against seed 001's measured 3.59 Hz and
+    decrement 0.286, checked by the one-mode linear theory: f ~ sqrt(K); B = beta K gives
+    zeta = beta w0 / 2 and delta = 2 pi zeta / sqrt(1 - zeta^2)."""
+    from vibro.calibration.calibrate import calibrate
+
+    c = SEED001_DECAY
+    fit, _ = calibrate(SCENES / "inertial_conveyor.xml", c["data"], c["fits"], c["signals"], c["fixed"],
+                       duration_s=c["duration_s"])
+    f0 = float(fit.simulated_before["frequency_hz"][0])
+    zeta = 0.286 / math.sqrt(4 * math.pi**2 + 0.286**2)
+    check = "isolators calibrated to seed 001's free vibration (vibro calibrate)"
+    return [row(check, "stiffness factor [-]", fit.fitted[0], (3.59 / f0) ** 2, 0.02,
+                f"one vertical mode: (3.59 Hz measured / {f0:.3f} Hz nominal)^2"),
+            row(check, "beta [s]", fit.fitted[1], 2 * zeta / (2 * math.pi * 3.59), 0.02,
+                "B = beta K: zeta = beta w0 / 2 at the measured 3.59 Hz, decrement 0.286"),
+            row(check, "vertical frequency after the fit [Hz]", fit.simulated_after["frequency_hz"][0], 3.59, 0.002,
+                "seed 001 section 3: measured 3.59 Hz")]
+
+
 #: seed 001 Table 2: gamma [deg], nu [deg], xi10 [m], eta10 [m], M_sync,max [N m]
 TABLE2 = ((30.0, 0.0, 0.151, 0.0, 0.59), (25.0, 5.0, 0.150, 0.013, 0.59), (20.0, 10.0, 0.149, 0.026, 0.61),
           (15.0, 15.0, 0.146, 0.039, 0.64), (10.0, 20.0, 0.142, 0.052, 0.69), (7.0, 23.0, 0.139, 0.059, 0.72),
@@ -342,6 +374,7 @@ CASES = {
     "feeder_tuning": feeder_tuning,
     "inertial_conveyor": inertial_conveyor,
     "suspension_decay": suspension_decay,
+    "isolator_calibration": isolator_calibration,
     "material_point": material_point,
     "hand_arm": hand_arm,
 }

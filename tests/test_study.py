@@ -151,7 +151,7 @@ def test_seeds_repeat_each_point_and_are_summarized(tmp_path):
 @pytest.mark.parametrize("text, message", [
     ('scene = "nowhere.xml"\n[grid]\n"a.b" = [1]', "no such file"),
     (f'scene = "{FEEDER}"\ncolour = 1\n[grid]\n"a.b" = [1]', "unknown key(s) colour"),
-    (f'scene = "{FEEDER}"\n[grid]\n"magnet.voltage_v" = "200:100:10"', "needs start <= stop"),
+    (f'scene = "{FEEDER}"\n[grid]\n"magnet.voltage_v" = "200:100:10"', "needs START <= STOP"),
     (f'scene = "{FEEDER}"\n', "nothing to run"),
     (f'scene = "{FEEDER}"\n[grid\n', "not valid TOML"),
 ])

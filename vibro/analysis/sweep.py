@@ -49,14 +49,7 @@ def parse_range(text: str) -> tuple[str, str, np.ndarray]:
         instance, field, spec = params.parse_assignment(text)
     except VibroError:
         raise VibroError(f"--param {text}: expected NAME=START:STOP:STEP with NAME like magnet.frequency_hz") from None
-    try:
-        start, stop, step = (float(v) for v in spec.split(":"))
-    except ValueError:
-        raise VibroError(f"--param {text}: expected NAME=START:STOP:STEP") from None
-    if step <= 0 or stop < start:
-        raise VibroError(f"--param {text}: needs START <= STOP and STEP > 0")
-    count = int(np.floor((stop - start) / step + 1e-9)) + 1
-    return instance, field, start + step * np.arange(count)
+    return instance, field, params.number_range(spec, f"--param {text}", "NAME=START:STOP:STEP")
 
 
 def curves(scene: str, assignments: list[str], text: str, direction: str, **options) -> list[Curve]:

@@ -177,6 +177,18 @@ def parse_assignment(text: str) -> tuple[str, str, str]:
     return instance, field.strip(), value.strip()
 
 
+def number_range(text: str, where: str, form: str = "START:STOP:STEP") -> np.ndarray:
+    """``"40:60:0.5"`` -> [40, 40.5, ..., 60] (the stop included), or a SceneError naming ``where``."""
+    try:
+        start, stop, step = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise SceneError(f"{where}: expected {form}") from None
+    if step <= 0 or stop < start:
+        raise SceneError(f"{where}: needs START <= STOP and STEP > 0")
+    count = int(np.floor((stop - start) / step + 1e-9)) + 1
+    return start + step * np.arange(count)
+
+
 def write(spec: mujoco.MjSpec, instance: str, param: Param, value) -> None:
     """Store a validated value in the spec's ``<custom>`` (add the element if absent)."""
     full = custom_name(instance, param.name)

@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from vibro.core.params import number_range
 from vibro.errors import VibroError
 
 KNOWN = {"scene", "duration_s", "set", "seeds", "seed_param", "collect", "save_summary", "save_rrd", "grid", "points"}
@@ -132,14 +133,8 @@ def _number(path: Path, key: str, value, positive: bool = False) -> float:
 
 def _values(path: Path, name: str, spec) -> list[float]:
     if isinstance(spec, str):
-        try:
-            start, stop, step = (float(v) for v in spec.split(":"))
-        except ValueError:
-            raise VibroError(f"{path}: grid.{name} = {spec!r}: expected \"start:stop:step\" or a list") from None
-        if step <= 0 or stop < start:
-            raise VibroError(f"{path}: grid.{name} = {spec!r}: needs start <= stop and step > 0")
-        count = int(np.floor((stop - start) / step + 1e-9)) + 1
-        return [float(v) for v in start + step * np.arange(count)]
+        values = number_range(spec, f"{path}: grid.{name} = {spec!r}", "\"START:STOP:STEP\" or a list of numbers")
+        return [float(v) for v in values]
     if not isinstance(spec, list) or not spec:
         raise VibroError(f"{path}: grid.{name} = {spec!r}: expected a list of numbers or \"start:stop:step\"")
     return [_number(path, f"grid.{name}", v) for v in spec]

@@ -170,3 +170,16 @@ def test_an_existing_study_folder_needs_resume(tmp_path, capsys):
     assert "--resume" in capsys.readouterr().err
     assert main(["study", str(study), "--out", str(out), "--workers", "1", "--resume"]) == 0   # nothing left
     assert len(rows(out)) == 1
+
+
+def test_a_row_cut_short_by_a_kill_is_dropped_and_run_again(tmp_path):
+    study = study_file(tmp_path, '"magnet.voltage_v" = [180.0, 200.0]')
+    out = tmp_path / "out"
+    assert main(["study", str(study), "--out", str(out), "--workers", "1"]) == 0
+    journal = out / "journal.jsonl"
+    first, second = journal.read_text().splitlines()
+    journal.write_text(first + "\n" + second[: len(second) // 2])      # the kill came while writing
+    assert main(["study", str(study), "--out", str(out), "--workers", "1", "--resume"]) == 0
+    lines = journal.read_text().splitlines()
+    assert len(lines) == 2 and all(json.loads(line)["key"] for line in lines)
+    assert len(rows(out)) == 2

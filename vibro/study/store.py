@@ -26,7 +26,11 @@ class Store:
         self.rows: dict[str, dict] = {}
         path = self.folder / JOURNAL
         if path.exists():
-            for line in path.read_text().splitlines():
+            text = path.read_text()
+            if text and not text.endswith("\n"):   # a row cut short by a kill: dropped, so the next append
+                text = text[:text.rfind("\n") + 1]   # starts a line of its own
+                path.write_text(text)
+            for line in text.splitlines():
                 try:
                     row = json.loads(line)
                 except json.JSONDecodeError:   # the line a kill cut short

@@ -1356,13 +1356,17 @@ static void count(Dem* s, mjtNum* state) {
 static void step_share(Dem* s, const Pass* pass, double* contacts, Tally* tally, int t, int threads) {
   int n = s->n;
   int i0 = (int)((long)n * t / threads), i1 = (int)((long)n * (t + 1) / threads);
-  // thread 0 sums into the step's own arrays, the others into theirs, added in thread order
+  // thread 0 sums into the step's own arrays, the others into theirs, added in thread order;
+  // the other threads' arrays are zero here (zero-allocated, and the reduction below clears
+  // what it adds), so only the step's own arrays are cleared
   double* force = t ? s->thread_force + 7 * (size_t)n * (t - 1) : s->force;
   double* torque = t ? force + 3 * (size_t)n : s->torque;
   double* touching = t ? force + 6 * (size_t)n : contacts;
-  memset(force, 0, sizeof(double) * 3 * n);
-  memset(torque, 0, sizeof(double) * 3 * n);
-  memset(touching, 0, sizeof(double) * n);
+  if (t == 0) {
+    memset(force, 0, sizeof(double) * 3 * n);
+    memset(torque, 0, sizeof(double) * 3 * n);
+    memset(touching, 0, sizeof(double) * n);
+  }
   tally[t].wall_normal = s->thread_wall + (size_t)s->nwall * t;
   memset(tally[t].wall_normal, 0, sizeof(double) * s->nwall);
   pair_pass(pass, i0, i1, force, torque, touching, &tally[t]);
@@ -1370,13 +1374,16 @@ static void step_share(Dem* s, const Pass* pass, double* contacts, Tally* tally,
 #pragma omp barrier
 #endif
   for (int u = 1; u < threads; u++) {  // reduce the particles i0..i1 over the other threads' sums
-    const double* other = s->thread_force + 7 * (size_t)n * (u - 1);
+    double* other = s->thread_force + 7 * (size_t)n * (u - 1);
     for (int i = i0; i < i1; i++) {
       for (int a = 0; a < 3; a++) {
         s->force[3 * i + a] += other[3 * i + a];
         s->torque[3 * i + a] += other[3 * (size_t)n + 3 * i + a];
+        other[3 * i + a] = 0;
+        other[3 * (size_t)n + 3 * i + a] = 0;
       }
       contacts[i] += other[6 * (size_t)n + i];
+      other[6 * (size_t)n + i] = 0;
     }
   }
   wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);

@@ -282,6 +282,17 @@ def _energy(rec: Record, name: str, seg: slice, dt: float) -> dict:
     }
 
 
+def value_at(summary: dict, path: str):
+    """The summary's value at a dotted path ("load.transport_velocity_mm_s"); KeyError naming the
+    first key that is not there."""
+    value = summary
+    for key in path.split("."):
+        if not isinstance(value, dict) or key not in value:
+            raise KeyError(key)
+        value = value[key]
+    return value
+
+
 def versions() -> dict:
     from vibro import __version__
 

@@ -29,7 +29,7 @@ import mujoco
 import numpy as np
 
 from vibro.analysis import periodic
-from vibro.analysis.summary import exciter_axis, summarize
+from vibro.analysis.summary import exciter_axis, summarize, value_at
 from vibro.calibration.measured import Measurement, check_signal
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
@@ -132,6 +132,7 @@ class Experiment:
             duration += sim.dt   # the record's steps start at t = 0: one more covers its last sample
         record = sim.run(duration, watch=(1, sensors) if sensors.wanted else None)
         times = record.time
+        summary = summarize(scene, record, axis) if any(s.channel.startswith("summary.") for s in self.signals) else {}
         out = {}
         for s in self.signals:
             channel = _channel_of(s.channel)
@@ -140,8 +141,7 @@ class Experiment:
             if self.measurement.kind == "record":
                 out[s.column] = np.interp(self.measurement.time + self.offset_s, times, values)
             elif s.channel.startswith("summary."):
-                out[s.column] = np.array([_dotted(summarize(scene, record, axis), s.channel[len("summary."):],
-                                                  s.column)])
+                out[s.column] = np.array([_figure(summary, s.channel[len("summary."):], s.column)])
             else:
                 field = s.channel.rpartition(".")[2]
                 decay = periodic.free_decay(values, sim.dt, cycles=10)
@@ -186,13 +186,12 @@ def _channel_of(channel: str) -> str | None:
     return channel
 
 
-def _dotted(summary: dict, path: str, column: str) -> float:
-    value = summary
-    for key in path.split("."):
-        if not isinstance(value, dict) or key not in value:
-            raise VibroError(f"--signal {column}=summary.{path}: the run's summary has no {key!r}")
-        value = value[key]
-    if not isinstance(value, (int, float)) or value is None:
+def _figure(summary: dict, path: str, column: str) -> float:
+    try:
+        value = value_at(summary, path)
+    except KeyError as missing:
+        raise VibroError(f"--signal {column}=summary.{path}: the run's summary has no {missing.args[0]!r}") from None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise VibroError(f"--signal {column}=summary.{path}: {value!r} is not a number")
     return float(value)
 

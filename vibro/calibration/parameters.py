@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from vibro.core import mjcf_values, params
-from vibro.core.scene import BUILTIN, apply_overrides, declared, read_spec
+from vibro.core.scene import BUILTIN, apply_overrides, declaration, declared, read_spec
 from vibro.errors import VibroError
 
 DEFAULT_RANGE = (0.2, 5.0)
@@ -103,18 +103,12 @@ def _expand(spec, name: str, text: str) -> list[str]:
 def _nominal(spec, classes: dict, path: Path, name: str, text: str) -> np.ndarray:
     """The scene's value of a --set name, as an array."""
     instance, _, field = name.partition(".")
-    where = f"--fit {text}: {path}"
     if instance == mjcf_values.NAMESPACE:
-        return np.atleast_1d(mjcf_values.get_from_spec(spec, field, where))
-    table = BUILTIN.get(instance) or (classes[instance].PARAMS if instance in classes else None)
-    if table is None:
-        known = sorted(set(classes) | set(BUILTIN) | {mjcf_values.NAMESPACE})
-        raise VibroError(f"{where} has no {instance!r}; it has: {', '.join(known)}")
-    param = next((p for p in table if p.name == field), None)
-    if param is None:
-        raise VibroError(f"{where}: {instance!r} has no parameter {field!r}; known: {', '.join(p.name for p in table)}")
+        return np.atleast_1d(mjcf_values.get_from_spec(spec, field, f"--fit {text}: {path}"))
+    param = declaration(classes, instance, field, f"--fit {text}", path)
     if param.is_text:
-        raise VibroError(f"{where}: {name} is a text parameter ({param.doc}); only numbers are fitted")
+        raise VibroError(f"--fit {text}: {name} is a text parameter ({param.doc}); only numbers are fitted")
+    table = BUILTIN.get(instance) or classes[instance].PARAMS
     value = params.resolve(spec, instance, table, str(path))[field]
     return np.atleast_1d(np.asarray(value, dtype=float))
 

@@ -133,6 +133,23 @@ def _check_namespaces(spec: mujoco.MjSpec, path: Path, classes: dict) -> None:
             )
 
 
+def declaration(classes: dict, instance: str, name: str, where: str, path: Path) -> Param:
+    """The declaration of ``instance.name`` (a force model's parameter or vibro's own, sim.*,
+    machine.*, exposure.*), or a SceneError naming what the scene has."""
+    if instance in BUILTIN:
+        table = BUILTIN[instance]
+    elif instance in classes:
+        table = classes[instance].PARAMS
+    else:
+        known = sorted(set(classes) | set(BUILTIN))
+        raise SceneError(f"{where}: {path} has no {instance!r}; it has: {', '.join(known)}")
+    param = next((p for p in table if p.name == name), None)
+    if param is None:
+        raise SceneError(f"{where}: {instance!r} in {path} has no parameter {name!r}; "
+                         f"known: {', '.join(p.name for p in table)}")
+    return param
+
+
 def apply_overrides(spec: mujoco.MjSpec, path: Path, classes: dict, assignments: list[str]) -> dict[str, str]:
     """Write ``--set NAME=VALUE`` assignments into the spec, checking each against the declarations."""
     applied = {}
@@ -142,19 +159,7 @@ def apply_overrides(spec: mujoco.MjSpec, path: Path, classes: dict, assignments:
             mjcf_values.set_in_spec(spec, name, value, f"--set {text}: {path}")
             applied[f"{instance}.{name}"] = value
             continue
-        if instance in BUILTIN:
-            table = BUILTIN[instance]
-        elif instance in classes:
-            table = classes[instance].PARAMS
-        else:
-            known = sorted(set(classes) | set(BUILTIN))
-            raise SceneError(f"--set {text}: {path} has no {instance!r}; it has: {', '.join(known)}")
-        param = next((p for p in table if p.name == name), None)
-        if param is None:
-            raise SceneError(
-                f"--set {text}: {instance!r} in {path} has no parameter {name!r}; "
-                f"known: {', '.join(p.name for p in table)}"
-            )
+        param = declaration(classes, instance, name, f"--set {text}", path)
         params.write(spec, instance, param, param.check(value, f"--set {text}"))
         applied[f"{instance}.{name}"] = value
     return applied

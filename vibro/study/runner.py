@@ -3,7 +3,6 @@ finishes, the tables and plots at the end (and, if stopped, of what was done).""
 
 from __future__ import annotations
 
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -70,7 +69,3 @@ def _bar(total: int, done: int, progress: bool):
     from tqdm import tqdm
 
     return tqdm(total=total, initial=done, unit="run", desc="study", smoothing=0.1)
-
-
-def clean(folder: Path) -> None:   # for tests and benchmarks: a fresh study folder
-    shutil.rmtree(folder, ignore_errors=True)

@@ -24,7 +24,7 @@ def run_point(study_text: str, study_path: str, params: dict, seed: int | None, 
         summary = _simulate(study, params, seed, Path(out_dir), row["key"])
         row["steady_state"] = summary.get("steady_state")
         for name in study.collect:
-            row[name] = _dotted(summary, name)
+            row[name] = _collected(summary, name)
         if summary.get("diverged"):
             row["error"] = f"diverged: {summary['diverged']}"
     except Exception as exc:   # a point that fails is recorded, the others go on
@@ -61,12 +61,14 @@ def _simulate(study, params: dict, seed: int | None, out_dir: Path, key: str) ->
     return summary
 
 
-def _dotted(summary: dict, name: str):
-    value = summary
-    for part in name.split("."):
-        if not isinstance(value, dict) or part not in value:
-            return None
-        value = value[part]
+def _collected(summary: dict, name: str):
+    """A collected key's value: None where the summary lacks it, JSON text for a list or table."""
+    from vibro.analysis.summary import value_at
+
+    try:
+        value = value_at(summary, name)
+    except KeyError:
+        return None
     return value if isinstance(value, (int, float, bool, str)) or value is None else json.dumps(value, default=_plain)
 
 

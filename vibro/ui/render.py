@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from vibro.errors import VibroError
+from vibro.ui.rerun_log import is_particle, scaled_rotation
 
 MAX_SIZE = 4096   # pixels, either side
 
@@ -75,7 +76,7 @@ class View:
         self.shift = shift
         self.rest = None
         self.shown = None
-        particle = np.array([(model.body(b).name or "").startswith("load/") for b in range(model.nbody)])
+        particle = np.array([is_particle(model, b) for b in range(model.nbody)])
         self._particle_geom = particle[model.geom_bodyid]
         self._with_trough = _subtree(model, self.trough) if self.trough > 0 else np.zeros(model.nbody, bool)
         self._scaled = _machine_joints(model, particle)
@@ -105,9 +106,9 @@ class View:
         for kind, adr in self._scaled:
             if kind == mujoco.mjtJoint.mjJNT_FREE:
                 shown.qpos[adr:adr + 3] = self.rest[adr:adr + 3] + f * (data.qpos[adr:adr + 3] - self.rest[adr:adr + 3])
-                _scaled_rotation(shown.qpos[adr + 3:adr + 7], self.rest[adr + 3:adr + 7], data.qpos[adr + 3:adr + 7], f)
+                shown.qpos[adr + 3:adr + 7] = scaled_rotation(self.rest[adr + 3:adr + 7], data.qpos[adr + 3:adr + 7], f)
             elif kind == mujoco.mjtJoint.mjJNT_BALL:
-                _scaled_rotation(shown.qpos[adr:adr + 4], self.rest[adr:adr + 4], data.qpos[adr:adr + 4], f)
+                shown.qpos[adr:adr + 4] = scaled_rotation(self.rest[adr:adr + 4], data.qpos[adr:adr + 4], f)
             else:
                 shown.qpos[adr] = self.rest[adr] + f * (data.qpos[adr] - self.rest[adr])
         for step in (mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_camlight, mujoco.mj_tendon):
@@ -134,14 +135,6 @@ class View:
             if carried:
                 g.pos[:] = target + rotation @ (g.pos - origin)
                 g.mat[:] = rotation @ g.mat
-
-
-def _scaled_rotation(out: np.ndarray, rest: np.ndarray, now: np.ndarray, factor: float) -> None:
-    """out = rest * exp(factor * log(rest^-1 now)) (wxyz quaternions)."""
-    rotvec = np.zeros(3)
-    mujoco.mju_subQuat(rotvec, np.asarray(now, float), np.asarray(rest, float))
-    out[:] = rest
-    mujoco.mju_quatIntegrate(out, rotvec, factor)
 
 
 def _machine_joints(model: mujoco.MjModel, particle: np.ndarray) -> list[tuple[int, int]]:
@@ -202,7 +195,7 @@ def _machine_bounds(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndar
     keep = [g for g in range(model.ngeom)
             if model.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE and model.geom_rgba[g, 3] > 0
             and model.geom_group[g] < 3
-            and not (model.body(model.geom_bodyid[g]).name or "").startswith("load/")]
+            and not is_particle(model, int(model.geom_bodyid[g]))]
     if not keep:
         return np.array(model.stat.center), float(model.stat.extent)
     radius = model.geom_rbound[keep][:, None]

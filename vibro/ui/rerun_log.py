@@ -449,12 +449,18 @@ def exaggerated_rotation(quat: np.ndarray, factor: float) -> np.ndarray:
     if factor == 1 or len(quat) == 0:
         return quat
     out = np.array(quat, dtype=float)
-    rotvec = np.zeros(3)
     for f in range(1, len(quat)):
         for b in range(quat.shape[1]):
-            mujoco.mju_subQuat(rotvec, quat[f, b], quat[0, b])  # quat[0] * exp(rotvec) = quat[f]
-            out[f, b] = quat[0, b]
-            mujoco.mju_quatIntegrate(out[f, b], rotvec, factor)
+            out[f, b] = scaled_rotation(quat[0, b], quat[f, b], factor)
+    return out
+
+
+def scaled_rotation(rest: np.ndarray, now: np.ndarray, factor: float) -> np.ndarray:
+    """rest * exp(factor * log(rest^-1 now)): the rotation from ``rest`` to ``now`` (wxyz) times ``factor``."""
+    rotvec = np.zeros(3)
+    mujoco.mju_subQuat(rotvec, np.asarray(now, dtype=float), np.asarray(rest, dtype=float))  # rest * exp(rotvec) = now
+    out = np.array(rest, dtype=float)
+    mujoco.mju_quatIntegrate(out, rotvec, factor)
     return out
 
 

@@ -74,16 +74,20 @@ def test_a_tumbling_dumbbell_keeps_its_angular_momentum_and_energy():
     assert later_energy == pytest.approx(energy, rel=1e-3)
 
 
-@pytest.mark.parametrize("gamma, e", [(0.5, 0.1), (0.8, 0.1), (2.0, 0.1)])
-def test_a_flat_grain_follows_the_material_point_theory(gamma, e):
+@pytest.mark.parametrize("gamma, e, youngs, timestep", [(0.5, 0.1, 1e7, 2e-5), (0.8, 0.1, 1e7, 2e-5),
+                                                       (2.0, 0.1, 1e7, 2e-5), (1.2, 0.1, 1e9, 3e-6)])
+def test_a_flat_grain_follows_the_material_point_theory(gamma, e, youngs, timestep):
     # reference: vibro.references.point_theory.simulate_point (mu = 0.5, beta = 30 deg, f = 50 Hz,
     # restitution e, Coulomb impulse at landing): a grain that cannot roll moves as the point
     # does; 5 % (the issue's) in sliding (Gamma 0.5, 0.8) and hopping (2.0). Near lift-off
-    # (Gamma 1.2) and at Gamma 3 it is 15 % and 7.5 % slow: docs/validation.md.
-    model, data, bed, spheres = engine_scene(TABLET)
+    # (Gamma 1.2) the theory's plate is rigid and the short flights start and end in the contact
+    # springs: at E = 1e7 Pa the grain is 15 % slow, at 1e8 7 %, at 1e9 Pa 2.7 % (this case).
+    # At Gamma 3 it stays 5-8 % slow at any stiffness: it lands on an edge and tips (6.6 deg on
+    # average, up to 18 deg; at Gamma 2 under 0.05 deg), so it is no longer a point: docs/validation.md.
+    model, data, bed, spheres = engine_scene(TABLET, timestep=timestep, youngs_modulus=youngs)
     bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
     bed.flag[:] = 3.0
-    mujoco.mj_step(model, data, nstep=15000)                          # settle 0.3 s
+    mujoco.mj_step(model, data, nstep=round(0.3 / timestep))         # settle 0.3 s
     amplitude = point_theory.amplitude_for_throw_number(gamma, F, BETA)
     omega = 2 * math.pi * F
     bed.frame_acceleration(amplitude=amplitude * omega**2 * np.array([math.cos(BETA), 0, math.sin(BETA)]),

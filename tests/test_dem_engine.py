@@ -280,10 +280,12 @@ def settled_bed(seed: int = 1, count: int = 80, half: float = 0.01, threads: int
     return model, data
 
 
-def test_state_carries_the_run_bit_for_bit():
+@pytest.mark.parametrize("threads", [1, 2])
+def test_state_carries_the_run_bit_for_bit(threads):
     # mj_getState / mj_setState with the full physics, and mj_copyData, continue the run
-    # exactly; an extra mj_forward between steps changes nothing
-    model, data = settled_bed()
+    # exactly; an extra mj_forward between steps changes nothing; with two threads too (their
+    # shares of the particles come from the state, not from when the restored run built its lists)
+    model, data = settled_bed(count=200, half=0.015, threads=threads) if threads > 1 else settled_bed()
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     saved = np.empty(mujoco.mj_stateSize(model, spec))
     mujoco.mj_getState(model, data, saved, spec)

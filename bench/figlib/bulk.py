@@ -183,16 +183,23 @@ def speed(ctx: Context):
     return fig
 
 
-@figure("repose", "Angle of repose of a slumped block of 2000 spheres on a plate against the rolling resistance "
-        "mu_r: vibro.dem against LIGGGHTS 3.8 from the same start (bench/peers).")
+@figure("repose", "Angle of repose and height of a heap of 2000 spheres poured onto a plate, against the rolling "
+        "resistance mu_r: vibro.dem against LIGGGHTS 3.8 with the same batches (bench/peers); lines through the "
+        "seeds' means, the seeds as points.")
 def repose(ctx: Context):
     runs = ctx.json("dem_repose.json")["runs"]
     fig, (left, right) = axes(ncols=2, figsize=(6.5, 3.6))
     mu_r = runs.column("rolling_friction")
+    levels = np.unique(mu_r)
     for ax, key, unit in ((left, "angle_deg", "angle of repose [deg]"), (right, "heap_height_mm", "heap height [mm]")):
-        reference_line(ax, mu_r, [r["liggghts"].num(key) for r in runs], f"{LIGGGHTS}, cdt rolling (bench/peers)",
-                       marker="*", ms=8)
-        vibro_line(ax, mu_r, [r["vibro"].num(key) for r in runs], "vibro.dem, cdt rolling", color=VIBRO_4, marker="D")
+        peer = np.array([r["liggghts"].num(key) for r in runs])
+        ours = np.array([r["vibro"].num(key) for r in runs])
+        reference_line(ax, levels, [peer[mu_r == m].mean() for m in levels],
+                       f"{LIGGGHTS}, cdt rolling (bench/peers)", marker="*", ms=8)
+        ax.plot(mu_r - 0.004, peer, ls="none", marker="*", ms=4, color=REFERENCE_2, zorder=3)
+        vibro_line(ax, levels, [ours[mu_r == m].mean() for m in levels], "vibro.dem, cdt rolling", color=VIBRO_4,
+                   marker="D")
+        ax.plot(mu_r + 0.004, ours, ls="none", marker="D", ms=3, color=VIBRO_4, alpha=0.5, zorder=3)
         labels(ax, "rolling resistance mu_r [-]", unit)
         ax.set_xlim(0.0, 0.4)
     legend(left, loc="upper left")

@@ -191,13 +191,13 @@ def config_number(model, instance: int, key: str, default: float) -> float:
 
 
 def wall_geoms(model, body: int) -> np.ndarray:
-    """The walls the engine sees on ``body``: its colliding boxes and planes (as dem_engine.c)."""
+    """The walls the engine sees on ``body``: its colliding boxes, planes and meshes (as dem_engine.c)."""
     import mujoco
 
+    kinds = (int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_PLANE), int(mujoco.mjtGeom.mjGEOM_MESH))
     start, count = model.body_geomadr[body], model.body_geomnum[body]
     return np.array([g for g in range(start, start + count)
-                     if (model.geom_contype[g] or model.geom_conaffinity[g])
-                     and int(model.geom_type[g]) in (int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_PLANE))],
+                     if (model.geom_contype[g] or model.geom_conaffinity[g]) and int(model.geom_type[g]) in kinds],
                     dtype=int)
 
 

@@ -32,6 +32,13 @@
 // moves the particles by symplectic Euler with those forces and commits the histories. Calling
 // `compute` twice (an extra mj_forward) changes nothing.
 //
+// Threads (config threads, OpenMP): each thread takes a consecutive range of particles of about
+// equal work, weighed from the state (each particle's contacts of the last step), and sums the
+// forces of its pairs (i in its range, j > i) into the step's arrays, those on a later thread's
+// particles into a buffer of its own that the owner adds after its own pairs; so a run repeats
+// bit for bit for a given thread count, restored from its state or not, and one thread adds in
+// the order of the list.
+//
 // Plugin state (mjData.plugin_state, so mj_copyData / mj_getState carry it), doubles:
 //   header[HEADER]  frame acceleration a0 + a1 sin(omega t + phase) [m/s^2], steps, counters
 //   wall_normal[nwall]  normal force on each wall geom, last compute [N]
@@ -98,6 +105,17 @@ typedef struct {
   double youngs, poisson, restitution, friction, rolling;
 } Material;
 
+// a mesh wall: its triangles in the geom's frame, and a grid of cells listing the triangles
+// whose bounding boxes reach into each
+typedef struct {
+  int nface;
+  double* tri;              // 9 per face: its three vertices
+  double* box;              // 6 per face: its bounding box, low and high corner
+  double lo[3], cell;       // the grid: its low corner and cell side
+  long dims[3];
+  int *start, *items;       // faces of each cell (CSR)
+} Mesh;
+
 typedef struct {
   // configuration
   int n, k;                 // particles, history slots per particle
@@ -117,9 +135,14 @@ typedef struct {
   float color[4];
   int cap_spring_only;
   int threads;                            // OpenMP threads of a step (results repeat for a given count)
-  double *thread_force, *thread_wall;     // the other threads' sums: (3 + 3 + 1) N and nwall each
+  double *thread_force, *thread_wall;     // sums on the later threads' particles: (3 + 3 + 1) N and nwall each
+  int* thread_touched;                    // the particles each of those sums touched (N each)
   int body;                 // body the plugin is attached to
-  int nwall, *wall;         // its colliding geoms (boxes and planes)
+  int nwall, *wall;         // its colliding geoms (boxes, planes and meshes)
+  int* face_base;           // per wall: the number of its first face (a box or plane is one face)
+  Mesh** mesh;              // per wall: its triangles (meshes only)
+  int have_mesh;
+  int *face_start, *face_items, face_cap;  // per particle: mesh faces near it at the last mask build
   // derived contact constants
   double pp_estar, pp_gstar, pp_beta, pw_estar, pw_gstar, pw_beta;
   // state layout (offsets into the instance's state)
@@ -134,6 +157,7 @@ typedef struct {
   int *nbr_start, *nbr;                   // CSR neighbour list (j > i)
   int nbr_cap;
   double *built_pos;                      // positions at the last build (3N)
+  double *packed;                         // this step's x, y, z, r per particle (4N; x NaN: parked)
   double *built_quat;                     // orientations at the last build (4N; clumps)
   double *mpos;                           // member centres this step (3 N nmem; clumps)
   double *coord;                          // cell coordinates of the last build (3N)
@@ -146,6 +170,9 @@ typedef struct {
   double gravity[3];                      // frame + MuJoCo gravity used by the last compute
   int computed;                           // a compute is waiting for its advance
 } Dem;
+
+static Mesh* build_mesh(const mjModel* m, int g, double cell);
+static int closest_on_triangle(const double* p, const double* a, const double* b, const double* c, double* out);
 
 // ---------------------------------------------------------------------------------------------
 // configuration
@@ -223,7 +250,7 @@ static int count_walls(const mjModel* m, int body, int* out) {
   for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; g++) {
     if (!(m->geom_contype[g] || m->geom_conaffinity[g])) continue;
     int type = m->geom_type[g];
-    if (type != mjGEOM_BOX && type != mjGEOM_PLANE) continue;
+    if (type != mjGEOM_BOX && type != mjGEOM_PLANE && type != mjGEOM_MESH) continue;
     if (out) out[count] = g;
     count++;
   }
@@ -301,6 +328,7 @@ static void release(Dem* s) {
   free(s->nbr_start);
   free(s->nbr);
   free(s->built_pos);
+  free(s->packed);
   free(s->built_quat);
   free(s->mpos);
   free(s->coord);
@@ -312,6 +340,19 @@ static void release(Dem* s) {
   free(s->p_along);
   free(s->p_height);
   free(s->thread_wall);
+  free(s->thread_touched);
+  for (int w = 0; s->mesh && w < s->nwall; w++) {
+    if (!s->mesh[w]) continue;
+    free(s->mesh[w]->tri);
+    free(s->mesh[w]->box);
+    free(s->mesh[w]->start);
+    free(s->mesh[w]->items);
+    free(s->mesh[w]);
+  }
+  free(s->mesh);
+  free(s->face_base);
+  free(s->face_start);
+  free(s->face_items);
   free(s);
 }
 
@@ -323,6 +364,7 @@ static int allocate(Dem* s) {
   s->nbr_cap = 8 * n;
   s->nbr = zalloc((size_t)s->nbr_cap, sizeof(int));
   s->built_pos = zalloc(3 * (size_t)n, sizeof(double));
+  s->packed = zalloc(4 * (size_t)n, sizeof(double));
   s->built_quat = zalloc(4 * (size_t)n, sizeof(double));
   s->mpos = zalloc(3 * (size_t)n * s->nmem, sizeof(double));
   s->coord = zalloc(3 * (size_t)n, sizeof(double));
@@ -330,6 +372,7 @@ static int allocate(Dem* s) {
   s->cell_items = zalloc((size_t)n, sizeof(int));
   s->wall_mask = zalloc((size_t)n, sizeof(uint32_t));
   s->thread_force = zalloc(7 * (size_t)n * (s->threads - 1), sizeof(double));
+  s->thread_touched = zalloc((size_t)n * (s->threads - 1), sizeof(int));
   s->p_along = zalloc((size_t)n, sizeof(double));
   s->p_height = zalloc((size_t)n, sizeof(double));
   s->thread_wall = zalloc((size_t)(s->nwall ? s->nwall : 1) * s->threads, sizeof(double));
@@ -337,7 +380,7 @@ static int allocate(Dem* s) {
   s->cell_start = NULL;
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
-          s->built_pos && s->built_quat && s->mpos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force &&
+          s->built_pos && s->packed && s->built_quat && s->mpos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force && s->thread_touched &&
           s->thread_wall && s->p_along && s->p_height) ? 0 : -1;
 }
 
@@ -529,8 +572,32 @@ static Dem* configure(const mjModel* m, int instance) {
                 RAYLEIGH_SHARE * rayleigh, RAYLEIGH_SHARE, rayleigh);
     goto fail;
   }
+  s->face_base = zalloc((size_t)s->nwall, sizeof(int));
+  s->mesh = zalloc((size_t)s->nwall, sizeof(Mesh*));
+  if (!s->face_base || !s->mesh) goto fail;
+  for (int w = 0, faces = 0; w < s->nwall; w++) {
+    s->face_base[w] = faces;
+    if (m->geom_type[s->wall[w]] != mjGEOM_MESH) {
+      faces += 1;
+      continue;
+    }
+    double reach = s->radius * (1 + s->spread) * s->bound + s->skin;
+    s->mesh[w] = build_mesh(m, s->wall[w], 2 * reach);
+    if (!s->mesh[w]) {
+      mju_warning("%s: mesh geom %d of the walls has no triangles, or no memory for them", PLUGIN_NAME, s->wall[w]);
+      goto fail;
+    }
+    s->have_mesh = 1;
+    faces += s->mesh[w]->nface;
+  }
+  if (s->have_mesh && s->nwall > 32) {
+    mju_warning("%s: %d walls with a mesh among them: mesh walls need 32 walls at most", PLUGIN_NAME, s->nwall);
+    goto fail;
+  }
   layout(s, s->nwall);
   if (allocate(s)) goto fail;
+  s->face_start = zalloc((size_t)s->n + 1, sizeof(int));
+  if (!s->face_start) goto fail;
   return s;
 fail:
   release(s);
@@ -668,14 +735,25 @@ static double max_radius(const Dem* s, const double* radius, const double* flag)
   return r * s->bound;
 }
 
-// the largest squared displacement of the particles i0..i1 since the last build
+// the largest squared displacement of the particles i0..i1 since the last build (with a
+// list), and their centres and radii packed for the pair loop (one cache line a particle)
 static double displacement_range(const Dem* s, const double* restrict pos, const double* restrict flag,
                                  const double* restrict quat, const double* restrict radius, int i0, int i1) {
   const double* restrict built = s->built_pos;
-  const int clumps = s->offset_max > 0;
+  double* restrict packed = s->packed;
+  const int clumps = s->offset_max > 0, listed = s->have_list;
   double largest = 0;
   for (int i = i0; i < i1; i++) {
-    if (flag[i] == 0) continue;
+    double* x = packed + 4 * (size_t)i;
+    if (flag[i] == 0) {  // a parked particle is out of every distance test
+      x[0] = NAN;
+      continue;
+    }
+    x[0] = pos[3 * i];
+    x[1] = pos[3 * i + 1];
+    x[2] = pos[3 * i + 2];
+    x[3] = radius[i];
+    if (!listed) continue;
     double d[3] = {pos[3 * i] - built[3 * i], pos[3 * i + 1] - built[3 * i + 1], pos[3 * i + 2] - built[3 * i + 2]};
     min_image(s, d);
     double moved = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -688,10 +766,10 @@ static double displacement_range(const Dem* s, const double* restrict pos, const
   return largest;
 }
 
-// the largest displacement of an active particle since the last build (infinite: no list)
+// the largest displacement of an active particle since the last build (infinite: no list);
+// packs the particles for this step's pair loop
 static double largest_displacement(const Dem* s, const double* pos, const double* flag, const double* quat,
                                    const double* radius) {
-  if (!s->have_list) return INFINITY;
   int n = s->n, threads = s->threads;
   double largest = 0;
   if (threads == 1) {
@@ -706,7 +784,7 @@ static double largest_displacement(const Dem* s, const double* pos, const double
       if (part > largest) largest = part;
     }
   }
-  return sqrt(largest);
+  return s->have_list ? sqrt(largest) : INFINITY;
 }
 
 // how far the body's walls may have moved since their masks were built, near any particle
@@ -917,7 +995,7 @@ static Law make_law(double estar, double gstar, double beta, double friction, do
 // velocity of i's surface against the partner's at the contact vrel, relative angular velocity
 // wrel, effective radius and mass). shear: the contact's elastic tangential displacement, in
 // and out. Returns the normal force (signed); writes the force on i and the rolling torque on i.
-static double contact(const Law* law, double dt, const double* n, double dn, const double* vrel,
+static inline __attribute__((always_inline)) double contact(const Law* law, double dt, const double* n, double dn, const double* vrel,
                       const double* wrel, double reff, double meff, double* shear, double* force,
                       double* rolling_torque) {
   // LIGGGHTS: Sn = 2 E* sqrt(R dn), St = 8 G* sqrt(R dn), kn = 4/3 E* sqrt(R dn), kt = St,
@@ -1009,11 +1087,13 @@ static inline int wall_distance(const mjModel* m, const mjData* d, int g, const 
     if (z >= reach) return 0;
     nl[2] = 1;
     *distance = z;
-  } else {
-    const double* h = m->geom_size + 3 * g;
+  } else {  // a box, or a mesh's bounding box in its frame (centre, half sizes: geom_aabb)
+    int box = m->geom_type[g] == mjGEOM_BOX;
+    const double* h = box ? m->geom_size + 3 * g : m->geom_aabb + 6 * g + 3;
+    const double* centre = m->geom_aabb + 6 * g;
     double local[3], diff[3], dist2 = 0;
     for (int a = 0; a < 3; a++) {
-      local[a] = R[a] * r[0] + R[3 + a] * r[1] + R[6 + a] * r[2];
+      local[a] = R[a] * r[0] + R[3 + a] * r[1] + R[6 + a] * r[2] - (box ? 0 : centre[a]);
       double out = fabs(local[a]) - h[a];
       if (out >= reach) return 0;
       diff[a] = out > 0 ? (local[a] > 0 ? out : -out) : 0;
@@ -1042,6 +1122,167 @@ static inline int wall_distance(const mjModel* m, const mjData* d, int g, const 
   return 1;
 }
 
+// the triangles of mesh geom g in its frame, binned on a grid of cells of side about `cell`
+static Mesh* build_mesh(const mjModel* m, int g, double cell) {
+  int id = m->geom_dataid[g];
+  if (id < 0) return NULL;
+  Mesh* me = calloc(1, sizeof(Mesh));
+  if (!me) return NULL;
+  int nface = m->mesh_facenum[id], fadr = m->mesh_faceadr[id], vadr = m->mesh_vertadr[id];
+  me->tri = malloc(sizeof(double) * 9 * (nface ? nface : 1));
+  me->box = malloc(sizeof(double) * 6 * (nface ? nface : 1));
+  if (!me->tri || !me->box) goto fail;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int f = 0; f < nface; f++) {
+    double* v = me->tri + 9 * me->nface;
+    for (int k = 0; k < 3; k++) {
+      int vert = m->mesh_face[3 * (fadr + f) + k];
+      for (int a = 0; a < 3; a++) v[3 * k + a] = m->mesh_vert[3 * (vadr + vert) + a];
+    }
+    double ab[3] = {v[3] - v[0], v[4] - v[1], v[5] - v[2]}, ac[3] = {v[6] - v[0], v[7] - v[1], v[8] - v[2]}, n[3];
+    cross3(n, ab, ac);
+    if (!(dot3(n, n) > 0)) continue;  // no area: no contact
+    double* b = me->box + 6 * me->nface;
+    for (int a = 0; a < 3; a++) {
+      b[a] = fmin(v[a], fmin(v[3 + a], v[6 + a]));
+      b[3 + a] = fmax(v[a], fmax(v[3 + a], v[6 + a]));
+      lo[a] = fmin(lo[a], b[a]);
+      hi[a] = fmax(hi[a], b[3 + a]);
+    }
+    me->nface++;
+  }
+  if (!me->nface) return me;
+  long total;
+  for (;;) {
+    total = 1;
+    for (int a = 0; a < 3; a++) {
+      me->dims[a] = (long)floor((hi[a] - lo[a]) / cell) + 1;
+      total *= me->dims[a];
+    }
+    if (total <= 4L * me->nface + 64) break;
+    cell *= 1.5;
+  }
+  memcpy(me->lo, lo, sizeof(lo));
+  me->cell = cell;
+  me->start = calloc(total + 1, sizeof(int));
+  if (!me->start) goto fail;
+  for (int pass = 0; pass < 2; pass++) {  // count the faces of each cell, then list them
+    int* cursor = pass ? malloc(sizeof(int) * total) : NULL;
+    if (pass && !cursor) goto fail;
+    if (pass) memcpy(cursor, me->start, sizeof(int) * total);
+    for (int f = 0; f < me->nface; f++) {
+      const double* b = me->box + 6 * f;
+      long c0[3], c1[3];
+      for (int a = 0; a < 3; a++) {
+        c0[a] = (long)((b[a] - lo[a]) / cell);
+        c1[a] = (long)((b[3 + a] - lo[a]) / cell);
+        if (c1[a] >= me->dims[a]) c1[a] = me->dims[a] - 1;
+      }
+      for (long z = c0[2]; z <= c1[2]; z++)
+        for (long y = c0[1]; y <= c1[1]; y++)
+          for (long x = c0[0]; x <= c1[0]; x++) {
+            long id = (z * me->dims[1] + y) * me->dims[0] + x;
+            if (pass) me->items[cursor[id]++] = f;
+            else me->start[id + 1]++;
+          }
+    }
+    if (!pass) {
+      for (long id = 0; id < total; id++) me->start[id + 1] += me->start[id];
+      me->items = malloc(sizeof(int) * (me->start[total] ? me->start[total] : 1));
+      if (!me->items) goto fail;
+    }
+    free(cursor);
+  }
+  return me;
+fail:
+  free(me->tri);
+  free(me->box);
+  free(me->start);
+  free(me->items);
+  free(me);
+  return NULL;
+}
+
+// the faces of mesh `me` within `reach` of the point x (the geom's frame), ascending, written to
+// out (at most `room`); returns how many there are
+static int mesh_near(const Mesh* me, const double* x, double reach, int* out, int room) {
+  if (!me->nface) return 0;
+  long c0[3], c1[3];
+  for (int a = 0; a < 3; a++) {
+    double lo = (x[a] - reach - me->lo[a]) / me->cell, hi = (x[a] + reach - me->lo[a]) / me->cell;
+    if (hi < 0 || lo >= me->dims[a]) return 0;
+    c0[a] = lo < 0 ? 0 : (long)lo;
+    c1[a] = hi >= me->dims[a] ? me->dims[a] - 1 : (long)hi;
+  }
+  int count = 0;
+  for (long z = c0[2]; z <= c1[2]; z++)
+    for (long y = c0[1]; y <= c1[1]; y++)
+      for (long xc = c0[0]; xc <= c1[0]; xc++) {
+        long id = (z * me->dims[1] + y) * me->dims[0] + xc;
+        for (int q = me->start[id]; q < me->start[id + 1]; q++) {
+          int f = me->items[q];
+          const double* b = me->box + 6 * f;
+          if (x[0] < b[0] - reach || x[0] > b[3] + reach || x[1] < b[1] - reach || x[1] > b[4] + reach ||
+              x[2] < b[2] - reach || x[2] > b[5] + reach) {
+            continue;
+          }
+          const double* v = me->tri + 9 * (size_t)f;
+          double near[3];
+          closest_on_triangle(x, v, v + 3, v + 6, near);
+          double d[3] = {x[0] - near[0], x[1] - near[1], x[2] - near[2]};
+          if (dot3(d, d) >= reach * reach) continue;
+          int at = count < room ? count : room, dup = 0;
+          while (at > 0 && out[at - 1] >= f) {  // insert in order, once
+            if (out[at - 1] == f) {
+              dup = 1;
+              break;
+            }
+            at--;
+          }
+          if (dup) continue;
+          if (count < room) {
+            memmove(out + at + 1, out + at, sizeof(int) * (count - at));
+            out[at] = f;
+          }
+          count++;
+        }
+      }
+  return count;
+}
+
+// per particle, the faces of its mesh walls within radius + skin, ascending (global numbers)
+static int build_face_lists(Dem* s, const mjModel* m, const mjData* d, const double* pos, const double* radius,
+                            const double* flag) {
+  int near[256];
+  s->face_start[0] = 0;
+  for (int i = 0; i < s->n; i++) {
+    int at = s->face_start[i];
+    if (flag[i] != 0) {
+      for (uint32_t bits = s->wall_mask[i]; bits; bits &= bits - 1) {
+        int w = __builtin_ctz(bits);
+        if (!s->mesh[w]) continue;
+        int g = s->wall[w];
+        const double* gp = d->geom_xpos + 3 * g;
+        const double* R = d->geom_xmat + 9 * g;
+        double r[3] = {pos[3 * i] - gp[0], pos[3 * i + 1] - gp[1], pos[3 * i + 2] - gp[2]}, local[3];
+        for (int e = 0; e < 3; e++) local[e] = R[e] * r[0] + R[3 + e] * r[1] + R[6 + e] * r[2];
+        int found = mesh_near(s->mesh[w], local, radius[i] * s->bound + s->skin, near, 256);
+        if (found > 256) found = 256;  // the rest are farther than a sphere can touch at once
+        if (at + found > s->face_cap) {
+          int cap = 2 * (at + found) + 64;
+          int* grown = realloc(s->face_items, sizeof(int) * cap);
+          if (!grown) return -1;
+          s->face_items = grown;
+          s->face_cap = cap;
+        }
+        for (int q = 0; q < found; q++) s->face_items[at++] = s->face_base[w] + near[q];
+      }
+    }
+    s->face_start[i + 1] = at;
+  }
+  return 0;
+}
+
 // walls within radius + skin of each particle (only with at most 32 walls: else all are tested)
 static void build_wall_masks(Dem* s, const mjModel* m, const mjData* d, const double* pos, const double* radius,
                              const double* flag) {
@@ -1068,6 +1309,7 @@ static void build_wall_masks(Dem* s, const mjModel* m, const mjData* d, const do
   memcpy(s->wall_built_quat, d->xquat + 4 * s->body, sizeof(double) * 4);
   s->wall_extent = sqrt(extent) + s->skin;
   s->have_wall_mask = 1;
+  if (s->have_mesh && build_face_lists(s, m, d, pos, radius, flag)) s->have_wall_mask = 0;
 }
 
 typedef struct {
@@ -1086,6 +1328,11 @@ typedef struct {
   double overflow, max_overlap, contacts;
   double reaction[6];   // force and torque about the body's origin of the particles on the walls
   double* wall_normal;  // per wall
+  // a thread's pair sums on its own particles (below own_end) go to the step's arrays; on a
+  // later thread's, to `far` (force 3N, torque 3N, contacts N), listed in `touched`
+  int own_end, ntouched;
+  double* far;
+  int* touched;
 } Tally;
 
 // the contact of sphere a of particle i (centre ca, radius ra) with sphere b of particle j
@@ -1134,12 +1381,24 @@ static inline __attribute__((always_inline)) void pair_touch_body(
   cross3(tj, arm_j, f);
   for (int e = 0; e < 3; e++) {
     force[3 * i + e] += f[e];
-    force[3 * j + e] -= f[e];
     torque[3 * i + e] += ti[e] + tr[e];
-    torque[3 * j + e] -= tj[e] + tr[e];
   }
   touching[i] += 1;
-  touching[j] += 1;
+  if (__builtin_expect(j < tally->own_end, 1)) {
+    for (int e = 0; e < 3; e++) {
+      force[3 * j + e] -= f[e];
+      torque[3 * j + e] -= tj[e] + tr[e];
+    }
+    touching[j] += 1;
+  } else {  // a later thread's particle: into this thread's sums for it
+    double *far = tally->far, *far_torque = far + 3 * (size_t)s->n, *far_touching = far + 6 * (size_t)s->n;
+    if (far_touching[j] == 0) tally->touched[tally->ntouched++] = j;
+    for (int e = 0; e < 3; e++) {
+      far[3 * j + e] -= f[e];
+      far_torque[3 * j + e] -= tj[e] + tr[e];
+    }
+    far_touching[j] += 1;
+  }
   tally->contacts += 1;
   double rel = dn / (ra < rb ? ra : rb);
   if (rel > tally->max_overlap) tally->max_overlap = rel;
@@ -1168,19 +1427,24 @@ static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, dou
   const double *restrict pos = c->pos, *restrict radius = c->radius, *restrict flag = c->flag;
   const int *restrict start = s->nbr_start, *restrict nbr = s->nbr;
   const int nm = s->nmem, spheres = s->nmem == 1 && s->offset_max == 0, periodic = s->periodic;
+  const double* restrict packed = s->packed;
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
     const double xi0 = pos[3 * i], xi1 = pos[3 * i + 1], xi2 = pos[3 * i + 2], si = radius[i];
+    if (spheres) {  // a parked partner's NaN fails the test
+      for (int q = start[i], end = start[i + 1]; q < end; q++) {
+        int j = nbr[q];
+        const double* xj = packed + 4 * (size_t)j;
+        double dx[3] = {xi0 - xj[0], xi1 - xj[1], xi2 - xj[2]};
+        if (periodic) min_image(s, dx);
+        double dist2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2], reach = si + xj[3];
+        if (dist2 < reach * reach && dist2 > 0) pair_touch_sphere(c, i, j, dx, dist2, force, torque, touching, tally);
+      }
+      continue;
+    }
     for (int q = start[i], end = start[i + 1]; q < end; q++) {
       int j = nbr[q];
       if (flag[j] == 0) continue;
-      if (spheres) {
-        double dx[3] = {xi0 - pos[3 * j], xi1 - pos[3 * j + 1], xi2 - pos[3 * j + 2]};
-        if (periodic) min_image(s, dx);
-        double dist2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2], reach = si + radius[j];
-        if (dist2 < reach * reach && dist2 > 0) pair_touch_sphere(c, i, j, dx, dist2, force, torque, touching, tally);
-        continue;
-      }
       double sj = radius[j];
       for (int a = 0; a < nm; a++) {
         const double* ca = s->mpos + 3 * ((size_t)nm * i + a);
@@ -1199,58 +1463,187 @@ static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, dou
   }
 }
 
-// the contacts of particle i's spheres with wall w (the walls move with the body)
-static inline __attribute__((always_inline)) void wall_touch(
-    const Pass* c, int i, int w, double* restrict force, double* restrict torque, double* restrict touching,
-    Tally* tally, const int nm, const int spheres) {
+// a contact of sphere a of particle i (centre ca, radius ra) with wall w at `distance` along the
+// normal `nrm` (from the wall to ca, unit); `face`: which of the wall's faces (0 for a box or plane)
+static inline __attribute__((always_inline)) void wall_contact(
+    const Pass* c, int i, int w, int face, int a, const double* ca, double ra, const double* nrm, double distance,
+    double* restrict force, double* restrict torque, double* restrict touching, Tally* tally, const int nm,
+    const int spheres) {
   const Dem* s = c->s;
   const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
                *restrict radius = c->radius, *restrict flag = c->flag;
   const double *bvel = c->body_vel, *bx = c->body_pos;
   const double* xi = pos + 3 * i;
   double si = radius[i];
+  double dn = ra - distance;
+  if (dn <= 0) return;
+  double point[3] = {ca[0] - distance * nrm[0], ca[1] - distance * nrm[1], ca[2] - distance * nrm[2]};
+  double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
+  double arm_i[3], wall_v[3], wi[3];
+  for (int e = 0; e < 3; e++) arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
+  cross3(wall_v, bvel, arm);
+  cross3(wi, omega + 3 * i, arm_i);
+  double vrel[3], wrel[3];
+  for (int e = 0; e < 3; e++) {
+    vrel[e] = vel[3 * i + e] + wi[e] - (bvel[3 + e] + wall_v[e]);
+    wrel[e] = omega[3 * i + e] - bvel[e];
+  }
+  double shear[3] = {0, 0, 0};
+  double key = -2.0 - ((double)(s->face_base[w] + face) * nm + a);
+  const double* old = flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
+  if (old) memcpy(shear, old, sizeof(shear));
+  double f[3], tr[3];
+  double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mass_of(s, si), shear, f, tr);
+  tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, key, shear);
+  double ti[3];
+  cross3(ti, arm_i, f);
+  for (int e = 0; e < 3; e++) {
+    force[3 * i + e] += f[e];
+    torque[3 * i + e] += ti[e] + tr[e];
+  }
+  // the reaction on the wall: -f at the contact point, and -tr
+  double t[3];
+  cross3(t, arm, f);
+  for (int e = 0; e < 3; e++) {
+    tally->reaction[e] -= f[e];
+    tally->reaction[3 + e] -= t[e] + tr[e];
+  }
+  tally->wall_normal[w] += fn;
+  touching[i] += 1;
+  tally->contacts += 1;
+  if (dn / ra > tally->max_overlap) tally->max_overlap = dn / ra;
+}
+
+// the contacts of particle i's spheres with box or plane wall w (the walls move with the body)
+static inline __attribute__((always_inline)) void wall_touch(
+    const Pass* c, int i, int w, double* restrict force, double* restrict torque, double* restrict touching,
+    Tally* tally, const int nm, const int spheres) {
+  const Dem* s = c->s;
+  const double* xi = c->pos + 3 * i;
+  double si = c->radius[i];
   for (int a = 0; a < nm; a++) {
     const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
     double ra = spheres ? si : si * s->mem[a][3];
     double nrm[3], distance;
     if (!wall_distance(c->m, c->d, s->wall[w], ca, ra, nrm, &distance)) continue;
-    double dn = ra - distance;
-    if (dn <= 0) continue;
-    double point[3] = {ca[0] - distance * nrm[0], ca[1] - distance * nrm[1], ca[2] - distance * nrm[2]};
-    double arm[3] = {point[0] - bx[0], point[1] - bx[1], point[2] - bx[2]};
-    double arm_i[3], wall_v[3], wi[3];
-    for (int e = 0; e < 3; e++) arm_i[e] = spheres ? -ra * nrm[e] : ca[e] - ra * nrm[e] - xi[e];
-    cross3(wall_v, bvel, arm);
-    cross3(wi, omega + 3 * i, arm_i);
-    double vrel[3], wrel[3];
-    for (int e = 0; e < 3; e++) {
-      vrel[e] = vel[3 * i + e] + wi[e] - (bvel[3 + e] + wall_v[e]);
-      wrel[e] = omega[3 * i + e] - bvel[e];
+    wall_contact(c, i, w, 0, a, ca, ra, nrm, distance, force, torque, touching, tally, nm, spheres);
+  }
+}
+
+// the closest point `out` of triangle (a, b, c) to p; returns where it lies: 0 inside the face,
+// 1 on an edge, 2 at a corner (Ericson, Real-Time Collision Detection, section 5.1.5)
+static int closest_on_triangle(const double* p, const double* a, const double* b, const double* c, double* out) {
+  double ab[3], ac[3], ap[3], bp[3], cp[3];
+  for (int e = 0; e < 3; e++) {
+    ab[e] = b[e] - a[e];
+    ac[e] = c[e] - a[e];
+    ap[e] = p[e] - a[e];
+    bp[e] = p[e] - b[e];
+    cp[e] = p[e] - c[e];
+  }
+  double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+  if (d1 <= 0 && d2 <= 0) {
+    memcpy(out, a, sizeof(double) * 3);
+    return 2;
+  }
+  double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+  if (d3 >= 0 && d4 <= d3) {
+    memcpy(out, b, sizeof(double) * 3);
+    return 2;
+  }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    for (int e = 0; e < 3; e++) out[e] = a[e] + v * ab[e];
+    return 1;
+  }
+  double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+  if (d6 >= 0 && d5 <= d6) {
+    memcpy(out, c, sizeof(double) * 3);
+    return 2;
+  }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double v = d2 / (d2 - d6);
+    for (int e = 0; e < 3; e++) out[e] = a[e] + v * ac[e];
+    return 1;
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    double v = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    for (int e = 0; e < 3; e++) out[e] = b[e] + v * (c[e] - b[e]);
+    return 1;
+  }
+  double scale = 1 / (va + vb + vc), v = vb * scale, u = vc * scale;
+  for (int e = 0; e < 3; e++) out[e] = a[e] + ab[e] * v + ac[e] * u;
+  return 0;
+}
+
+#define MESH_TOUCHES 16  // contacts of one sphere with one mesh, at most
+
+// the contacts of particle i's spheres with mesh wall w: its triangles near the particle at the
+// last mask build, two-sided. A sphere touching a face's inside takes no edge or corner
+// contacts of that mesh (on a flat or concave part they are the neighbours' of that face), and
+// touches a shared edge or corner once.
+static inline __attribute__((always_inline)) void mesh_touch(
+    const Pass* c, int i, int w, double* restrict force, double* restrict torque, double* restrict touching,
+    Tally* tally, const int nm, const int spheres) {
+  const Dem* s = c->s;
+  const Mesh* me = s->mesh[w];
+  int g = s->wall[w], base = s->face_base[w];
+  const double* gp = c->d->geom_xpos + 3 * g;
+  const double* R = c->d->geom_xmat + 9 * g;  // columns: the geom's axes in the world
+  const int *first = s->face_items + s->face_start[i], *last = s->face_items + s->face_start[i + 1];
+  while (first < last && *first < base) first++;
+  const double* xi = c->pos + 3 * i;
+  double si = c->radius[i];
+  for (int a = 0; a < nm; a++) {
+    const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
+    double ra = spheres ? si : si * s->mem[a][3];
+    double r[3] = {ca[0] - gp[0], ca[1] - gp[1], ca[2] - gp[2]}, local[3];
+    for (int e = 0; e < 3; e++) local[e] = R[e] * r[0] + R[3 + e] * r[1] + R[6 + e] * r[2];
+    int found = 0, on_face = 0, face[MESH_TOUCHES], where[MESH_TOUCHES];
+    double point[MESH_TOUCHES][3], dist2[MESH_TOUCHES];
+    for (const int* q = first; q < last && *q < base + me->nface; q++) {
+      int t = *q - base;
+      const double* v = me->tri + 9 * (size_t)t;
+      double near[3];
+      int kind = closest_on_triangle(local, v, v + 3, v + 6, near);
+      double d[3] = {local[0] - near[0], local[1] - near[1], local[2] - near[2]}, d2 = dot3(d, d);
+      if (d2 >= ra * ra) continue;
+      if (found == MESH_TOUCHES) {
+        tally->overflow += 1;
+        break;
+      }
+      face[found] = t;
+      where[found] = kind;
+      dist2[found] = d2;
+      memcpy(point[found], near, sizeof(near));
+      on_face |= kind == 0;
+      found++;
     }
-    double shear[3] = {0, 0, 0};
-    double key = -2.0 - ((double)w * nm + a);
-    const double* old = flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
-    if (old) memcpy(shear, old, sizeof(shear));
-    double f[3], tr[3];
-    double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mass_of(s, si), shear, f, tr);
-    tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, key, shear);
-    double ti[3];
-    cross3(ti, arm_i, f);
-    for (int e = 0; e < 3; e++) {
-      force[3 * i + e] += f[e];
-      torque[3 * i + e] += ti[e] + tr[e];
+    for (int k = 0; k < found; k++) {
+      if (on_face && where[k] != 0) continue;
+      int seen = 0;
+      for (int u = 0; u < k && !seen; u++) {
+        double e0 = point[u][0] - point[k][0], e1 = point[u][1] - point[k][1], e2 = point[u][2] - point[k][2];
+        seen = (!on_face || where[u] == 0) && e0 * e0 + e1 * e1 + e2 * e2 <= 1e-24 * ra * ra;
+      }
+      if (seen) continue;  // an edge or corner of two faces: one contact
+      double dist = sqrt(dist2[k]), nl[3];
+      if (dist > 0) {
+        for (int e = 0; e < 3; e++) nl[e] = (local[e] - point[k][e]) / dist;
+      } else {  // the centre on the surface: the face's normal
+        const double* v = me->tri + 9 * (size_t)face[k];
+        double ab[3] = {v[3] - v[0], v[4] - v[1], v[5] - v[2]}, ac[3] = {v[6] - v[0], v[7] - v[1], v[8] - v[2]};
+        cross3(nl, ab, ac);
+        double len = sqrt(dot3(nl, nl));
+        for (int e = 0; e < 3; e++) nl[e] /= len;
+      }
+      double nrm[3];
+      for (int e = 0; e < 3; e++) nrm[e] = R[3 * e] * nl[0] + R[3 * e + 1] * nl[1] + R[3 * e + 2] * nl[2];
+      wall_contact(c, i, w, face[k], a, ca, ra, nrm, dist, force, torque, touching, tally, nm, spheres);
     }
-    // the reaction on the wall: -f at the contact point, and -tr
-    double t[3];
-    cross3(t, arm, f);
-    for (int e = 0; e < 3; e++) {
-      tally->reaction[e] -= f[e];
-      tally->reaction[3 + e] -= t[e] + tr[e];
-    }
-    tally->wall_normal[w] += fn;
-    touching[i] += 1;
-    tally->contacts += 1;
-    if (dn / ra > tally->max_overlap) tally->max_overlap = dn / ra;
   }
 }
 
@@ -1265,7 +1658,12 @@ static inline __attribute__((always_inline)) void wall_members(
     if (flag[i] == 0) continue;
     if (c->use_masks) {
       for (uint32_t bits = s->wall_mask[i]; bits; bits &= bits - 1) {
-        wall_touch(c, i, __builtin_ctz(bits), force, torque, touching, tally, nm, spheres);
+        int w = __builtin_ctz(bits);
+        if (s->have_mesh && s->mesh[w]) {
+          mesh_touch(c, i, w, force, torque, touching, tally, nm, spheres);
+        } else {
+          wall_touch(c, i, w, force, torque, touching, tally, nm, spheres);
+        }
       }
     } else {
       for (int w = 0; w < s->nwall; w++) wall_touch(c, i, w, force, torque, touching, tally, nm, spheres);
@@ -1351,39 +1749,58 @@ static void count(Dem* s, mjtNum* state) {
   state[H_P_FLIGHT] += flight;
 }
 
-// one thread's share of a step: its particles' pair contacts, the other threads' sums added to
-// its particles, then its particles' wall contacts
-static void step_share(Dem* s, const Pass* pass, double* contacts, Tally* tally, int t, int threads) {
+// The threads' shares of the particles: consecutive ranges of about equal work, weighed from
+// the state alone (each particle's contacts of the last step, its history count), so that a run
+// repeats bit for bit for a given thread count, restored or not.
+static void balance(const Dem* s, const double* flag, const double* count_old, int threads, int* split) {
   int n = s->n;
-  int i0 = (int)((long)n * t / threads), i1 = (int)((long)n * (t + 1) / threads);
-  // thread 0 sums into the step's own arrays, the others into theirs, added in thread order;
-  // the other threads' arrays are zero here (zero-allocated, and the reduction below clears
-  // what it adds), so only the step's own arrays are cleared
-  double* force = t ? s->thread_force + 7 * (size_t)n * (t - 1) : s->force;
-  double* torque = t ? force + 3 * (size_t)n : s->torque;
-  double* touching = t ? force + 6 * (size_t)n : contacts;
-  if (t == 0) {
-    memset(force, 0, sizeof(double) * 3 * n);
-    memset(torque, 0, sizeof(double) * 3 * n);
-    memset(touching, 0, sizeof(double) * n);
+  double total = 0;
+  for (int i = 0; i < n; i++) total += flag[i] == 0 ? 0.25 : 4 + count_old[i];
+  double sum = 0;
+  int t = 1;
+  split[0] = 0;
+  for (int i = 0; i < n && t < threads; i++) {
+    sum += flag[i] == 0 ? 0.25 : 4 + count_old[i];
+    while (t < threads && sum >= total * t / threads) split[t++] = i + 1;
   }
+  while (t <= threads) split[t++] = n;
+}
+
+// one thread's share of a step (its particles i0..i1): their pair contacts, then the earlier
+// threads' sums on them, then their wall contacts. Each particle's sum runs in the same order
+// whatever the timing: its own thread's pairs, the earlier threads' in thread order, its walls.
+static void step_share(Dem* s, const Pass* pass, double* contacts, double* count_new, Tally* tally, const int* split,
+                       int t, int threads) {
+  int n = s->n, i0 = split[t], i1 = split[t + 1];
+  memset(s->force + 3 * (size_t)i0, 0, sizeof(double) * 3 * (i1 - i0));
+  memset(s->torque + 3 * (size_t)i0, 0, sizeof(double) * 3 * (i1 - i0));
+  memset(contacts + i0, 0, sizeof(double) * (i1 - i0));
+  memset(count_new + i0, 0, sizeof(double) * (i1 - i0));
   tally[t].wall_normal = s->thread_wall + (size_t)s->nwall * t;
   memset(tally[t].wall_normal, 0, sizeof(double) * s->nwall);
-  pair_pass(pass, i0, i1, force, torque, touching, &tally[t]);
+  tally[t].own_end = i1;
+  tally[t].far = t < threads - 1 ? s->thread_force + 7 * (size_t)n * t : NULL;  // zero: the last reduction cleared it
+  tally[t].touched = t < threads - 1 ? s->thread_touched + (size_t)n * t : NULL;
+  tally[t].ntouched = 0;
+  pair_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
 #ifdef _OPENMP
+  if (threads > 1) {
 #pragma omp barrier
+  }
 #endif
-  for (int u = 1; u < threads; u++) {  // reduce the particles i0..i1 over the other threads' sums
-    double* other = s->thread_force + 7 * (size_t)n * (u - 1);
-    for (int i = i0; i < i1; i++) {
+  for (int u = 0; u < t; u++) {  // the earlier threads' sums on this thread's particles, cleared as taken
+    double* far = tally[u].far;
+    for (int q = 0; q < tally[u].ntouched; q++) {
+      int i = tally[u].touched[q];
+      if (i < i0 || i >= i1) continue;
       for (int a = 0; a < 3; a++) {
-        s->force[3 * i + a] += other[3 * i + a];
-        s->torque[3 * i + a] += other[3 * (size_t)n + 3 * i + a];
-        other[3 * i + a] = 0;
-        other[3 * (size_t)n + 3 * i + a] = 0;
+        s->force[3 * i + a] += far[3 * i + a];
+        s->torque[3 * i + a] += far[3 * (size_t)n + 3 * i + a];
+        far[3 * i + a] = 0;
+        far[3 * (size_t)n + 3 * i + a] = 0;
       }
-      contacts[i] += other[6 * (size_t)n + i];
-      other[6 * (size_t)n + i] = 0;
+      contacts[i] += far[6 * (size_t)n + i];
+      far[6 * (size_t)n + i] = 0;
     }
   }
   wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
@@ -1445,7 +1862,6 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
     build_wall_masks(s, m, d, pos, radius, flag);
   }
   memset(wall_normal, 0, sizeof(double) * s->nwall);
-  memset(count_new, 0, sizeof(double) * n);
   Pass pass = {s, m, d, dt, pos, vel, omega, radius, flag, count_old, slots_old, count_new, slots_new, use_masks,
                make_law(s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling,
                         s->cap_spring_only),
@@ -1454,15 +1870,16 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
                {0}, {0}};
   mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, pass.body_vel, 0);  // (angular, linear) at xpos, world axes
   memcpy(pass.body_pos, d->xpos + 3 * s->body, sizeof(double) * 3);
-  int threads = s->threads;
+  int threads = s->threads, split[MAX_THREADS + 1] = {0, n};
   Tally tally[MAX_THREADS];
   memset(tally, 0, sizeof(tally));
   if (threads == 1) {
-    step_share(s, &pass, contacts, tally, 0, 1);
+    step_share(s, &pass, contacts, count_new, tally, split, 0, 1);
   } else {
+    balance(s, flag, count_old, threads, split);
 #ifdef _OPENMP
 #pragma omp parallel num_threads(threads)
-    step_share(s, &pass, contacts, tally, omp_get_thread_num(), threads);
+    step_share(s, &pass, contacts, count_new, tally, split, omp_get_thread_num(), threads);
 #endif
   }
   double overflow = 0, max_overlap = 0, ncontact = 0;

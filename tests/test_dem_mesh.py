@@ -1,0 +1,145 @@
+"""Mesh walls in the native engine: a sphere rolling down, and sliding across, a floor of
+triangles; a closed mesh container that conserves momentum; a bed whose weight lies on a mesh
+trough's floor."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from vibro.plugins.load import dem
+
+R, E, NU, RHO, G = 0.002, 1e7, 0.3, 2500.0, 9.81
+
+
+def box_mesh(name: str, hx: float, hy: float, hz: float, inward: bool = False) -> str:
+    """A closed box of 12 triangles as an MJCF mesh asset (outward faces, or inward)."""
+    corners = [(x, y, z) for z in (-hz, hz) for y in (-hy, hy) for x in (-hx, hx)]
+    faces = [(0, 2, 1), (1, 2, 3), (4, 5, 6), (5, 7, 6), (0, 1, 4), (1, 5, 4),
+             (2, 6, 3), (3, 6, 7), (0, 4, 2), (2, 4, 6), (1, 3, 5), (3, 7, 5)]
+    if inward:
+        faces = [(a, c, b) for a, b, c in faces]
+    vertex = " ".join(f"{v:.9g}" for c in corners for v in c)
+    face = " ".join(str(i) for f in faces for i in f)
+    return f'<mesh name="{name}" vertex="{vertex}" face="{face}"/>'
+
+
+def trough_mesh(name: str, length: float, width: float, height: float) -> str:
+    """An open trough (floor and four walls, 10 triangles) as a shell mesh: x along, floor z = 0."""
+    l, w, h = length / 2, width / 2, height
+    corners = [(-l, -w, 0), (l, -w, 0), (l, w, 0), (-l, w, 0), (-l, -w, h), (l, -w, h), (l, w, h), (-l, w, h)]
+    faces = [(0, 1, 2), (0, 2, 3), (0, 4, 5), (0, 5, 1), (1, 5, 6), (1, 6, 2), (2, 6, 7), (2, 7, 3), (3, 7, 4), (3, 4, 0)]
+    vertex = " ".join(f"{v:.9g}" for c in corners for v in c)
+    face = " ".join(str(i) for f in faces for i in f)
+    return f'<mesh name="{name}" inertia="shell" vertex="{vertex}" face="{face}"/>'
+
+
+def model_with(count: int, assets: str, walls: str, config: dict | None = None, timestep: float = 2e-5,
+               gravity: str = f"0 0 {-G}", joint: str = "") -> mujoco.MjModel:
+    keys = {"radius": R, "youngs_modulus": E, "poisson": NU, "density": RHO, **(config or {})}
+    entries = "".join(f'<config key="{k}" value="{v}"/>' for k, v in keys.items())
+    return mujoco.MjModel.from_xml_string(f"""<mujoco><option timestep="{timestep}" integrator="Euler"
+        gravity="{gravity}"/><asset>{assets}</asset>
+      <extension><plugin plugin="vibro.dem"><instance name="load"><config key="count" value="{count}"/>{entries}
+      </instance></plugin></extension>
+      <worldbody><body name="trough">{joint}<plugin instance="load"/>{walls}</body></worldbody></mujoco>""")
+
+
+def test_a_sphere_rolls_down_a_mesh_incline_across_its_triangles():
+    # reference: rolling without slip for tan(alpha) <= 3.5 mu, a = 5/7 g sin(alpha) (rigid
+    # body, solid sphere); 1 %, as on a plane (test_dem_engine). The slab's top face is two
+    # triangles: the sphere's path crosses their shared diagonal, and it touches the mesh once
+    # at every step (no second contact from the neighbour face)
+    alpha = math.radians(10.0)
+    quat = f"{math.cos(alpha / 2)} 0 {math.sin(alpha / 2)} 0"        # +x runs downhill
+    model = model_with(1, box_mesh("slab", 0.1, 0.05, 0.005), f'<geom type="mesh" mesh="slab" quat="{quat}"/>',
+                       {"restitution": 0.1, "wall_restitution": 0.1, "friction": 0.5, "wall_friction": 0.5})
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    normal = np.array([math.sin(alpha), 0, math.cos(alpha)])
+    downhill = np.array([math.cos(alpha), 0, -math.sin(alpha)])
+    across = np.array([0.0, 1.0, 0.0])
+    bed.pos[0] = (0.005 + R * 0.9999) * normal - 0.05 * downhill + 0.01 * across   # the diagonal: at x = -0.02
+    times, travel, touches = [], [], []
+    for _ in range(int(0.3 / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+        times.append(data.time)
+        travel.append(float(bed.pos[0] @ downhill))
+        touches.append(float(bed.contacts[0]))
+    times, travel, touches = np.array(times), np.array(travel), np.array(touches)
+    late = times > 0.05
+    assert travel[-1] > -0.01                                  # it crossed the diagonal
+    assert np.all(touches[late] == 1)
+    acceleration = 2.0 * np.polyfit(times[late], travel[late], 2)[0]
+    assert acceleration == pytest.approx(5.0 / 7.0 * G * math.sin(alpha), rel=0.01)
+
+
+def test_a_frictionless_sphere_slides_across_a_mesh_floor_unchanged():
+    # reference: Newton's first law on a flat frictionless floor: the horizontal velocity stays
+    # what it was across the triangles' shared edge (1e-9 relative), and the sphere rests on it
+    model = model_with(1, box_mesh("floor", 0.05, 0.05, 0.005), '<geom type="mesh" mesh="floor" pos="0 0 -0.005"/>',
+                       {"restitution": 0.5, "wall_restitution": 0.5, "friction": 0.0, "wall_friction": 0.0})
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    bed.pos[0] = [-0.03, -0.02, R]                              # the diagonal runs from (-h, -h) to (h, h)
+    mujoco.mj_step(model, data, nstep=5000)                     # settle on the floor
+    bed.vel[0, :2] = [0.2, 0.05]
+    start = bed.vel[0].copy()
+    mujoco.mj_step(model, data, nstep=15000)                    # 0.3 s: 60 mm along x, 15 mm along y
+    assert bed.pos[0, 0] - bed.pos[0, 1] > 0.0                  # it crossed the diagonal x = y
+    assert np.abs(bed.vel[0, :2] - start[:2]).max() < 1e-9 * np.linalg.norm(start)
+    assert abs(bed.pos[0, 2] - R) < 0.01 * R
+
+
+def test_a_free_mesh_container_and_its_bed_conserve_momentum():
+    # reference: Newton's third law; every mesh contact's reaction goes onto the container (a
+    # free body, no gravity, spheres inside a closed box of triangles): total linear momentum
+    # constant to 1e-9 of the bed's
+    half = 0.015
+    model = model_with(40, box_mesh("box", half, half, half, inward=True), '<geom type="mesh" mesh="box"/>',
+                       {"restitution": 0.5, "friction": 0.5,
+                        "fill": f"{-0.8 * half} {-0.8 * half} {-0.8 * half} {0.8 * half} {0.8 * half} {0.8 * half}"},
+                       gravity="0 0 0", joint="<freejoint/>")
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    rng = np.random.default_rng(3)
+    bed.vel[:] = rng.normal(0, 0.2, bed.vel.shape)
+    trough = 1
+
+    def momentum():
+        mujoco.mj_subtreeVel(model, data)
+        return model.body_mass[trough] * data.subtree_linvel[trough] + bed.mass @ bed.vel
+
+    mujoco.mj_forward(model, data)
+    before = momentum()
+    scale = float(np.abs(bed.mass[:, None] * bed.vel).sum())
+    exchanged = 0.0
+    for _ in range(5000):
+        mujoco.mj_step(model, data)
+        exchanged = max(exchanged, float(np.linalg.norm(model.body_mass[trough] * data.qvel[:3])))
+    mujoco.mj_forward(model, data)
+    assert exchanged > 0.01 * scale                              # the walls were hit
+    assert np.abs(momentum() - before).max() < 1e-9 * scale
+    assert np.all(np.abs(bed.pos - data.xpos[trough]) < half)    # and nobody got out
+
+
+def test_a_bed_rests_with_its_weight_on_an_open_mesh_trough():
+    # reference: static equilibrium; a settled bed of 150 spheres in a trough of ten triangles
+    # (floor and four walls, one open shell mesh): the walls' normal forces carry its weight
+    # (1 %), and every sphere is inside
+    length, width = 0.04, 0.03
+    model = model_with(150, trough_mesh("trough", length, width, 0.03), '<geom type="mesh" mesh="trough"/>',
+                       {"restitution": 0.3, "friction": 0.5, "rolling_friction": 0.05, "wall_rolling_friction": 0.05,
+                        "fill": f"{-0.45 * length} {-0.45 * width} 0.003 {0.45 * length} {0.45 * width} 0.025"},
+                       timestep=5e-5)
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    mujoco.mj_step(model, data, nstep=20000)                    # 1 s
+    weight = float(bed.mass.sum()) * G
+    assert bed.value("wall_force")[2] == pytest.approx(-weight, rel=0.01)
+    assert float(np.sqrt((bed.vel**2).sum(1)).max()) < 0.01        # at rest
+    assert np.all(np.abs(bed.pos[:, 0]) < length / 2) and np.all(np.abs(bed.pos[:, 1]) < width / 2)
+    assert np.all(bed.pos[:, 2] > 0)

@@ -51,8 +51,9 @@ def model_with(count: int, assets: str, walls: str, config: dict | None = None, 
 def test_a_sphere_rolls_down_a_mesh_incline_across_its_triangles():
     # reference: rolling without slip for tan(alpha) <= 3.5 mu, a = 5/7 g sin(alpha) (rigid
     # body, solid sphere); 1 %, as on a plane (test_dem_engine). The slab's top face is two
-    # triangles: the sphere's path crosses their shared diagonal, and it touches the mesh once
-    # at every step (no second contact from the neighbour face)
+    # triangles: the sphere's path crosses both of the face's diagonals (whichever MuJoCo's
+    # mesh keeps as the shared edge), and it touches the mesh once at every step (no second
+    # contact from the neighbour face)
     alpha = math.radians(10.0)
     quat = f"{math.cos(alpha / 2)} 0 {math.sin(alpha / 2)} 0"        # +x runs downhill
     model = model_with(1, box_mesh("slab", 0.1, 0.05, 0.005), f'<geom type="mesh" mesh="slab" quat="{quat}"/>',
@@ -62,16 +63,16 @@ def test_a_sphere_rolls_down_a_mesh_incline_across_its_triangles():
     normal = np.array([math.sin(alpha), 0, math.cos(alpha)])
     downhill = np.array([math.cos(alpha), 0, -math.sin(alpha)])
     across = np.array([0.0, 1.0, 0.0])
-    bed.pos[0] = (0.005 + R * 0.9999) * normal - 0.05 * downhill + 0.01 * across   # the diagonal: at x = -0.02
+    bed.pos[0] = (0.005 + R * 0.9999) * normal - 0.06 * downhill + 0.01 * across   # diagonals at x = -+0.02
     times, travel, touches = [], [], []
-    for _ in range(int(0.3 / model.opt.timestep)):
+    for _ in range(int(0.4 / model.opt.timestep)):
         mujoco.mj_step(model, data)
         times.append(data.time)
         travel.append(float(bed.pos[0] @ downhill))
         touches.append(float(bed.contacts[0]))
     times, travel, touches = np.array(times), np.array(travel), np.array(touches)
     late = times > 0.05
-    assert travel[-1] > -0.01                                  # it crossed the diagonal
+    assert travel[late][0] < -0.02 and travel[-1] > 0.02       # it crossed both diagonals
     assert np.all(touches[late] == 1)
     acceleration = 2.0 * np.polyfit(times[late], travel[late], 2)[0]
     assert acceleration == pytest.approx(5.0 / 7.0 * G * math.sin(alpha), rel=0.01)
@@ -84,12 +85,13 @@ def test_a_frictionless_sphere_slides_across_a_mesh_floor_unchanged():
                        {"restitution": 0.5, "wall_restitution": 0.5, "friction": 0.0, "wall_friction": 0.0})
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)
-    bed.pos[0] = [-0.03, -0.02, R]                              # the diagonal runs from (-h, -h) to (h, h)
+    bed.pos[0] = [-0.03, -0.02, R]                              # the diagonals: x = y and x = -y
     mujoco.mj_step(model, data, nstep=5000)                     # settle on the floor
     bed.vel[0, :2] = [0.2, 0.05]
     start = bed.vel[0].copy()
     mujoco.mj_step(model, data, nstep=15000)                    # 0.3 s: 60 mm along x, 15 mm along y
-    assert bed.pos[0, 0] - bed.pos[0, 1] > 0.0                  # it crossed the diagonal x = y
+    x, y = bed.pos[0, :2]
+    assert x - y > 0 and x + y > 0                              # it crossed both diagonals (from x - y, x + y < 0)
     assert np.abs(bed.vel[0, :2] - start[:2]).max() < 1e-9 * np.linalg.norm(start)
     assert abs(bed.pos[0, 2] - R) < 0.01 * R
 
@@ -143,3 +145,28 @@ def test_a_bed_rests_with_its_weight_on_an_open_mesh_trough():
     assert float(np.sqrt((bed.vel**2).sum(1)).max()) < 0.01        # at rest
     assert np.all(np.abs(bed.pos[:, 0]) < length / 2) and np.all(np.abs(bed.pos[:, 1]) < width / 2)
     assert np.all(bed.pos[:, 2] > 0)
+
+
+def test_a_rolling_sphere_keeps_its_friction_from_one_triangle_to_the_next():
+    # reference: rolling without slip under a steady pull (a horizontal frame acceleration
+    # a = 0.3 g, below 3.5 mu g): the floor's friction on the sphere is 2/7 m a throughout (rigid
+    # body). Crossing the shared edge of the floor's two triangles, the contact moves on to the
+    # next face with its tangential spring; a fresh spring would drop the friction to nothing
+    # for a moment. 2 % at every step, after the landing
+    model = model_with(1, box_mesh("floor", 0.05, 0.05, 0.005), '<geom type="mesh" mesh="floor" pos="0 0 -0.005"/>',
+                       {"restitution": 0.5, "wall_restitution": 0.5, "friction": 0.5, "wall_friction": 0.5})
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    bed.pos[0] = [-0.03, -0.02, R]                              # the diagonals: x = y and x = -y
+    mujoco.mj_step(model, data, nstep=5000)                     # settle on the floor
+    pull = 0.3 * G
+    bed.frame_acceleration(constant=(pull, 0.0, 0.0))
+    mujoco.mj_step(model, data, nstep=1000)                     # the spring takes up the pull
+    friction = []
+    for _ in range(12000):                                      # 0.24 s: 60 mm along x
+        mujoco.mj_step(model, data)
+        friction.append(float(bed.value("wall_force")[0]))      # on the floor: +2/7 m a (the sphere's, backward)
+    x, y = bed.pos[0, :2]
+    assert x - y > 0 and x + y > 0                              # it crossed both diagonals
+    expected = 2.0 / 7.0 * float(bed.mass[0]) * pull
+    assert np.allclose(friction, expected, rtol=0.02)

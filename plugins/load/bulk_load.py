@@ -8,7 +8,7 @@ one of two engines (``engine``):
   the values mapped to MuJoCo by :mod:`vibro.plugins.load.contact_law`;
 - ``dem``: spheres in the native discrete-element engine ``vibro.dem`` (:mod:`vibro.plugins.load.dem`,
   Hertz-Mindlin as LIGGGHTS, with Young's modulus and Poisson's ratio), one plugin instance
-  attached to the trough body, whose boxes and planes are its walls;
+  attached to the trough body, whose boxes, planes and meshes are its walls;
 - ``auto`` (the default): ``dem`` for spheres and clumps on a trough whose walls are one body,
   else ``mujoco``.
 
@@ -175,7 +175,7 @@ class BulkLoad(ForceModel):
         self.cache_key = hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}".encode()).hexdigest()
 
     def _configure_engine(self, spec: mujoco.MjSpec, bottom, timestep: float) -> None:
-        """The native engine: one vibro.dem instance on the trough body (its boxes and planes are
+        """The native engine: one vibro.dem instance on the trough body (its boxes, planes and meshes are
         the walls), configured from the physical values; the poured positions and the radii go into
         its state at reset."""
         from vibro.plugins.load import dem

@@ -218,7 +218,7 @@ def engine(model, data, instance: int | None = None) -> Engine:
         instance=instance, n=n, walls=walls, density=config_number(model, instance, "density", 2500.0),
         pos=state[off[2]:off[3]].reshape(n, 3), quat=state[off[3]:off[4]].reshape(n, 4),
         vel=state[off[4]:off[5]].reshape(n, 3), omega=state[off[5]:off[6]].reshape(n, 3),
-        radius=state[off[6]:off[7]], flag=state[off[7]:off[8]], contacts=state[off[8]:off[9]],
+        radius=state[off[6]:off[7]], flag=state[off[7]:off[8]], contacts=state[off[8]:off[8] + n],
         wall_normal=state[off[1]:off[2]], header=state[:off[0]],
         along=state[off[16]:off[16] + n], travel=state[off[17]:off[17] + n], last_touch=state[off[18]:off[18] + n],
         rise=state[off[19]:off[19] + n], touch_height=state[off[20]:off[20] + n],

@@ -111,6 +111,7 @@ typedef struct {
   int nface;
   double* tri;              // 9 per face: its three vertices
   double* box;              // 6 per face: its bounding box, low and high corner
+  double* normal;           // 3 per face: its unit normal
   double lo[3], cell;       // the grid: its low corner and cell side
   long dims[3];
   int *start, *items;       // faces of each cell (CSR)
@@ -345,6 +346,7 @@ static void release(Dem* s) {
     if (!s->mesh[w]) continue;
     free(s->mesh[w]->tri);
     free(s->mesh[w]->box);
+    free(s->mesh[w]->normal);
     free(s->mesh[w]->start);
     free(s->mesh[w]->items);
     free(s->mesh[w]);
@@ -1131,7 +1133,8 @@ static Mesh* build_mesh(const mjModel* m, int g, double cell) {
   int nface = m->mesh_facenum[id], fadr = m->mesh_faceadr[id], vadr = m->mesh_vertadr[id];
   me->tri = malloc(sizeof(double) * 9 * (nface ? nface : 1));
   me->box = malloc(sizeof(double) * 6 * (nface ? nface : 1));
-  if (!me->tri || !me->box) goto fail;
+  me->normal = malloc(sizeof(double) * 3 * (nface ? nface : 1));
+  if (!me->tri || !me->box || !me->normal) goto fail;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (int f = 0; f < nface; f++) {
     double* v = me->tri + 9 * me->nface;
@@ -1141,7 +1144,9 @@ static Mesh* build_mesh(const mjModel* m, int g, double cell) {
     }
     double ab[3] = {v[3] - v[0], v[4] - v[1], v[5] - v[2]}, ac[3] = {v[6] - v[0], v[7] - v[1], v[8] - v[2]}, n[3];
     cross3(n, ab, ac);
-    if (!(dot3(n, n) > 0)) continue;  // no area: no contact
+    double area = sqrt(dot3(n, n));
+    if (!(area > 0)) continue;  // no area: no contact
+    for (int a = 0; a < 3; a++) me->normal[3 * me->nface + a] = n[a] / area;
     double* b = me->box + 6 * me->nface;
     for (int a = 0; a < 3; a++) {
       b[a] = fmin(v[a], fmin(v[3 + a], v[6 + a]));
@@ -1197,6 +1202,7 @@ static Mesh* build_mesh(const mjModel* m, int g, double cell) {
 fail:
   free(me->tri);
   free(me->box);
+  free(me->normal);
   free(me->start);
   free(me->items);
   free(me);
@@ -1467,8 +1473,8 @@ static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, dou
 // normal `nrm` (from the wall to ca, unit); `face`: which of the wall's faces (0 for a box or plane)
 static inline __attribute__((always_inline)) void wall_contact(
     const Pass* c, int i, int w, int face, int a, const double* ca, double ra, const double* nrm, double distance,
-    double* restrict force, double* restrict torque, double* restrict touching, Tally* tally, const int nm,
-    const int spheres) {
+    const double* inherit, double* restrict force, double* restrict torque, double* restrict touching, Tally* tally,
+    const int nm, const int spheres) {
   const Dem* s = c->s;
   const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
                *restrict radius = c->radius, *restrict flag = c->flag;
@@ -1491,6 +1497,7 @@ static inline __attribute__((always_inline)) void wall_contact(
   double shear[3] = {0, 0, 0};
   double key = -2.0 - ((double)(s->face_base[w] + face) * nm + a);
   const double* old = flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
+  if (!old) old = inherit;
   if (old) memcpy(shear, old, sizeof(shear));
   double f[3], tr[3];
   double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mass_of(s, si), shear, f, tr);
@@ -1526,7 +1533,7 @@ static inline __attribute__((always_inline)) void wall_touch(
     double ra = spheres ? si : si * s->mem[a][3];
     double nrm[3], distance;
     if (!wall_distance(c->m, c->d, s->wall[w], ca, ra, nrm, &distance)) continue;
-    wall_contact(c, i, w, 0, a, ca, ra, nrm, distance, force, torque, touching, tally, nm, spheres);
+    wall_contact(c, i, w, 0, a, ca, ra, nrm, distance, NULL, force, torque, touching, tally, nm, spheres);
   }
 }
 
@@ -1581,6 +1588,38 @@ static int closest_on_triangle(const double* p, const double* a, const double* b
 
 #define MESH_TOUCHES 16  // contacts of one sphere with one mesh, at most
 
+// A sphere that slides from one face of a mesh onto the next keeps its tangential spring (as a
+// contact on one plane does): for a new contact with face `now`, the history of a face of the
+// same mesh (faces base..base + nface) it touched last step and has no contact with now, within 30 deg
+// of parallel to `now`, the most nearly parallel one; NULL if none (or if it is already this
+// face's own).
+static const double* moved_on(const Pass* c, int i, int a, int base, const Mesh* me, const int* touched, int ntouched,
+                              int now, int nm) {
+  const Dem* s = c->s;
+  double own = -2.0 - ((double)(base + now) * nm + a);
+  const double* mine = c->slots_old + 4 * (size_t)s->k * i;
+  int used = (int)c->count_old[i];
+  const double* best = NULL;
+  double closest = 0.8660254037844386;  // cos 30 deg
+  for (int q = 0; q < used; q++) {
+    double key = mine[4 * q];
+    if (key == own) return NULL;  // its own history: wall_contact finds it
+    if (key > -2.0) continue;     // a particle partner
+    double index = -2.0 - key;
+    int member = (int)fmod(index, nm), global = (int)((index - member) / nm), f = global - base;
+    if (member != a || f < 0 || f >= me->nface) continue;
+    int still = 0;
+    for (int u = 0; u < ntouched && !still; u++) still = touched[u] == f;
+    if (still) continue;
+    double along = dot3(me->normal + 3 * (size_t)f, me->normal + 3 * (size_t)now);
+    if (fabs(along) > closest) {
+      closest = fabs(along);
+      best = mine + 4 * q + 1;
+    }
+  }
+  return best;
+}
+
 // the contacts of particle i's spheres with mesh wall w: its triangles near the particle at the
 // last mask build, two-sided. A sphere touching a face's inside takes no edge or corner
 // contacts of that mesh (on a flat or concave part they are the neighbours' of that face), and
@@ -1622,14 +1661,21 @@ static inline __attribute__((always_inline)) void mesh_touch(
       on_face |= kind == 0;
       found++;
     }
+    int kept[MESH_TOUCHES], nkept = 0;
     for (int k = 0; k < found; k++) {
       if (on_face && where[k] != 0) continue;
       int seen = 0;
-      for (int u = 0; u < k && !seen; u++) {
-        double e0 = point[u][0] - point[k][0], e1 = point[u][1] - point[k][1], e2 = point[u][2] - point[k][2];
-        seen = (!on_face || where[u] == 0) && e0 * e0 + e1 * e1 + e2 * e2 <= 1e-24 * ra * ra;
+      for (int u = 0; u < nkept && !seen; u++) {
+        const double* other = point[kept[u]];
+        double e0 = other[0] - point[k][0], e1 = other[1] - point[k][1], e2 = other[2] - point[k][2];
+        seen = e0 * e0 + e1 * e1 + e2 * e2 <= 1e-24 * ra * ra;
       }
-      if (seen) continue;  // an edge or corner of two faces: one contact
+      if (!seen) kept[nkept++] = k;  // an edge or corner of two faces: one contact
+    }
+    int kept_face[MESH_TOUCHES];
+    for (int u = 0; u < nkept; u++) kept_face[u] = face[kept[u]];
+    for (int u = 0; u < nkept; u++) {
+      int k = kept[u];
       double dist = sqrt(dist2[k]), nl[3];
       if (dist > 0) {
         for (int e = 0; e < 3; e++) nl[e] = (local[e] - point[k][e]) / dist;
@@ -1642,7 +1688,8 @@ static inline __attribute__((always_inline)) void mesh_touch(
       }
       double nrm[3];
       for (int e = 0; e < 3; e++) nrm[e] = R[3 * e] * nl[0] + R[3 * e + 1] * nl[1] + R[3 * e + 2] * nl[2];
-      wall_contact(c, i, w, face[k], a, ca, ra, nrm, dist, force, torque, touching, tally, nm, spheres);
+      const double* inherit = c->flag[i] == 3 ? NULL : moved_on(c, i, a, base, me, kept_face, nkept, face[k], nm);
+      wall_contact(c, i, w, face[k], a, ca, ra, nrm, dist, inherit, force, torque, touching, tally, nm, spheres);
     }
   }
 }
@@ -2011,6 +2058,7 @@ static void advance(const mjModel* m, mjData* d, int instance) {
     }
   }
   state[H_P_WRAPS] += wraps;
+  if (wraps > 0) s->have_wall_mask = 0;  // a particle on the period's other end: its walls are others
   state[H_BANK] = state[H_BANK] != 0 ? 0 : 1;
   state[H_STEPS] += 1;
   s->computed = 0;

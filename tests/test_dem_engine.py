@@ -187,10 +187,17 @@ def test_free_trough_and_bed_conserve_momentum():
     model = scene(40, walls, {"restitution": 0.5, "friction": 0.5, "fill": f"{-half} {-half} {-half} {half} {half} {half}"},
                   timestep=2e-5, joint='<freejoint/>')
     data = mujoco.MjData(model)
+    drift, exchanged, scale = momentum_drift(model, data)
+    assert exchanged > 0.01 * scale                       # the walls were hit
+    assert drift < 1e-9 * scale
+
+
+def momentum_drift(model, data, steps: int = 5000, trough: int = 1) -> tuple[float, float, float]:
+    """Stir the bed of a free trough (random velocities, 0.2 m/s) and run ``steps`` steps: the
+    largest change of the total linear momentum, the largest momentum the trough took up, and
+    the bed's momentum scale (sum of |m v|) [kg m/s]."""
     bed = dem.engine(model, data)
-    rng = np.random.default_rng(3)
-    bed.vel[:] = rng.normal(0, 0.2, bed.vel.shape)
-    trough = 1
+    bed.vel[:] = np.random.default_rng(3).normal(0, 0.2, bed.vel.shape)
 
     def momentum():
         mujoco.mj_subtreeVel(model, data)
@@ -200,12 +207,11 @@ def test_free_trough_and_bed_conserve_momentum():
     before = momentum()
     scale = float(np.abs(bed.mass[:, None] * bed.vel).sum())
     exchanged = 0.0
-    for _ in range(5000):
+    for _ in range(steps):
         mujoco.mj_step(model, data)
         exchanged = max(exchanged, float(np.linalg.norm(model.body_mass[trough] * data.qvel[:3])))
     mujoco.mj_forward(model, data)
-    assert exchanged > 0.01 * scale                       # the walls were hit
-    assert np.abs(momentum() - before).max() < 1e-9 * scale
+    return float(np.abs(momentum() - before).max()), exchanged, scale
 
 
 def contact_energy(bed: dem.Engine, planes: list[tuple[np.ndarray, np.ndarray]]) -> float:

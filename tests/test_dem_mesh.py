@@ -12,6 +12,8 @@ import pytest
 
 from vibro.plugins.load import dem
 
+from test_dem_engine import momentum_drift
+
 R, E, NU, RHO, G = 0.002, 1e7, 0.3, 2500.0, 9.81
 
 
@@ -78,15 +80,22 @@ def test_a_sphere_rolls_down_a_mesh_incline_across_its_triangles():
     assert acceleration == pytest.approx(5.0 / 7.0 * G * math.sin(alpha), rel=0.01)
 
 
+def sphere_on_mesh_floor(friction: float):
+    """A sphere settled on a floor of 12 triangles (a box mesh, top face z = 0), at x = -0.03,
+    y = -0.02: the top face's diagonals are x = y and x = -y, one of them its two triangles' edge."""
+    model = model_with(1, box_mesh("floor", 0.05, 0.05, 0.005), '<geom type="mesh" mesh="floor" pos="0 0 -0.005"/>',
+                       {"restitution": 0.5, "wall_restitution": 0.5, "friction": friction, "wall_friction": friction})
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data)
+    bed.pos[0] = [-0.03, -0.02, R]
+    mujoco.mj_step(model, data, nstep=5000)
+    return model, data, bed
+
+
 def test_a_frictionless_sphere_slides_across_a_mesh_floor_unchanged():
     # reference: Newton's first law on a flat frictionless floor: the horizontal velocity stays
     # what it was across the triangles' shared edge (1e-9 relative), and the sphere rests on it
-    model = model_with(1, box_mesh("floor", 0.05, 0.05, 0.005), '<geom type="mesh" mesh="floor" pos="0 0 -0.005"/>',
-                       {"restitution": 0.5, "wall_restitution": 0.5, "friction": 0.0, "wall_friction": 0.0})
-    data = mujoco.MjData(model)
-    bed = dem.engine(model, data)
-    bed.pos[0] = [-0.03, -0.02, R]                              # the diagonals: x = y and x = -y
-    mujoco.mj_step(model, data, nstep=5000)                     # settle on the floor
+    model, data, bed = sphere_on_mesh_floor(0.0)
     bed.vel[0, :2] = [0.2, 0.05]
     start = bed.vel[0].copy()
     mujoco.mj_step(model, data, nstep=15000)                    # 0.3 s: 60 mm along x, 15 mm along y
@@ -106,26 +115,10 @@ def test_a_free_mesh_container_and_its_bed_conserve_momentum():
                         "fill": f"{-0.8 * half} {-0.8 * half} {-0.8 * half} {0.8 * half} {0.8 * half} {0.8 * half}"},
                        gravity="0 0 0", joint="<freejoint/>")
     data = mujoco.MjData(model)
-    bed = dem.engine(model, data)
-    rng = np.random.default_rng(3)
-    bed.vel[:] = rng.normal(0, 0.2, bed.vel.shape)
-    trough = 1
-
-    def momentum():
-        mujoco.mj_subtreeVel(model, data)
-        return model.body_mass[trough] * data.subtree_linvel[trough] + bed.mass @ bed.vel
-
-    mujoco.mj_forward(model, data)
-    before = momentum()
-    scale = float(np.abs(bed.mass[:, None] * bed.vel).sum())
-    exchanged = 0.0
-    for _ in range(5000):
-        mujoco.mj_step(model, data)
-        exchanged = max(exchanged, float(np.linalg.norm(model.body_mass[trough] * data.qvel[:3])))
-    mujoco.mj_forward(model, data)
+    drift, exchanged, scale = momentum_drift(model, data)
     assert exchanged > 0.01 * scale                              # the walls were hit
-    assert np.abs(momentum() - before).max() < 1e-9 * scale
-    assert np.all(np.abs(bed.pos - data.xpos[trough]) < half)    # and nobody got out
+    assert drift < 1e-9 * scale
+    assert np.all(np.abs(dem.engine(model, data).pos - data.xpos[1]) < half)   # and nobody got out
 
 
 def test_a_bed_rests_with_its_weight_on_an_open_mesh_trough():
@@ -153,12 +146,7 @@ def test_a_rolling_sphere_keeps_its_friction_from_one_triangle_to_the_next():
     # body). Crossing the shared edge of the floor's two triangles, the contact moves on to the
     # next face with its tangential spring; a fresh spring would drop the friction to nothing
     # for a moment. 2 % at every step, after the landing
-    model = model_with(1, box_mesh("floor", 0.05, 0.05, 0.005), '<geom type="mesh" mesh="floor" pos="0 0 -0.005"/>',
-                       {"restitution": 0.5, "wall_restitution": 0.5, "friction": 0.5, "wall_friction": 0.5})
-    data = mujoco.MjData(model)
-    bed = dem.engine(model, data)
-    bed.pos[0] = [-0.03, -0.02, R]                              # the diagonals: x = y and x = -y
-    mujoco.mj_step(model, data, nstep=5000)                     # settle on the floor
+    model, data, bed = sphere_on_mesh_floor(0.5)
     pull = 0.3 * G
     bed.frame_acceleration(constant=(pull, 0.0, 0.0))
     mujoco.mj_step(model, data, nstep=1000)                     # the spring takes up the pull

@@ -1797,25 +1797,29 @@ static void count(Dem* s, mjtNum* state) {
 }
 
 // The threads' shares of the particles: consecutive ranges of about equal work, weighed from
-// the state alone (each particle's contacts of the last step, its history count), so that a run
-// repeats bit for bit for a given thread count, restored or not.
+// the state alone, so that a run repeats bit for bit for a given thread count, restored or not:
+// a particle weighs its contacts of the last step (its history count: the pairs it computes,
+// j > i, and its walls) and half a contact more (its list and its integration; a parked one
+// 0.05). These weights balanced the two threads' pairs and walls of the hopping bed at
+// N = 20 000 to 4 % (1334 and 1287 us a step; with 4 a particle, 2108 and 1141).
 static void balance(const Dem* s, const double* flag, const double* count_old, int threads, int* split) {
   int n = s->n;
   double total = 0;
-  for (int i = 0; i < n; i++) total += flag[i] == 0 ? 0.25 : 4 + count_old[i];
+  for (int i = 0; i < n; i++) total += flag[i] == 0 ? 0.05 : 0.5 + count_old[i];
   double sum = 0;
   int t = 1;
   split[0] = 0;
   for (int i = 0; i < n && t < threads; i++) {
-    sum += flag[i] == 0 ? 0.25 : 4 + count_old[i];
+    sum += flag[i] == 0 ? 0.05 : 0.5 + count_old[i];
     while (t < threads && sum >= total * t / threads) split[t++] = i + 1;
   }
   while (t <= threads) split[t++] = n;
 }
 
-// one thread's share of a step (its particles i0..i1): their pair contacts, then the earlier
-// threads' sums on them, then their wall contacts. Each particle's sum runs in the same order
-// whatever the timing: its own thread's pairs, the earlier threads' in thread order, its walls.
+// one thread's share of a step (its particles i0..i1): their pair contacts and their wall
+// contacts, then the earlier threads' sums on them (one wait, so that each thread's pairs and
+// walls together are its share). Each particle's sum runs in the same order whatever the
+// timing: its own thread's pairs, its walls, the earlier threads' pairs in thread order.
 static void step_share(Dem* s, const Pass* pass, double* contacts, double* count_new, Tally* tally, const int* split,
                        int t, int threads) {
   int n = s->n, i0 = split[t], i1 = split[t + 1];
@@ -1830,8 +1834,9 @@ static void step_share(Dem* s, const Pass* pass, double* contacts, double* count
   tally[t].touched = t < threads - 1 ? s->thread_touched + (size_t)n * t : NULL;
   tally[t].ntouched = 0;
   pair_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
+  wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
 #ifdef _OPENMP
-  if (threads > 1) {
+  if (threads > 1) {  // the earlier threads' sums are complete
 #pragma omp barrier
   }
 #endif
@@ -1850,7 +1855,6 @@ static void step_share(Dem* s, const Pass* pass, double* contacts, double* count
       far[6 * (size_t)n + i] = 0;
     }
   }
-  wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
 }
 
 static void compute(const mjModel* m, mjData* d, int instance, int capability_bit) {

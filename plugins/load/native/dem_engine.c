@@ -34,10 +34,10 @@
 //
 // Threads (config threads, OpenMP): each thread takes a consecutive range of particles of about
 // equal work, weighed from the state (each particle's contacts of the last step), and sums the
-// forces of its pairs (i in its range, j > i) into the step's arrays, those on a later thread's
-// particles into a buffer of its own that the owner adds after its own pairs; so a run repeats
-// bit for bit for a given thread count, restored from its state or not, and one thread adds in
-// the order of the list.
+// forces of its pairs (i in its range, j > i) and of its walls into the step's arrays, those on
+// a later thread's particles into a buffer of its own that the owner adds after its own pairs
+// and walls; so a run repeats bit for bit for a given thread count, restored from its state or
+// not, and one thread adds in the order of the list.
 //
 // Plugin state (mjData.plugin_state, so mj_copyData / mj_getState carry it), doubles:
 //   header[HEADER]  frame acceleration a0 + a1 sin(omega t + phase) [m/s^2], steps, counters

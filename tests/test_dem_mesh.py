@@ -158,3 +158,12 @@ def test_a_rolling_sphere_keeps_its_friction_from_one_triangle_to_the_next():
     assert x - y > 0 and x + y > 0                              # it crossed both diagonals
     expected = 2.0 / 7.0 * float(bed.mass[0]) * pull
     assert np.allclose(friction, expected, rtol=0.02)
+
+
+def test_too_many_walls_beside_a_mesh_are_refused_naming_the_body():
+    # bad input: a mesh wall needs each particle's mask of its walls, 32 walls at most; the
+    # error names the body, the count and the way out
+    walls = '<geom type="mesh" mesh="m"/>' + "".join(
+        f'<geom type="box" size="0.01 0.01 0.01" pos="{0.05 * i} 0 -1"/>' for i in range(32))
+    with pytest.raises(ValueError, match=r"body trough has 33 colliding walls with a mesh among them"):
+        mujoco.MjData(model_with(10, box_mesh("m", 0.02, 0.02, 0.02), walls))

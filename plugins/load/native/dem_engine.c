@@ -586,14 +586,19 @@ static Dem* configure(const mjModel* m, int instance) {
     double reach = s->radius * (1 + s->spread) * s->bound + s->skin;
     s->mesh[w] = build_mesh(m, s->wall[w], 2 * reach);
     if (!s->mesh[w]) {
-      mju_warning("%s: mesh geom %d of the walls has no triangles, or no memory for them", PLUGIN_NAME, s->wall[w]);
+      const char* name = mj_id2name(m, mjOBJ_GEOM, s->wall[w]);
+      mju_warning("%s: mesh geom %s (id %d) of the walls has no mesh data, or no memory for it", PLUGIN_NAME,
+                  name ? name : "(unnamed)", s->wall[w]);
       goto fail;
     }
     s->have_mesh = 1;
     faces += s->mesh[w]->nface;
   }
   if (s->have_mesh && s->nwall > 32) {
-    mju_warning("%s: %d walls with a mesh among them: mesh walls need 32 walls at most", PLUGIN_NAME, s->nwall);
+    const char* name = mj_id2name(m, mjOBJ_BODY, s->body);
+    mju_warning("%s: body %s has %d colliding walls with a mesh among them: mesh walls need 32 walls at most "
+                "(make the others contype=\"0\" conaffinity=\"0\", or join them into the mesh)", PLUGIN_NAME,
+                name ? name : "(unnamed)", s->nwall);
     goto fail;
   }
   layout(s, s->nwall);

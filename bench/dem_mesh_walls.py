@@ -51,10 +51,9 @@ def walls_xml(kind: str) -> tuple[str, str]:
     corners = [(x0, -w, 0), (x1, -w, 0), (x1, w, 0), (x0, w, 0), (x0, -w, 2 * DEPTH), (x1, -w, 2 * DEPTH),
                (x1, w, 2 * DEPTH), (x0, w, 2 * DEPTH)]
     faces = [(0, 1, 2), (0, 2, 3), (0, 4, 5), (0, 5, 1), (3, 2, 6), (3, 6, 7)]   # floor, y = -w, y = +w
-    vertex = " ".join(f"{v:.9g}" for c in corners for v in c)
-    face = " ".join(str(i) for f in faces for i in f)
-    return (f'<mesh name="trough" inertia="shell" vertex="{vertex}" face="{face}"/>',
-            '<geom type="mesh" mesh="trough"/>')
+    from vibro.plugins.load import dem
+
+    return dem.mesh_asset("trough", corners, faces, shell=True), '<geom type="mesh" mesh="trough"/>'
 
 
 def run(kind: str, gamma: float, seed: int, seconds: float) -> dict:

@@ -16,10 +16,11 @@ G = 9.81
 
 
 def scene(count: int, walls: str, config: dict | None = None, timestep: float = 1e-6, gravity: str = "0 0 0",
-          joint: str = "", inertial: str = "") -> mujoco.MjModel:
+          joint: str = "", inertial: str = "", assets: str = "") -> mujoco.MjModel:
     keys = {"radius": R, "youngs_modulus": E, "poisson": NU, "density": RHO, **(config or {})}
     entries = "".join(f'<config key="{k}" value="{v}"/>' for k, v in keys.items())
     xml = f"""<mujoco><option timestep="{timestep}" integrator="Euler" gravity="{gravity}"/>
+      <asset>{assets}</asset>
       <extension><plugin plugin="vibro.dem"><instance name="load">
         <config key="count" value="{count}"/>{entries}
       </instance></plugin></extension>

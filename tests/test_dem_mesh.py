@@ -12,9 +12,7 @@ import pytest
 
 from vibro.plugins.load import dem
 
-from test_dem_engine import momentum_drift
-
-R, E, NU, RHO, G = 0.002, 1e7, 0.3, 2500.0, 9.81
+from test_dem_engine import G, R, momentum_drift, scene
 
 
 def box_mesh(name: str, hx: float, hy: float, hz: float, inward: bool = False) -> str:
@@ -24,9 +22,7 @@ def box_mesh(name: str, hx: float, hy: float, hz: float, inward: bool = False) -
              (2, 6, 3), (3, 6, 7), (0, 4, 2), (2, 4, 6), (1, 3, 5), (3, 7, 5)]
     if inward:
         faces = [(a, c, b) for a, b, c in faces]
-    vertex = " ".join(f"{v:.9g}" for c in corners for v in c)
-    face = " ".join(str(i) for f in faces for i in f)
-    return f'<mesh name="{name}" vertex="{vertex}" face="{face}"/>'
+    return dem.mesh_asset(name, corners, faces)
 
 
 def trough_mesh(name: str, length: float, width: float, height: float) -> str:
@@ -34,20 +30,13 @@ def trough_mesh(name: str, length: float, width: float, height: float) -> str:
     l, w, h = length / 2, width / 2, height
     corners = [(-l, -w, 0), (l, -w, 0), (l, w, 0), (-l, w, 0), (-l, -w, h), (l, -w, h), (l, w, h), (-l, w, h)]
     faces = [(0, 1, 2), (0, 2, 3), (0, 4, 5), (0, 5, 1), (1, 5, 6), (1, 6, 2), (2, 6, 7), (2, 7, 3), (3, 7, 4), (3, 4, 0)]
-    vertex = " ".join(f"{v:.9g}" for c in corners for v in c)
-    face = " ".join(str(i) for f in faces for i in f)
-    return f'<mesh name="{name}" inertia="shell" vertex="{vertex}" face="{face}"/>'
+    return dem.mesh_asset(name, corners, faces, shell=True)
 
 
 def model_with(count: int, assets: str, walls: str, config: dict | None = None, timestep: float = 2e-5,
                gravity: str = f"0 0 {-G}", joint: str = "") -> mujoco.MjModel:
-    keys = {"radius": R, "youngs_modulus": E, "poisson": NU, "density": RHO, **(config or {})}
-    entries = "".join(f'<config key="{k}" value="{v}"/>' for k, v in keys.items())
-    return mujoco.MjModel.from_xml_string(f"""<mujoco><option timestep="{timestep}" integrator="Euler"
-        gravity="{gravity}"/><asset>{assets}</asset>
-      <extension><plugin plugin="vibro.dem"><instance name="load"><config key="count" value="{count}"/>{entries}
-      </instance></plugin></extension>
-      <worldbody><body name="trough">{joint}<plugin instance="load"/>{walls}</body></worldbody></mujoco>""")
+    """test_dem_engine's scene with mesh assets, under gravity at 20 us steps by default."""
+    return scene(count, walls, config, timestep=timestep, gravity=gravity, joint=joint, assets=assets)
 
 
 def test_a_sphere_rolls_down_a_mesh_incline_across_its_triangles():

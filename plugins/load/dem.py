@@ -201,6 +201,15 @@ def wall_geoms(model, body: int) -> np.ndarray:
                     dtype=int)
 
 
+def mesh_asset(name: str, vertices, faces, shell: bool = False) -> str:
+    """An MJCF ``<mesh>`` asset from vertices (m) and triangles (vertex indices), e.g. a wall of
+    the engine; ``shell``: an open surface (its inertia as a shell)."""
+    vertex = " ".join(f"{v:.9g}" for point in vertices for v in point)
+    face = " ".join(str(int(k)) for triangle in faces for k in triangle)
+    inertia = ' inertia="shell"' if shell else ""
+    return f'<mesh name="{name}"{inertia} vertex="{vertex}" face="{face}"/>'
+
+
 def engine(model, data, instance: int | None = None) -> Engine:
     """Views on an instance's state in ``data``."""
     require_engine("vibro.dem")

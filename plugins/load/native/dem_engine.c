@@ -1081,6 +1081,14 @@ static inline int keep_history(int k, double* count, double* slots, int i, doubl
   return 0;
 }
 
+// the point c (world) in the frame of geom g
+static inline void to_geom_frame(const mjData* d, int g, const double* c, double* local) {
+  const double* gp = d->geom_xpos + 3 * g;
+  const double* R = d->geom_xmat + 9 * g;  // columns: the geom's axes in the world
+  double r[3] = {c[0] - gp[0], c[1] - gp[1], c[2] - gp[2]};
+  for (int e = 0; e < 3; e++) local[e] = R[e] * r[0] + R[3 + e] * r[1] + R[6 + e] * r[2];
+}
+
 // closest point of a wall geom to centre c: normal (from the wall to c, unit) and signed
 // distance; returns 0 when c is farther than `reach` from the wall (tested axis by axis)
 static inline int wall_distance(const mjModel* m, const mjData* d, int g, const double* c, double reach,
@@ -1215,7 +1223,8 @@ fail:
 }
 
 // the faces of mesh `me` within `reach` of the point x (the geom's frame), ascending, written to
-// out (at most `room`); returns how many there are
+// out (at most `room`); returns how many there are (past `room`, repeats may count twice: ask
+// again with room for that many)
 static int mesh_near(const Mesh* me, const double* x, double reach, int* out, int room) {
   if (!me->nface) return 0;
   long c0[3], c1[3];
@@ -1264,7 +1273,6 @@ static int mesh_near(const Mesh* me, const double* x, double reach, int* out, in
 // per particle, the faces of its mesh walls within radius + skin, ascending (global numbers)
 static int build_face_lists(Dem* s, const mjModel* m, const mjData* d, const double* pos, const double* radius,
                             const double* flag) {
-  int near[256];
   s->face_start[0] = 0;
   for (int i = 0; i < s->n; i++) {
     int at = s->face_start[i];
@@ -1272,21 +1280,18 @@ static int build_face_lists(Dem* s, const mjModel* m, const mjData* d, const dou
       for (uint32_t bits = s->wall_mask[i]; bits; bits &= bits - 1) {
         int w = __builtin_ctz(bits);
         if (!s->mesh[w]) continue;
-        int g = s->wall[w];
-        const double* gp = d->geom_xpos + 3 * g;
-        const double* R = d->geom_xmat + 9 * g;
-        double r[3] = {pos[3 * i] - gp[0], pos[3 * i + 1] - gp[1], pos[3 * i + 2] - gp[2]}, local[3];
-        for (int e = 0; e < 3; e++) local[e] = R[e] * r[0] + R[3 + e] * r[1] + R[6 + e] * r[2];
-        int found = mesh_near(s->mesh[w], local, radius[i] * s->bound + s->skin, near, 256);
-        if (found > 256) found = 256;  // the rest are farther than a sphere can touch at once
-        if (at + found > s->face_cap) {
+        double local[3], reach = radius[i] * s->bound + s->skin;
+        to_geom_frame(d, s->wall[w], pos + 3 * i, local);
+        int found = mesh_near(s->mesh[w], local, reach, s->face_items + at, s->face_cap - at);
+        if (at + found > s->face_cap) {  // grown, and asked again
           int cap = 2 * (at + found) + 64;
           int* grown = realloc(s->face_items, sizeof(int) * cap);
           if (!grown) return -1;
           s->face_items = grown;
           s->face_cap = cap;
+          found = mesh_near(s->mesh[w], local, reach, s->face_items + at, s->face_cap - at);
         }
-        for (int q = 0; q < found; q++) s->face_items[at++] = s->face_base[w] + near[q];
+        for (int q = 0; q < found; q++) s->face_items[at++] += s->face_base[w];
       }
     }
     s->face_start[i + 1] = at;
@@ -1474,15 +1479,21 @@ static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, dou
   }
 }
 
+// the history key of sphere a's contact with face `face` of wall w (0 for a box or plane)
+static inline double wall_key(const Dem* s, int w, int face, int a, int nm) {
+  return -2.0 - ((double)(s->face_base[w] + face) * nm + a);
+}
+
 // a contact of sphere a of particle i (centre ca, radius ra) with wall w at `distance` along the
-// normal `nrm` (from the wall to ca, unit); `face`: which of the wall's faces (0 for a box or plane)
+// normal `nrm` (from the wall to ca, unit); `face`: which of the wall's faces (0 for a box or
+// plane); `old`: the contact's tangential spring of the last step, NULL for a new contact
 static inline __attribute__((always_inline)) void wall_contact(
     const Pass* c, int i, int w, int face, int a, const double* ca, double ra, const double* nrm, double distance,
-    const double* inherit, double* restrict force, double* restrict torque, double* restrict touching, Tally* tally,
+    const double* old, double* restrict force, double* restrict torque, double* restrict touching, Tally* tally,
     const int nm, const int spheres) {
   const Dem* s = c->s;
   const double *restrict pos = c->pos, *restrict vel = c->vel, *restrict omega = c->omega,
-               *restrict radius = c->radius, *restrict flag = c->flag;
+               *restrict radius = c->radius;
   const double *bvel = c->body_vel, *bx = c->body_pos;
   const double* xi = pos + 3 * i;
   double si = radius[i];
@@ -1500,9 +1511,7 @@ static inline __attribute__((always_inline)) void wall_contact(
     wrel[e] = omega[3 * i + e] - bvel[e];
   }
   double shear[3] = {0, 0, 0};
-  double key = -2.0 - ((double)(s->face_base[w] + face) * nm + a);
-  const double* old = flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
-  if (!old) old = inherit;
+  double key = wall_key(s, w, face, a, nm);
   if (old) memcpy(shear, old, sizeof(shear));
   double f[3], tr[3];
   double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mass_of(s, si), shear, f, tr);
@@ -1538,7 +1547,8 @@ static inline __attribute__((always_inline)) void wall_touch(
     double ra = spheres ? si : si * s->mem[a][3];
     double nrm[3], distance;
     if (!wall_distance(c->m, c->d, s->wall[w], ca, ra, nrm, &distance)) continue;
-    wall_contact(c, i, w, 0, a, ca, ra, nrm, distance, NULL, force, torque, touching, tally, nm, spheres);
+    const double* old = c->flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, wall_key(s, w, 0, a, nm));
+    wall_contact(c, i, w, 0, a, ca, ra, nrm, distance, old, force, torque, touching, tally, nm, spheres);
   }
 }
 
@@ -1593,22 +1603,24 @@ static int closest_on_triangle(const double* p, const double* a, const double* b
 
 #define MESH_TOUCHES 16  // contacts of one sphere with one mesh, at most
 
-// A sphere that slides from one face of a mesh onto the next keeps its tangential spring (as a
-// contact on one plane does): for a new contact with face `now`, the history of a face of the
-// same mesh (faces base..base + nface) it touched last step and has no contact with now, within 30 deg
-// of parallel to `now`, the most nearly parallel one; NULL if none (or if it is already this
-// face's own).
-static const double* moved_on(const Pass* c, int i, int a, int base, const Mesh* me, const int* touched, int ntouched,
-                              int now, int nm) {
+// The tangential spring of sphere a's contact with face `now` of mesh wall w: its own of the
+// last step, or, for a new contact, the one of a face of the same mesh it touched last step and
+// has no contact with now (`touched`), within 30 deg of parallel to `now`, the most nearly
+// parallel: a sphere that slides from one face onto the next keeps its spring, as a contact on
+// one plane does. NULL if none.
+static const double* mesh_history(const Pass* c, int i, int a, int w, const int* touched, int ntouched, int now,
+                                  int nm) {
   const Dem* s = c->s;
-  double own = -2.0 - ((double)(base + now) * nm + a);
+  const Mesh* me = s->mesh[w];
+  int base = s->face_base[w];
+  double own = wall_key(s, w, now, a, nm);
   const double* mine = c->slots_old + 4 * (size_t)s->k * i;
   int used = (int)c->count_old[i];
   const double* best = NULL;
   double closest = 0.8660254037844386;  // cos 30 deg
   for (int q = 0; q < used; q++) {
     double key = mine[4 * q];
-    if (key == own) return NULL;  // its own history: wall_contact finds it
+    if (key == own) return mine + 4 * q + 1;
     if (key > -2.0) continue;     // a particle partner
     double index = -2.0 - key;
     int member = (int)fmod(index, nm), global = (int)((index - member) / nm), f = global - base;
@@ -1635,7 +1647,6 @@ static inline __attribute__((always_inline)) void mesh_touch(
   const Dem* s = c->s;
   const Mesh* me = s->mesh[w];
   int g = s->wall[w], base = s->face_base[w];
-  const double* gp = c->d->geom_xpos + 3 * g;
   const double* R = c->d->geom_xmat + 9 * g;  // columns: the geom's axes in the world
   const int *first = s->face_items + s->face_start[i], *last = s->face_items + s->face_start[i + 1];
   while (first < last && *first < base) first++;
@@ -1644,8 +1655,8 @@ static inline __attribute__((always_inline)) void mesh_touch(
   for (int a = 0; a < nm; a++) {
     const double* ca = spheres ? xi : s->mpos + 3 * ((size_t)nm * i + a);
     double ra = spheres ? si : si * s->mem[a][3];
-    double r[3] = {ca[0] - gp[0], ca[1] - gp[1], ca[2] - gp[2]}, local[3];
-    for (int e = 0; e < 3; e++) local[e] = R[e] * r[0] + R[3 + e] * r[1] + R[6 + e] * r[2];
+    double local[3];
+    to_geom_frame(c->d, g, ca, local);
     int found = 0, on_face = 0, face[MESH_TOUCHES], where[MESH_TOUCHES];
     double point[MESH_TOUCHES][3], dist2[MESH_TOUCHES];
     for (const int* q = first; q < last && *q < base + me->nface; q++) {
@@ -1693,8 +1704,8 @@ static inline __attribute__((always_inline)) void mesh_touch(
       }
       double nrm[3];
       for (int e = 0; e < 3; e++) nrm[e] = R[3 * e] * nl[0] + R[3 * e + 1] * nl[1] + R[3 * e + 2] * nl[2];
-      const double* inherit = c->flag[i] == 3 ? NULL : moved_on(c, i, a, base, me, kept_face, nkept, face[k], nm);
-      wall_contact(c, i, w, face[k], a, ca, ra, nrm, dist, inherit, force, torque, touching, tally, nm, spheres);
+      const double* old = c->flag[i] == 3 ? NULL : mesh_history(c, i, a, w, kept_face, nkept, face[k], nm);
+      wall_contact(c, i, w, face[k], a, ca, ra, nrm, dist, old, force, torque, touching, tally, nm, spheres);
     }
   }
 }
@@ -1807,15 +1818,19 @@ static void count(Dem* s, mjtNum* state) {
 // j > i, and its walls) and half a contact more (its list and its integration; a parked one
 // 0.05). These weights balanced the two threads' pairs and walls of the hopping bed at
 // N = 20 000 to 4 % (1334 and 1287 us a step; with 4 a particle, 2108 and 1141).
+static inline double share_weight(const double* flag, const double* count_old, int i) {
+  return flag[i] == 0 ? 0.05 : 0.5 + count_old[i];
+}
+
 static void balance(const Dem* s, const double* flag, const double* count_old, int threads, int* split) {
   int n = s->n;
   double total = 0;
-  for (int i = 0; i < n; i++) total += flag[i] == 0 ? 0.05 : 0.5 + count_old[i];
+  for (int i = 0; i < n; i++) total += share_weight(flag, count_old, i);
   double sum = 0;
   int t = 1;
   split[0] = 0;
   for (int i = 0; i < n && t < threads; i++) {
-    sum += flag[i] == 0 ? 0.05 : 0.5 + count_old[i];
+    sum += share_weight(flag, count_old, i);
     while (t < threads && sum >= total * t / threads) split[t++] = i + 1;
   }
   while (t <= threads) split[t++] = n;

@@ -117,6 +117,12 @@ typedef struct {
   int *start, *items;       // faces of each cell (CSR)
 } Mesh;
 
+// A pair list of one thread's cells: (lower, higher) particle numbers, grown as it fills.
+typedef struct {
+  int* ij;
+  long count, cap;
+} PairBuffer;
+
 typedef struct {
   // configuration
   int n, k;                 // particles, history slots per particle
@@ -165,6 +171,7 @@ typedef struct {
   int have_list;
   int *cell_of, *cell_start, *cell_items;
   int cell_cap;
+  PairBuffer pairs[MAX_THREADS];          // each thread's pairs of the last build
   uint32_t* wall_mask;                    // per particle: walls within radius + skin at the last build
   int have_wall_mask;
   double wall_built_pos[3], wall_built_quat[4], wall_extent;  // the body's pose then; reach of its walls
@@ -336,6 +343,7 @@ static void release(Dem* s) {
   free(s->cell_of);
   free(s->cell_start);
   free(s->cell_items);
+  for (int t = 0; t < MAX_THREADS; t++) free(s->pairs[t].ij);
   free(s->wall_mask);
   free(s->thread_force);
   free(s->p_along);
@@ -805,47 +813,60 @@ static double wall_displacement(const Dem* s, const mjData* d) {
   return sqrt(dx * dx + dy * dy + dz * dz) + angle * s->wall_extent;
 }
 
-// the partners j > i of particle i closer than ri + rj + skin, ascending in j (so the force
-// sums do not depend on when the list was built), the first `room` written to out (NULL: only
-// counted); returns how many there are
-static int neighbours(const Dem* s, int i, const double* pos, const double* radius, const long* dims, int* out,
-                      int room) {
-  if (s->cell_of[i] < 0) return 0;
-  int id = s->cell_of[i];
-  long cx = id % dims[0], cy = (id / dims[0]) % dims[1], cz = id / (dims[0] * dims[1]);
-  const double* xi = pos + 3 * i;
+// the cell offsets (x, y, z) that each pair of neighbouring cells comes up under once: the cell
+// itself and its 13 forward neighbours (4 in a single column along x, dims[0] == 1)
+static int forward_cells(const long* dims, long (*off)[3]) {
   int count = 0;
-  int wraps = s->periodic && dims[0] >= 3;
-  long xfrom = dims[0] == 1 ? cx : cx - 1, xto = dims[0] == 1 ? cx : cx + 1;
-  for (long z = cz - 1; z <= cz + 1; z++) {
-    if (z < 0 || z >= dims[2]) continue;
-    for (long y = cy - 1; y <= cy + 1; y++) {
-      if (y < 0 || y >= dims[1]) continue;
-      for (long xc = xfrom; xc <= xto; xc++) {
-        long x = wraps ? (xc + dims[0]) % dims[0] : xc;
-        if (x < 0 || x >= dims[0]) continue;
-        long c = (z * dims[1] + y) * dims[0] + x;
-        for (int q = s->cell_start[c]; q < s->cell_start[c + 1]; q++) {
-          int j = s->cell_items[q];
-          if (j <= i) continue;
-          double d[3] = {pos[3 * j] - xi[0], pos[3 * j + 1] - xi[1], pos[3 * j + 2] - xi[2]};
-          min_image(s, d);
-          double reach = (radius[i] + radius[j]) * s->bound + s->skin;
-          if (dot3(d, d) >= reach * reach) continue;
-          if (out && count < room) {
-            int at = count;
-            while (at > 0 && out[at - 1] > j) {
-              out[at] = out[at - 1];
-              at--;
-            }
-            out[at] = j;
-          }
-          count++;
-        }
+  for (long z = -1; z <= 1; z++) {
+    for (long y = -1; y <= 1; y++) {
+      for (long x = -1; x <= 1; x++) {
+        if (dims[0] == 1 && x != 0) continue;
+        if (z < 0 || (z == 0 && (y < 0 || (y == 0 && x < 0)))) continue;  // a backward one
+        off[count][0] = x;
+        off[count][1] = y;
+        off[count][2] = z;
+        count++;
       }
     }
   }
-  return count;
+  return count;  // the first is (0, 0, 0)
+}
+
+// the pairs closer than ri + rj + skin between cell c's particles and those of c's forward
+// cells (within c: each pair once), appended to `out`; -2 when it cannot grow
+static int cell_pairs(const Dem* s, long c, const long* dims, const long (*off)[3], int noff, const double* pos,
+                      const double* radius, PairBuffer* out) {
+  long cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
+  int wraps = s->periodic && dims[0] >= 3;
+  for (int o = 0; o < noff; o++) {
+    long x = cx + off[o][0], y = cy + off[o][1], z = cz + off[o][2];
+    if (wraps) x = (x + dims[0]) % dims[0];
+    if (x < 0 || x >= dims[0] || y < 0 || y >= dims[1] || z < 0 || z >= dims[2]) continue;
+    long other = (z * dims[1] + y) * dims[0] + x;
+    for (int p = s->cell_start[c]; p < s->cell_start[c + 1]; p++) {
+      int i = s->cell_items[p];
+      const double* xi = pos + 3 * i;
+      double ri = radius[i];
+      for (int q = other == c ? p + 1 : s->cell_start[other]; q < s->cell_start[other + 1]; q++) {
+        int j = s->cell_items[q];
+        double d[3] = {pos[3 * j] - xi[0], pos[3 * j + 1] - xi[1], pos[3 * j + 2] - xi[2]};
+        min_image(s, d);
+        double reach = (ri + radius[j]) * s->bound + s->skin;
+        if (dot3(d, d) >= reach * reach) continue;
+        if (out->count == out->cap) {
+          long cap = 2 * out->cap + 1024;
+          int* grown = realloc(out->ij, sizeof(int) * 2 * cap);
+          if (!grown) return -2;
+          out->ij = grown;
+          out->cap = cap;
+        }
+        out->ij[2 * out->count] = i < j ? i : j;
+        out->ij[2 * out->count + 1] = i < j ? j : i;
+        out->count++;
+      }
+    }
+  }
+  return 0;
 }
 
 static int build_list(Dem* s, const double* pos, const double* radius, const double* flag, const double* quat) {
@@ -943,41 +964,55 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     if (s->cell_of[i] >= 0) s->cell_items[cursor[s->cell_of[i]]++] = i;
   }
   free(cursor);
-  s->nbr_start[0] = 0;
-  if (s->threads == 1) {  // one pass, the list grown when a particle's partners do not fit
-    for (int i = 0; i < n; i++) {
-      int start = s->nbr_start[i];
-      int found = neighbours(s, i, pos, radius, dims, s->nbr + start, s->nbr_cap - start);
-      if (start + found > s->nbr_cap) {
-        int cap = 2 * (start + found) + 64;
-        int* grown = realloc(s->nbr, sizeof(int) * cap);
-        if (!grown) return -2;
-        s->nbr = grown;
-        s->nbr_cap = cap;
-        neighbours(s, i, pos, radius, dims, s->nbr + start, s->nbr_cap - start);
-      }
-      s->nbr_start[i + 1] = start + found;
-    }
-    return 0;
-  }
-  // two passes in parallel: count each particle's partners, then write them
+  // the pairs, cell by cell (a thread's cells: a consecutive range of about equal particles)
+  long off[14][3];
+  int noff = forward_cells(dims, off), threads = s->threads, failed = 0;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(s->threads)
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : failed) if (threads > 1)
 #endif
-  for (int i = 0; i < n; i++) s->nbr_start[i + 1] = neighbours(s, i, pos, radius, dims, NULL, 0);
-  for (int i = 0; i < n; i++) s->nbr_start[i + 1] += s->nbr_start[i];
-  if (s->nbr_start[n] > s->nbr_cap) {
-    int cap = s->nbr_start[n] + s->nbr_start[n] / 4 + 16;
+  for (int t = 0; t < threads; t++) {
+    PairBuffer* out = &s->pairs[t];
+    out->count = 0;
+    int from = (int)((long)active * t / threads), to = (int)((long)active * (t + 1) / threads);
+    for (long c = 0; c < ncell; c++) {  // the cells whose first particle falls in this share
+      if (s->cell_start[c] == s->cell_start[c + 1] || s->cell_start[c] < from || s->cell_start[c] >= to) continue;
+      if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, pos, radius, out)) failed = 1;
+    }
+  }
+  if (failed) return -2;
+  // each particle's partners j > i, ascending in j (so that the force sums do not depend on
+  // when the list was built)
+  long total = 0;
+  memset(s->nbr_start, 0, sizeof(int) * (n + 1));
+  for (int t = 0; t < threads; t++) {
+    total += s->pairs[t].count;
+    for (long q = 0; q < s->pairs[t].count; q++) s->nbr_start[s->pairs[t].ij[2 * q] + 1]++;
+  }
+  if (total > s->nbr_cap) {
+    int cap = (int)(total + total / 4 + 16);
     int* grown = realloc(s->nbr, sizeof(int) * cap);
     if (!grown) return -2;
     s->nbr = grown;
     s->nbr_cap = cap;
   }
+  for (int i = 0; i < n; i++) {
+    s->nbr_start[i + 1] += s->nbr_start[i];
+    s->cell_of[i] = s->nbr_start[i];  // (the cells are done with: a fill cursor per particle)
+  }
+  for (int t = 0; t < threads; t++) {
+    const int* ij = s->pairs[t].ij;
+    for (long q = 0; q < s->pairs[t].count; q++) s->nbr[s->cell_of[ij[2 * q]]++] = ij[2 * q + 1];
+  }
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(s->threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
 #endif
   for (int i = 0; i < n; i++) {
-    neighbours(s, i, pos, radius, dims, s->nbr + s->nbr_start[i], s->nbr_start[i + 1] - s->nbr_start[i]);
+    int* list = s->nbr + s->nbr_start[i];
+    for (int q = 1, end = s->nbr_start[i + 1] - s->nbr_start[i]; q < end; q++) {
+      int j = list[q], at = q;
+      for (; at > 0 && list[at - 1] > j; at--) list[at] = list[at - 1];
+      list[at] = j;
+    }
   }
   return 0;
 }
@@ -2001,7 +2036,7 @@ static double advance_range(const Dem* s, mjtNum* state, double dt, int i0, int 
   double* restrict flag = state + s->off_flag;
   const double mass_factor = s->density * s->mass_factor, inertia = s->density * s->inertia_factor[0];
   const double fall0 = s->gravity[0] * dt, fall1 = s->gravity[1] * dt, fall2 = s->gravity[2] * dt, h = 0.5 * dt;
-  const int isotropic = s->isotropic, periodic = s->periodic;
+  const int isotropic = s->isotropic, periodic = s->periodic, turns = s->offset_max > 0;
   double wraps = 0;
   double* restrict pos = state + s->off_pos;
   double* restrict vel = state + s->off_vel;
@@ -2043,9 +2078,10 @@ static double advance_range(const Dem* s, mjtNum* state, double dt, int i0, int 
     }
     // q <- q + dt/2 (0, w) q (world axes), back onto |q| = 1 by one Newton step of
     // 1 / sqrt(|q|^2) about 1: the step moved |q|^2 by (w dt / 2)^2, and leaves an error of the
-    // square of that, taken off again next step
+    // square of that, taken off again next step. A sphere's orientation changes nothing (its
+    // members sit at its centre): it keeps the one it was given, as in LIGGGHTS.
     const double w0 = h * w[0], w1 = h * w[1], w2 = h * w[2];
-    if (w0 != 0 || w1 != 0 || w2 != 0) {
+    if (turns && (w0 != 0 || w1 != 0 || w2 != 0)) {
       const double a0 = q[0], a1 = q[1], a2 = q[2], a3 = q[3];
       double q0 = a0 - (w0 * a1 + w1 * a2 + w2 * a3);
       double q1 = a1 + (w0 * a0 + w1 * a3 - w2 * a2);

@@ -9,6 +9,7 @@ from setuptools.command.build_ext import build_ext
 
 NATIVE = "vibro.plugins.load._dem_engine"
 SKIP = os.environ.get("VIBRO_NO_NATIVE", "") not in ("", "0")
+PORTABLE = os.environ.get("VIBRO_PORTABLE", "") not in ("", "0")  # no -march=native (a wheel for other machines)
 
 NO_COMPILER = """
 vibro: the native particle engine (plugins/load/native/dem_engine.c) could not be compiled:
@@ -35,23 +36,27 @@ class BuildNative(build_ext):
             ext.extra_link_args.append(f"-l:{libraries[-1].name}")
         ext.define_macros.append(("VIBRO_MUJOCO_VERSION", f'"{mujoco.__version__}"'))
         plain = (list(ext.extra_compile_args), list(ext.extra_link_args))
-        ext.extra_compile_args.append("-fopenmp")   # threads within a step (config threads)
-        ext.extra_link_args.append("-fopenmp")
-        try:
-            super().build_extension(ext)
-            return
-        except Exception:  # a compiler without OpenMP: build it single-threaded
-            ext.extra_compile_args, ext.extra_link_args = plain
-        try:
-            super().build_extension(ext)
-            print("vibro: the native particle engine was built without OpenMP (one thread)")
-        except Exception as error:  # CompileError, LinkError, a missing compiler executable
-            raise SystemExit(NO_COMPILER.format(error=error)) from None
+        # this machine's vector units (the contact law runs over batches of contacts in them;
+        # -ffp-contract=off keeps the results bit for bit those of a portable build), then
+        # threads within a step (config threads), then neither
+        native = [] if PORTABLE else ["-march=native"]
+        tries = [(native + ["-fopenmp"], ["-fopenmp"]), (["-fopenmp"], ["-fopenmp"]), ([], [])]
+        for flags, links in tries if native else tries[1:]:
+            ext.extra_compile_args, ext.extra_link_args = plain[0] + flags, plain[1] + links
+            try:
+                super().build_extension(ext)
+                if not links:
+                    print("vibro: the native particle engine was built without OpenMP (one thread)")
+                return
+            except Exception as error:  # CompileError, LinkError, a missing compiler executable
+                failure = error
+        raise SystemExit(NO_COMPILER.format(error=failure)) from None
 
 
 extensions = [] if SKIP else [
     Extension(NATIVE, sources=["plugins/load/native/dem_engine.c"],
-              extra_compile_args=["-O3", "-std=c11", "-fno-math-errno", "-Wall"]),
+              extra_compile_args=["-O3", "-std=c11", "-fno-math-errno", "-fno-trapping-math",
+                                  "-ffp-contract=off", "-Wall"]),
 ]
 
 setup(ext_modules=extensions, cmdclass={"build_ext": BuildNative})

@@ -123,6 +123,9 @@ typedef struct {
   long count, cap;
 } PairBuffer;
 
+typedef struct Batch Batch;  // contacts waiting for the law (one per thread)
+static Batch* allocate_batches(int threads);
+
 typedef struct {
   // configuration
   int n, k;                 // particles, history slots per particle
@@ -172,6 +175,7 @@ typedef struct {
   int *cell_of, *cell_start, *cell_items;
   int cell_cap;
   PairBuffer pairs[MAX_THREADS];          // each thread's pairs of the last build
+  Batch* batch;                           // each thread's contacts waiting for the law
   uint32_t* wall_mask;                    // per particle: walls within radius + skin at the last build
   int have_wall_mask;
   double wall_built_pos[3], wall_built_quat[4], wall_extent;  // the body's pose then; reach of its walls
@@ -344,6 +348,7 @@ static void release(Dem* s) {
   free(s->cell_start);
   free(s->cell_items);
   for (int t = 0; t < MAX_THREADS; t++) free(s->pairs[t].ij);
+  free(s->batch);
   free(s->wall_mask);
   free(s->thread_force);
   free(s->p_along);
@@ -388,10 +393,11 @@ static int allocate(Dem* s) {
   s->thread_wall = zalloc((size_t)(s->nwall ? s->nwall : 1) * s->threads, sizeof(double));
   s->cell_cap = 0;
   s->cell_start = NULL;
+  s->batch = allocate_batches(s->threads);
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
           s->built_pos && s->packed && s->built_quat && s->mpos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force && s->thread_touched &&
-          s->thread_wall && s->p_along && s->p_height) ? 0 : -1;
+          s->thread_wall && s->p_along && s->p_height && s->batch) ? 0 : -1;
 }
 
 
@@ -1033,63 +1039,114 @@ static Law make_law(double estar, double gstar, double beta, double friction, do
   return law;
 }
 
-// Force on particle i (contact normal n from the partner to i, overlap dn > 0, relative
-// velocity of i's surface against the partner's at the contact vrel, relative angular velocity
-// wrel, effective radius and mass). shear: the contact's elastic tangential displacement, in
-// and out. Returns the normal force (signed); writes the force on i and the rolling torque on i.
-static inline __attribute__((always_inline)) double contact(const Law* law, double dt, const double* n, double dn, const double* vrel,
-                      const double* wrel, double reff, double meff, double* shear, double* force,
-                      double* rolling_torque) {
-  // LIGGGHTS: Sn = 2 E* sqrt(R dn), St = 8 G* sqrt(R dn), kn = 4/3 E* sqrt(R dn), kt = St,
-  // gamma = -2 sqrt(5/6) beta sqrt(S m)
-  double sqrtval = sqrt(reff * dn);
-  double kn = 4.0 / 3.0 * law->estar * sqrtval;
-  double kt = 8 * law->gstar * sqrtval;
-  double root = sqrt(sqrtval * meff);
-  double gn = law->damp_n * root;
-  double gt = law->damp_t * root;
-  double vn = dot3(vrel, n);
-  double fn = kn * dn - gn * vn;
-  double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
-  // history: increment, then remove what left the tangent plane
-  for (int a = 0; a < 3; a++) shear[a] += vt[a] * dt;
-  double shrmag = sqrt(dot3(shear, shear));
-  double rsht = dot3(shear, n);
-  for (int a = 0; a < 3; a++) shear[a] -= rsht * n[a];
-  double ft[3];
-  for (int a = 0; a < 3; a++) ft[a] = -kt * shear[a];
-  double limit = law->friction * fabs(fn);
-  double elastic = kt * shrmag;
-  if (elastic > limit) {  // sliding: the spring force is capped at the Coulomb limit, no damping
-    if (shrmag > 0) {
-      double ratio = limit / elastic;
-      for (int a = 0; a < 3; a++) {
-        ft[a] *= ratio;
-        shear[a] = -ft[a] / kt;
-      }
-    } else {
-      ft[0] = ft[1] = ft[2] = 0;
+// Contacts found in a pass and waiting for the law, in the order they were found (structure of
+// arrays, so that the law runs over BATCH of them in vector registers). Per contact: i, the
+// partner (j >= 0 a particle, -1 - w wall w), the history key, overlap / radius; the law's
+// inputs: normal n from the partner to i (unit), overlap dn > 0, relative velocity v of i's
+// surface against the partner's at the contact, relative angular velocity w, effective radius
+// and mass, the tangential spring (in and out), the lever arms of i and of the partner (a wall:
+// from the body's origin); its outputs: the force on i, the torques on i and on the partner
+// (rolling included; subtracted for the partner), the normal force (signed).
+#define BATCH 128
+struct Batch {
+  int count;
+  const Law* law;
+  int i[BATCH], partner[BATCH];
+  double key[BATCH], rel[BATCH];
+  double n[3][BATCH], dn[BATCH], v[3][BATCH], w[3][BATCH], reff[BATCH], meff[BATCH], shear[3][BATCH];
+  double arm_i[3][BATCH], arm_j[3][BATCH];
+  double f[3][BATCH], ti[3][BATCH], tj[3][BATCH], fn[BATCH];
+};
+
+static Batch* allocate_batches(int threads) {
+  return aligned_alloc(64, (sizeof(Batch) * threads + 63) / 64 * 64);
+}
+
+// The contact law on a batch (the same arithmetic as one contact at a time, lane by lane; both
+// branches computed, one kept). LIGGGHTS: Sn = 2 E* sqrt(R dn), St = 8 G* sqrt(R dn),
+// kn = 4/3 E* sqrt(R dn), kt = St, gamma = -2 sqrt(5/6) beta sqrt(S m). The tangential spring
+// grows by vt dt, loses what left the tangent plane, and is capped at the Coulomb limit
+// (sliding: no damping); sticking: spring and dashpot, together within the Coulomb limit
+// (LIGGGHTS: only the spring). Rolling resistance: a torque against the relative spin, less
+// its part about the normal (no twisting torque).
+static inline __attribute__((always_inline)) void contact_lanes(Batch* b, double dt, const int rolls) {
+  const Law* law = b->law;
+  const double estar = law->estar, gstar = law->gstar, friction = law->friction, rolling = law->rolling,
+               damp_n = law->damp_n, damp_t = law->damp_t;
+  const int cap_total = !law->cap_spring_only, count = b->count;
+#pragma omp simd
+  for (int k = 0; k < count; k++) {
+    double n0 = b->n[0][k], n1 = b->n[1][k], n2 = b->n[2][k], dn = b->dn[k], reff = b->reff[k];
+    double v0 = b->v[0][k], v1 = b->v[1][k], v2 = b->v[2][k];
+    double sqrtval = sqrt(reff * dn);
+    double kn = 4.0 / 3.0 * estar * sqrtval;
+    double kt = 8 * gstar * sqrtval;
+    double root = sqrt(sqrtval * b->meff[k]);
+    double gn = damp_n * root;
+    double gt = damp_t * root;
+    double vn = v0 * n0 + v1 * n1 + v2 * n2;
+    double fn = kn * dn - gn * vn;
+    double vt0 = v0 - vn * n0, vt1 = v1 - vn * n1, vt2 = v2 - vn * n2;
+    double s0 = b->shear[0][k] + vt0 * dt, s1 = b->shear[1][k] + vt1 * dt, s2 = b->shear[2][k] + vt2 * dt;
+    double shrmag = sqrt(s0 * s0 + s1 * s1 + s2 * s2);
+    double rsht = s0 * n0 + s1 * n1 + s2 * n2;
+    s0 -= rsht * n0;
+    s1 -= rsht * n1;
+    s2 -= rsht * n2;
+    double f0 = -kt * s0, f1 = -kt * s1, f2 = -kt * s2;
+    double limit = friction * fabs(fn);
+    double elastic = kt * shrmag;
+    int slides = elastic > limit;  // then shrmag > 0
+    double ratio = limit / elastic;
+    double p0 = f0 * ratio, p1 = f1 * ratio, p2 = f2 * ratio;  // sliding: the spring at the limit
+    double q0 = f0 - gt * vt0, q1 = f1 - gt * vt1, q2 = f2 - gt * vt2;  // sticking
+    double total = sqrt(q0 * q0 + q1 * q1 + q2 * q2);
+    double cut = limit / total;
+    int capped = (total > limit) & cap_total;
+    double c0 = q0 * cut, c1 = q1 * cut, c2 = q2 * cut;
+    double back0 = -p0 / kt, back1 = -p1 / kt, back2 = -p2 / kt;  // sliding: the spring that gives it
+    f0 = slides ? p0 : capped ? c0 : q0;
+    f1 = slides ? p1 : capped ? c1 : q1;
+    f2 = slides ? p2 : capped ? c2 : q2;
+    b->shear[0][k] = slides ? back0 : s0;
+    b->shear[1][k] = slides ? back1 : s1;
+    b->shear[2][k] = slides ? back2 : s2;
+    f0 = fn * n0 + f0;
+    f1 = fn * n1 + f1;
+    f2 = fn * n2 + f2;
+    double r0 = 0, r1 = 0, r2 = 0;
+    if (rolls) {
+      double w0 = b->w[0][k], w1 = b->w[1][k], w2 = b->w[2][k];
+      double wmag = sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+      double scale = -rolling * kn * dn * reff / wmag;
+      double t0 = scale * w0, t1 = scale * w1, t2 = scale * w2;
+      double twist = t0 * n0 + t1 * n1 + t2 * n2;
+      double u0 = t0 - twist * n0, u1 = t1 - twist * n1, u2 = t2 - twist * n2;
+      r0 = wmag > 0 ? u0 : 0;
+      r1 = wmag > 0 ? u1 : 0;
+      r2 = wmag > 0 ? u2 : 0;
     }
-  } else {  // sticking: spring and dashpot, together within the Coulomb limit
-    for (int a = 0; a < 3; a++) ft[a] -= gt * vt[a];
-    double total = sqrt(dot3(ft, ft));
-    if (total > limit && !law->cap_spring_only) {
-      double ratio = limit / total;
-      for (int a = 0; a < 3; a++) ft[a] *= ratio;
-    }
+    b->f[0][k] = f0;
+    b->f[1][k] = f1;
+    b->f[2][k] = f2;
+    b->fn[k] = fn;
+    const double a0 = b->arm_i[0][k], a1 = b->arm_i[1][k], a2 = b->arm_i[2][k];
+    const double e0 = b->arm_j[0][k], e1 = b->arm_j[1][k], e2 = b->arm_j[2][k];
+    b->ti[0][k] = (a1 * f2 - a2 * f1) + r0;
+    b->ti[1][k] = (a2 * f0 - a0 * f2) + r1;
+    b->ti[2][k] = (a0 * f1 - a1 * f0) + r2;
+    b->tj[0][k] = (e1 * f2 - e2 * f1) + r0;
+    b->tj[1][k] = (e2 * f0 - e0 * f2) + r1;
+    b->tj[2][k] = (e0 * f1 - e1 * f0) + r2;
   }
-  for (int a = 0; a < 3; a++) force[a] = fn * n[a] + ft[a];
-  rolling_torque[0] = rolling_torque[1] = rolling_torque[2] = 0;
-  if (law->rolling > 0) {
-    double wmag = sqrt(dot3(wrel, wrel));
-    if (wmag > 0) {  // against the relative spin, less its part about the normal (no twisting torque)
-      double scale = -law->rolling * kn * dn * reff / wmag;
-      for (int a = 0; a < 3; a++) rolling_torque[a] = scale * wrel[a];
-      double twist = dot3(rolling_torque, n);
-      for (int a = 0; a < 3; a++) rolling_torque[a] -= twist * n[a];
-    }
+}
+
+static void contact_law(Batch* b, double dt) {
+  if (b->law->rolling > 0) {
+    contact_lanes(b, dt, 1);
+  } else {
+    contact_lanes(b, dt, 0);
   }
-  return fn;
 }
 
 // the history of a contact in the current bank: the tangential spring of partner p among
@@ -1384,7 +1441,64 @@ typedef struct {
   int own_end, ntouched;
   double* far;
   int* touched;
+  Batch* batch;  // contacts found and not yet through the law
 } Tally;
+
+// The batch through the law, then each contact's history kept and its force and torques
+// summed, in the order the contacts were found (so the sums are the same whatever BATCH is).
+static void flush(const Pass* c, double* restrict force, double* restrict torque, double* restrict touching,
+                  Tally* tally) {
+  const Dem* s = c->s;
+  Batch* b = tally->batch;
+  contact_law(b, c->dt);
+  for (int k = 0; k < b->count; k++) {
+    int i = b->i[k], j = b->partner[k];
+    double shear[3] = {b->shear[0][k], b->shear[1][k], b->shear[2][k]};
+    tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, b->key[k], shear);
+    for (int e = 0; e < 3; e++) {
+      force[3 * i + e] += b->f[e][k];
+      torque[3 * i + e] += b->ti[e][k];
+    }
+    touching[i] += 1;
+    if (j < 0) {  // a wall: the reaction on it, -f at the contact point, and -tr
+      for (int e = 0; e < 3; e++) {
+        tally->reaction[e] -= b->f[e][k];
+        tally->reaction[3 + e] -= b->tj[e][k];
+      }
+      tally->wall_normal[-1 - j] += b->fn[k];
+    } else if (__builtin_expect(j < tally->own_end, 1)) {
+      for (int e = 0; e < 3; e++) {
+        force[3 * j + e] -= b->f[e][k];
+        torque[3 * j + e] -= b->tj[e][k];
+      }
+      touching[j] += 1;
+    } else {  // a later thread's particle: into this thread's sums for it
+      double *far = tally->far, *far_torque = far + 3 * (size_t)s->n, *far_touching = far + 6 * (size_t)s->n;
+      if (far_touching[j] == 0) tally->touched[tally->ntouched++] = j;
+      for (int e = 0; e < 3; e++) {
+        far[3 * j + e] -= b->f[e][k];
+        far_torque[3 * j + e] -= b->tj[e][k];
+      }
+      far_touching[j] += 1;
+    }
+    tally->contacts += 1;
+    if (b->rel[k] > tally->max_overlap) tally->max_overlap = b->rel[k];
+  }
+  b->count = 0;
+}
+
+// a contact into the batch (through the law when it is full); returns its lane
+static inline int enqueue(const Pass* c, int i, int partner, double key, double rel, double* restrict force,
+                          double* restrict torque, double* restrict touching, Tally* tally) {
+  Batch* b = tally->batch;
+  if (b->count == BATCH) flush(c, force, torque, touching, tally);
+  int k = b->count++;
+  b->i[k] = i;
+  b->partner[k] = partner;
+  b->key[k] = key;
+  b->rel[k] = rel;
+  return k;
+}
 
 // the contact of sphere a of particle i (centre ca, radius ra) with sphere b of particle j
 // (cb, rb) that overlap: dx = ca - cb (nearest image), dist2 = |dx|^2; the history of a contact
@@ -1421,38 +1535,20 @@ static inline __attribute__((always_inline)) void pair_touch_body(
   double reff = ra * rb / reach;
   double mi = mass_of(s, radius[i]), mj = mass_of(s, radius[j]), meff = mi * mj / (mi + mj);
   double key = ((double)j * nm + a) * nm + b;
-  double shear[3] = {0, 0, 0};
   const double* old = (flag[i] == 3 || flag[j] == 3) ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
-  if (old) memcpy(shear, old, sizeof(shear));
-  double f[3], tr[3];
-  contact(&c->pp, c->dt, nrm, dn, vrel, wrel, reff, meff, shear, f, tr);
-  tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, key, shear);
-  double ti[3], tj[3];
-  cross3(ti, arm_i, f);
-  cross3(tj, arm_j, f);
+  int k = enqueue(c, i, j, key, dn / (ra < rb ? ra : rb), force, torque, touching, tally);
+  Batch* q = tally->batch;
   for (int e = 0; e < 3; e++) {
-    force[3 * i + e] += f[e];
-    torque[3 * i + e] += ti[e] + tr[e];
+    q->n[e][k] = nrm[e];
+    q->v[e][k] = vrel[e];
+    q->w[e][k] = wrel[e];
+    q->shear[e][k] = old ? old[e] : 0;
+    q->arm_i[e][k] = arm_i[e];
+    q->arm_j[e][k] = arm_j[e];
   }
-  touching[i] += 1;
-  if (__builtin_expect(j < tally->own_end, 1)) {
-    for (int e = 0; e < 3; e++) {
-      force[3 * j + e] -= f[e];
-      torque[3 * j + e] -= tj[e] + tr[e];
-    }
-    touching[j] += 1;
-  } else {  // a later thread's particle: into this thread's sums for it
-    double *far = tally->far, *far_torque = far + 3 * (size_t)s->n, *far_touching = far + 6 * (size_t)s->n;
-    if (far_touching[j] == 0) tally->touched[tally->ntouched++] = j;
-    for (int e = 0; e < 3; e++) {
-      far[3 * j + e] -= f[e];
-      far_torque[3 * j + e] -= tj[e] + tr[e];
-    }
-    far_touching[j] += 1;
-  }
-  tally->contacts += 1;
-  double rel = dn / (ra < rb ? ra : rb);
-  if (rel > tally->max_overlap) tally->max_overlap = rel;
+  q->dn[k] = dn;
+  q->reff[k] = reff;
+  q->meff[k] = meff;
 }
 
 static __attribute__((noinline)) void pair_touch_sphere(const Pass* c, int i, int j, const double* dx, double dist2,
@@ -1545,29 +1641,19 @@ static inline __attribute__((always_inline)) void wall_contact(
     vrel[e] = vel[3 * i + e] + wi[e] - (bvel[3 + e] + wall_v[e]);
     wrel[e] = omega[3 * i + e] - bvel[e];
   }
-  double shear[3] = {0, 0, 0};
-  double key = wall_key(s, w, face, a, nm);
-  if (old) memcpy(shear, old, sizeof(shear));
-  double f[3], tr[3];
-  double fn = contact(&c->pw, c->dt, nrm, dn, vrel, wrel, ra, mass_of(s, si), shear, f, tr);
-  tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, key, shear);
-  double ti[3];
-  cross3(ti, arm_i, f);
+  int k = enqueue(c, i, -1 - w, wall_key(s, w, face, a, nm), dn / ra, force, torque, touching, tally);
+  Batch* q = tally->batch;
   for (int e = 0; e < 3; e++) {
-    force[3 * i + e] += f[e];
-    torque[3 * i + e] += ti[e] + tr[e];
+    q->n[e][k] = nrm[e];
+    q->v[e][k] = vrel[e];
+    q->w[e][k] = wrel[e];
+    q->shear[e][k] = old ? old[e] : 0;
+    q->arm_i[e][k] = arm_i[e];
+    q->arm_j[e][k] = arm[e];
   }
-  // the reaction on the wall: -f at the contact point, and -tr
-  double t[3];
-  cross3(t, arm, f);
-  for (int e = 0; e < 3; e++) {
-    tally->reaction[e] -= f[e];
-    tally->reaction[3 + e] -= t[e] + tr[e];
-  }
-  tally->wall_normal[w] += fn;
-  touching[i] += 1;
-  tally->contacts += 1;
-  if (dn / ra > tally->max_overlap) tally->max_overlap = dn / ra;
+  q->dn[k] = dn;
+  q->reff[k] = ra;
+  q->meff[k] = mass_of(s, si);
 }
 
 // the contacts of particle i's spheres with box or plane wall w (the walls move with the body)
@@ -1888,8 +1974,14 @@ static void step_share(Dem* s, const Pass* pass, double* contacts, double* count
   tally[t].far = t < threads - 1 ? s->thread_force + 7 * (size_t)n * t : NULL;  // zero: the last reduction cleared it
   tally[t].touched = t < threads - 1 ? s->thread_touched + (size_t)n * t : NULL;
   tally[t].ntouched = 0;
+  Batch* batch = tally[t].batch = s->batch + t;
+  batch->count = 0;
+  batch->law = &pass->pp;
   pair_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
+  flush(pass, s->force, s->torque, contacts, &tally[t]);
+  batch->law = &pass->pw;
   wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
+  flush(pass, s->force, s->torque, contacts, &tally[t]);
 #ifdef _OPENMP
   if (threads > 1) {  // the earlier threads' sums are complete
 #pragma omp barrier

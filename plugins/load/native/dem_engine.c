@@ -764,21 +764,6 @@ static double displacement_range(const Dem* s, const double* restrict pos, const
   double* restrict packed = s->packed;
   const int clumps = s->offset_max > 0, listed = s->have_list;
   double largest = 0;
-  if (!clumps && listed && !s->periodic) {  // the same, in vector registers
-#pragma omp simd reduction(max : largest)
-    for (int i = i0; i < i1; i++) {
-      const int live = flag[i] != 0;
-      double x0 = pos[3 * i], x1 = pos[3 * i + 1], x2 = pos[3 * i + 2];
-      packed[4 * i] = live ? x0 : NAN;
-      packed[4 * i + 1] = x1;
-      packed[4 * i + 2] = x2;
-      packed[4 * i + 3] = radius[i];
-      double d0 = x0 - built[3 * i], d1 = x1 - built[3 * i + 1], d2 = x2 - built[3 * i + 2];
-      double moved = d0 * d0 + d1 * d1 + d2 * d2;
-      largest = live && moved > largest ? moved : largest;
-    }
-    return largest;
-  }
   for (int i = i0; i < i1; i++) {
     double* x = packed + 4 * (size_t)i;
     if (flag[i] == 0) {  // a parked particle is out of every distance test
@@ -2151,35 +2136,6 @@ static double advance_range(const Dem* s, mjtNum* state, double dt, int i0, int 
   double* restrict quat = state + s->off_quat;
   const double* restrict force = s->force;
   const double* restrict torque = s->torque;
-  if (isotropic && !turns) {  // spheres: the same steps, in vector registers (a parked one: no step)
-#pragma omp simd
-    for (int i = i0; i < i1; i++) {
-      const int live = flag[i] != 0;
-      double r = radius[i], r3 = r * r * r, r5 = r3 * r * r;
-      double dw = live ? dt / (inertia * r5) : 0, dv = live ? dt / (mass_factor * r3) : 0, step = live ? dt : 0;
-      double g0 = live ? fall0 : 0, g1 = live ? fall1 : 0, g2 = live ? fall2 : 0;
-      omega[3 * i] += torque[3 * i] * dw;
-      omega[3 * i + 1] += torque[3 * i + 1] * dw;
-      omega[3 * i + 2] += torque[3 * i + 2] * dw;
-      vel[3 * i] += force[3 * i] * dv + g0;
-      vel[3 * i + 1] += force[3 * i + 1] * dv + g1;
-      vel[3 * i + 2] += force[3 * i + 2] * dv + g2;
-      pos[3 * i] += vel[3 * i] * step;
-      pos[3 * i + 1] += vel[3 * i + 1] * step;
-      pos[3 * i + 2] += vel[3 * i + 2] * step;
-      flag[i] = flag[i] == 3 ? 1 : flag[i];
-    }
-    for (int i = i0; periodic && i < i1; i++) {
-      if (flag[i] == 0) continue;
-      double shift = wrap(s, pos + 3 * (size_t)i);
-      if (shift != 0) {
-        travel[i] += shift;
-        along[i] -= shift;
-        wraps += 1;
-      }
-    }
-    return wraps;
-  }
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
     double* restrict x = pos + 3 * (size_t)i;

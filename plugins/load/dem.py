@@ -99,13 +99,13 @@ def _layout_function():
 class Engine:
     """Numpy views on one engine instance's state in an MjData (writes go into the state).
 
-    pos, vel, omega (n, 3) [m, m/s, rad/s] world frame; quat (n, 4) (a clump's orientation; a sphere keeps the one it was given); radius (n,) [m]; flag (n,)
-    (0 parked, 1 active, 3 active with its contact history cleared at the next step);
-    contacts (n,) contacts of the last step; wall_normal (nwall,) normal force on each wall geom
-    [N]; walls: their geom ids; header: the raw header. The probes' per-particle state (config
-    probe_geom): along (n,) position along the trough at the last step [m], travel (n,) length
-    added by periodic wraps [m], last_touch (n,) step of the last contact, rise (n,) and
-    touch_height (n,) [m].
+    pos, vel, omega (n, 3) [m, m/s, rad/s] world frame; quat (n, 4) (a clump's orientation; a
+    sphere keeps the one it was given); radius (n,) [m]; flag (n,) (0 parked, 1 active, 3 active
+    with its contact history cleared at the next step); contacts (n,) contacts of the last step;
+    wall_normal (nwall,) normal force on each wall geom [N]; walls: their geom ids; header: the
+    raw header. The probes' per-particle state (config probe_geom): along (n,) position along
+    the trough at the last step [m], travel (n,) length added by periodic wraps [m], last_touch
+    (n,) step of the last contact, rise (n,) and touch_height (n,) [m].
     """
 
     instance: int

@@ -1487,9 +1487,12 @@ static void flush(const Pass* c, double* restrict force, double* restrict torque
   b->count = 0;
 }
 
-// a contact into the batch (through the law when it is full); returns its lane
-static inline int enqueue(const Pass* c, int i, int partner, double key, double rel, double* restrict force,
-                          double* restrict torque, double* restrict touching, Tally* tally) {
+// a contact into the batch (through the law when it is full): the law's inputs (Batch), the
+// tangential spring of the last step (`old`, NULL for a new contact) and the lever arms
+static inline void enqueue(const Pass* c, int i, int partner, double key, double rel, const double* nrm, double dn,
+                           const double* vrel, const double* wrel, double reff, double meff, const double* old,
+                           const double* arm_i, const double* arm_j, double* restrict force, double* restrict torque,
+                           double* restrict touching, Tally* tally) {
   Batch* b = tally->batch;
   if (b->count == BATCH) flush(c, force, torque, touching, tally);
   int k = b->count++;
@@ -1497,7 +1500,17 @@ static inline int enqueue(const Pass* c, int i, int partner, double key, double 
   b->partner[k] = partner;
   b->key[k] = key;
   b->rel[k] = rel;
-  return k;
+  for (int e = 0; e < 3; e++) {
+    b->n[e][k] = nrm[e];
+    b->v[e][k] = vrel[e];
+    b->w[e][k] = wrel[e];
+    b->shear[e][k] = old ? old[e] : 0;
+    b->arm_i[e][k] = arm_i[e];
+    b->arm_j[e][k] = arm_j[e];
+  }
+  b->dn[k] = dn;
+  b->reff[k] = reff;
+  b->meff[k] = meff;
 }
 
 // the contact of sphere a of particle i (centre ca, radius ra) with sphere b of particle j
@@ -1536,19 +1549,8 @@ static inline __attribute__((always_inline)) void pair_touch_body(
   double mi = mass_of(s, radius[i]), mj = mass_of(s, radius[j]), meff = mi * mj / (mi + mj);
   double key = ((double)j * nm + a) * nm + b;
   const double* old = (flag[i] == 3 || flag[j] == 3) ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
-  int k = enqueue(c, i, j, key, dn / (ra < rb ? ra : rb), force, torque, touching, tally);
-  Batch* q = tally->batch;
-  for (int e = 0; e < 3; e++) {
-    q->n[e][k] = nrm[e];
-    q->v[e][k] = vrel[e];
-    q->w[e][k] = wrel[e];
-    q->shear[e][k] = old ? old[e] : 0;
-    q->arm_i[e][k] = arm_i[e];
-    q->arm_j[e][k] = arm_j[e];
-  }
-  q->dn[k] = dn;
-  q->reff[k] = reff;
-  q->meff[k] = meff;
+  enqueue(c, i, j, key, dn / (ra < rb ? ra : rb), nrm, dn, vrel, wrel, reff, meff, old, arm_i, arm_j, force, torque,
+          touching, tally);
 }
 
 static __attribute__((noinline)) void pair_touch_sphere(const Pass* c, int i, int j, const double* dx, double dist2,
@@ -1641,19 +1643,8 @@ static inline __attribute__((always_inline)) void wall_contact(
     vrel[e] = vel[3 * i + e] + wi[e] - (bvel[3 + e] + wall_v[e]);
     wrel[e] = omega[3 * i + e] - bvel[e];
   }
-  int k = enqueue(c, i, -1 - w, wall_key(s, w, face, a, nm), dn / ra, force, torque, touching, tally);
-  Batch* q = tally->batch;
-  for (int e = 0; e < 3; e++) {
-    q->n[e][k] = nrm[e];
-    q->v[e][k] = vrel[e];
-    q->w[e][k] = wrel[e];
-    q->shear[e][k] = old ? old[e] : 0;
-    q->arm_i[e][k] = arm_i[e];
-    q->arm_j[e][k] = arm[e];
-  }
-  q->dn[k] = dn;
-  q->reff[k] = ra;
-  q->meff[k] = mass_of(s, si);
+  enqueue(c, i, -1 - w, wall_key(s, w, face, a, nm), dn / ra, nrm, dn, vrel, wrel, ra, mass_of(s, si), old, arm_i,
+          arm, force, torque, touching, tally);
 }
 
 // the contacts of particle i's spheres with box or plane wall w (the walls move with the body)

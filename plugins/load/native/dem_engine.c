@@ -172,7 +172,7 @@ typedef struct {
   double *mpos;                           // member centres this step (3 N nmem; clumps)
   double *coord;                          // cell coordinates of the last build (3N)
   int have_list;
-  int *cell_of, *cell_start, *cell_items;
+  int *cell_of, *cell_start, *cell_items;  // cell_of: a particle's cell during a build (then its list's fill cursor)
   int cell_cap;
   PairBuffer pairs[MAX_THREADS];          // each thread's pairs of the last build
   Batch* batch;                           // each thread's contacts waiting for the law

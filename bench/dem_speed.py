@@ -140,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=0.2, help="driven time timed for N <= 5000 [s]")
     parser.add_argument("--large-seconds", type=float, default=0.04, help="driven time timed for N > 5000 [s]")
     parser.add_argument("--no-peer", action="store_true")
-    parser.add_argument("--repeats", type=int, default=3, help="runs of each code in turn for N <= 5000 (best taken)")
+    parser.add_argument("--repeats", type=int, default=5, help="runs of each code in turn for N <= 5000 (best taken)")
     parser.add_argument("--threads", type=int, default=2, help="also time this many threads at --thread-count")
     parser.add_argument("--thread-count", type=int, default=20000, help="N of the thread comparison")
     parser.add_argument("--one", type=int, help=argparse.SUPPRESS)

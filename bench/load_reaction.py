@@ -12,10 +12,11 @@ trough's own acceleration amplitude,
 
 is the bed's apparent mass: 1 for a bed glued to the trough; its real part is the mass that
 shifts the machine's resonance, its imaginary part the damping the bed adds (negative: the bed
-takes energy from the trough, 1/2 M w^3 |S1|^2 |Im| a second). The same for the normal direction (z) and along the trough (x). vibro.dem and MuJoCo's
-contacts (load.engine=mujoco at the scene's 1 ms collisions) run the scene trough_kinematic.xml
-(the trough moves); LIGGGHTS runs its deck in the trough's frame (the drive as an inertial
-force), both at 48 % of the Rayleigh time where the contact law is Hertz. The mean velocity is
+takes energy from the trough, 1/2 M w^3 |S1|^2 |Im| a second). The same for the normal
+direction (z) and along the trough (x). vibro.dem and MuJoCo's contacts (load.engine=mujoco at
+the scene's 1 ms collisions) run the scene trough_kinematic.xml, LIGGGHTS its deck; all three
+in the trough's frame (the drive as an inertial force: plugins/drives/kinematic_drive.py),
+vibro.dem and LIGGGHTS at 48 % of the Rayleigh time. The mean velocity is
 the number mean in all three (LIGGGHTS's `compute reduce ave`); LIGGGHTS writes it as means
 of 10-step blocks, whose harmonic is corrected for the block (sinc) and its centre time.
 Averaged over the last half of a 1 s run (25 periods), pour seeds 1 and 2.

@@ -1,6 +1,6 @@
 """Mesh walls in the native engine: a sphere rolling down, and sliding across, a floor of
 triangles; a closed mesh container that conserves momentum; a bed whose weight lies on a mesh
-trough's floor."""
+trough's floor; the bulk load on a mesh trough (scenes/trough_dem_mesh.xml)."""
 
 from __future__ import annotations
 
@@ -156,3 +156,29 @@ def test_too_many_walls_beside_a_mesh_are_refused_naming_the_body():
         f'<geom type="box" size="0.01 0.01 0.01" pos="{0.05 * i} 0 -1"/>' for i in range(32))
     with pytest.raises(ValueError, match=r"body trough has 33 colliding walls with a mesh among them"):
         mujoco.MjData(model_with(10, box_mesh("m", 0.02, 0.02, 0.02), walls))
+
+
+def test_the_bulk_load_runs_on_a_mesh_trough_as_on_its_boxes():
+    # scenes/trough_dem_mesh.xml: trough_dem.xml's trough drawn as one shell mesh, a box that
+    # does not collide giving the trough frame. References: Newton, over whole periods the
+    # trough carries the load's weight along the bottom's normal (1 %: here that force is the
+    # trough's whole force, side walls included); the same bed on the same trough of boxes
+    # (trough_dem.xml) moves at the same speed (2 %, the seeds' block spread over 0.2 s is 1-2 %)
+    from conftest import ROOT
+    from vibro.analysis.summary import simulate
+    from vibro.core.scene import load
+
+    mesh, _ = simulate(load(ROOT / "scenes" / "trough_dem_mesh.xml"), 0.3)
+    boxes, _ = simulate(load(ROOT / "scenes" / "trough_dem.xml"), 0.3)
+    assert mesh["load"]["load_engine"] == "dem"
+    assert mesh["load"]["normal_force_n"] == pytest.approx(mesh["load"]["load_weight_normal_n"], rel=0.01)
+    assert mesh["load"]["transport_velocity_mm_s"] == pytest.approx(boxes["load"]["transport_velocity_mm_s"], rel=0.02)
+
+
+def test_a_frame_only_bottom_on_mujoco_contacts_is_refused_naming_it():
+    from conftest import ROOT
+    from vibro.core.scene import load
+    from vibro.errors import SceneError
+
+    with pytest.raises(SceneError, match=r"trough_dem_mesh\.xml.*bottom='trough_bottom' does not collide.*engine=dem"):
+        load(ROOT / "scenes" / "trough_dem_mesh.xml", ["load.engine=mujoco"])

@@ -14,7 +14,9 @@ one of two engines (``engine``):
 
 Trough frame: the bottom geom (a box) gives it -- x along the box from its inlet end
 (-x face) to the discharge end (+x face), z normal to its top face, origin on that face
-at the inlet end. Every probe is in this frame, velocities relative to the trough.
+at the inlet end. Every probe is in this frame, velocities relative to the trough. On the
+native engine the box need not collide (contype = conaffinity = 0): a trough drawn as one
+mesh on the same body is then the walls, and the box only its frame.
 
 - Fill: a loose random bed poured from ``seed`` -- particles on a jittered lattice
   with empty sites at random, above the region ``fill_start_m``..+``fill_length_m`` of
@@ -29,7 +31,8 @@ at the inlet end. Every probe is in this frame, velocities relative to the troug
   second from ``inflow_from_s`` on.
 - Probes, each step: mean velocity along the trough, particle-steps spent in flight (a gap
   in contact longer than ``TOUCH_STEPS`` steps, counted on landing),
-  normal force of the load on the bottom, mass passed through the section ``section_m``
+  normal force of the load on the bottom (a frame-only bottom: the load's whole force on the
+  trough along the bottom's normal), mass passed through the section ``section_m``
   upstream of the discharge end; snapshots of every particle's along-trough travel, position,
   height and vertical velocity at ``snapshot_hz`` for the median, the profile over bed height
   and the profile along the trough (``sections``).
@@ -101,7 +104,8 @@ class BulkLoad(ForceModel):
         Param("layers", "-", "layers of the velocity profile over bed height", 4.0, minimum=1.0, integer=True),
         Param("sections", "-", "equal sections along the trough of the profile along its length", 3.0,
               minimum=1.0, integer=True),
-        Param("bottom", "-", "box geom whose top face is the trough bottom", "trough_bottom", text=True),
+        Param("bottom", "-", "box geom whose top face is the trough bottom (engine dem: it may only give the frame, "
+              "contype = conaffinity = 0, beside a mesh trough)", "trough_bottom", text=True),
         Param("engine", "-", "contact engine: the native DEM, MuJoCo's contacts, or auto (dem for spheres and "
               "clumps on a one-body trough, else mujoco)", "auto", choices=ENGINES),
         Param("youngs_modulus_pa", "Pa", "Young's modulus of the particles (engine dem)", 1e7, minimum=0.0,
@@ -135,6 +139,11 @@ class BulkLoad(ForceModel):
                              "(the trough bottom)")
         timestep = float(spec.option.timestep)   # sim.timestep_s is written there before configure
         self.engine = _engine_for(spec, bottom, p["engine"], p["shape"])
+        meshes = [g for g in _trough_body_of(spec, bottom).geoms
+                  if g.type == mujoco.mjtGeom.mjGEOM_MESH and (g.contype or g.conaffinity)]
+        if self.engine != "dem" and meshes and not (bottom.contype or bottom.conaffinity):
+            raise SceneError(f"{self.source}: {self.name!r}: bottom={p['bottom']!r} does not collide (the frame of a "
+                             "mesh trough): that needs engine=dem (MuJoCo collides a mesh as its convex hull)")
         if self.engine == "dem":
             self._configure_engine(spec, bottom, timestep)
             return
@@ -623,7 +632,10 @@ class BulkLoad(ForceModel):
         """Contact probes after the solve: share of particles touching nothing, bottom force."""
         if self.engine == "dem":
             bed = self.dem
-            normal = float(bed.wall_normal[self.bottom_walls].sum())
+            if len(self.bottom_walls):
+                normal = float(bed.wall_normal[self.bottom_walls].sum())
+            else:  # a frame-only bottom box (a mesh trough): the load's force along the bottom's normal
+                normal = -float(bed.value("wall_force") @ data.geom_xmat[self.bottom].reshape(3, 3)[:, 2])
             self.values = (self.velocity, float(bed.value("probe_flight")), normal, float(bed.value("probe_passed")),
                            float(self.reentered + bed.value("probe_wraps")))
             return

@@ -84,6 +84,8 @@ def test_a_flat_grain_follows_the_material_point_theory(gamma, e, youngs, timest
     # springs: at E = 1e7 Pa the grain is 15 % slow, at 1e8 7 %, at 1e9 Pa 2.7 % (this case).
     # At Gamma 3 it stays 5-8 % slow at any stiffness: it lands on an edge and tips (6.6 deg on
     # average, up to 18 deg; at Gamma 2 under 0.05 deg), so it is no longer a point: docs/validation.md.
+    # The Gamma 2 case is not converged in the stiffness: at E = 1e9 Pa the grain is +5.6 %
+    # (bench/flat_grain_shapes.py), so in hopping this checks the 1e7 Pa grain only.
     model, data, bed, spheres = engine_scene(TABLET, timestep=timestep, youngs_modulus=youngs)
     bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
     bed.flag[:] = 3.0

@@ -35,27 +35,9 @@ STIFFNESS = {1e7: 2e-5, 1e9: 3e-6}   # Young's modulus [Pa]: time step [s]
 
 
 def run(members: np.ndarray, gamma: float, youngs: float, timestep: float) -> dict:
-    import mujoco
-    import test_dem_clumps as grains
-    from vibro.references import point_theory
+    from test_dem_clumps import grain_on_trough   # the test's grain procedure
 
-    model, data, bed, spheres = grains.engine_scene(members, timestep=timestep, youngs_modulus=youngs)
-    bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
-    bed.flag[:] = 3.0
-    mujoco.mj_step(model, data, nstep=round(0.3 / timestep))
-    amplitude = point_theory.amplitude_for_throw_number(gamma, grains.F, grains.BETA)
-    omega = 2 * math.pi * grains.F
-    direction = np.array([math.cos(grains.BETA), 0.0, math.sin(grains.BETA)])
-    bed.frame_acceleration(amplitude=amplitude * omega**2 * direction, omega=omega, phase=-omega * data.time)
-    per = round(1 / grains.F / timestep)
-    mujoco.mj_step(model, data, nstep=10 * per)
-    x0, t0, tilts = bed.pos[0, 0], data.time, []
-    for _ in range(30):
-        mujoco.mj_step(model, data, nstep=per)
-        q = bed.quat[0]
-        tilts.append(math.degrees(2 * math.asin(min(1.0, math.hypot(q[1], q[2])))))
-    ours = (bed.pos[0, 0] - x0) / (data.time - t0)
-    theory = point_theory.simulate_point(amplitude, grains.F, grains.BETA, 0.0, grains.MU, e=0.1).mean_velocity
+    ours, theory, tilts = grain_on_trough(members, gamma, 0.1, youngs, timestep)
     return {"velocity_mm_s": 1e3 * ours, "theory_mm_s": 1e3 * theory, "difference": ours / theory - 1,
             "tilt_mean_deg": float(np.mean(tilts)), "tilt_max_deg": float(np.max(tilts))}
 

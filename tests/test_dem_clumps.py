@@ -74,6 +74,31 @@ def test_a_tumbling_dumbbell_keeps_its_angular_momentum_and_energy():
     assert later_energy == pytest.approx(energy, rel=1e-3)
 
 
+def grain_on_trough(members: np.ndarray, gamma: float, e: float = 0.1, youngs: float = 1e7,
+                    timestep: float = 2e-5) -> tuple[float, float, list[float]]:
+    """One non-rolling grain on the kinematic trough (mu 0.5, beta 30 deg, 50 Hz, throw number
+    gamma), settled 0.3 s, 10 periods of run-in, 30 timed: its mean velocity along the trough,
+    the point theory's (vibro.references.point_theory.simulate_point with restitution e) [m/s],
+    and its tilt (the angle of its axis from the vertical) once a period [deg]."""
+    model, data, bed, spheres = engine_scene(members, timestep=timestep, youngs_modulus=youngs)
+    bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
+    bed.flag[:] = 3.0
+    mujoco.mj_step(model, data, nstep=round(0.3 / timestep))         # settle 0.3 s
+    amplitude = point_theory.amplitude_for_throw_number(gamma, F, BETA)
+    omega = 2 * math.pi * F
+    bed.frame_acceleration(amplitude=amplitude * omega**2 * np.array([math.cos(BETA), 0, math.sin(BETA)]),
+                           omega=omega, phase=-omega * data.time)
+    per_period = round(1 / F / model.opt.timestep)
+    mujoco.mj_step(model, data, nstep=10 * per_period)
+    x0, t0, tilts = bed.pos[0, 0], data.time, []
+    for _ in range(30):
+        mujoco.mj_step(model, data, nstep=per_period)
+        q = bed.quat[0]
+        tilts.append(math.degrees(2 * math.asin(min(1.0, math.hypot(q[1], q[2])))))
+    ours = (bed.pos[0, 0] - x0) / (data.time - t0)
+    return ours, point_theory.simulate_point(amplitude, F, BETA, 0.0, MU, e=e).mean_velocity, tilts
+
+
 @pytest.mark.parametrize("gamma, e, youngs, timestep", [(0.5, 0.1, 1e7, 2e-5), (0.8, 0.1, 1e7, 2e-5),
                                                        (2.0, 0.1, 1e7, 2e-5), (1.2, 0.1, 1e9, 3e-6)])
 def test_a_flat_grain_follows_the_material_point_theory(gamma, e, youngs, timestep):
@@ -86,20 +111,7 @@ def test_a_flat_grain_follows_the_material_point_theory(gamma, e, youngs, timest
     # average, up to 18 deg; at Gamma 2 under 0.05 deg), so it is no longer a point: docs/validation.md.
     # The Gamma 2 case is not converged in the stiffness: at E = 1e9 Pa the grain is +5.6 %
     # (bench/flat_grain_shapes.py), so in hopping this checks the 1e7 Pa grain only.
-    model, data, bed, spheres = engine_scene(TABLET, timestep=timestep, youngs_modulus=youngs)
-    bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
-    bed.flag[:] = 3.0
-    mujoco.mj_step(model, data, nstep=round(0.3 / timestep))         # settle 0.3 s
-    amplitude = point_theory.amplitude_for_throw_number(gamma, F, BETA)
-    omega = 2 * math.pi * F
-    bed.frame_acceleration(amplitude=amplitude * omega**2 * np.array([math.cos(BETA), 0, math.sin(BETA)]),
-                           omega=omega, phase=-omega * data.time)
-    per_period = round(1 / F / model.opt.timestep)
-    mujoco.mj_step(model, data, nstep=10 * per_period)
-    x0, t0 = bed.pos[0, 0], data.time
-    mujoco.mj_step(model, data, nstep=30 * per_period)
-    ours = (bed.pos[0, 0] - x0) / (data.time - t0)
-    theory = point_theory.simulate_point(amplitude, F, BETA, 0.0, MU, e=e).mean_velocity
+    ours, theory, _ = grain_on_trough(TABLET, gamma, e, youngs, timestep)
     assert ours == pytest.approx(theory, rel=0.05)
 
 

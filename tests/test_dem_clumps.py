@@ -80,7 +80,8 @@ def grain_on_trough(members: np.ndarray, gamma: float, e: float = 0.1, youngs: f
     gamma), settled 0.3 s, 10 periods of run-in, 30 timed: its mean velocity along the trough,
     the point theory's (vibro.references.point_theory.simulate_point with restitution e) [m/s],
     and its tilt (the angle of its axis from the vertical) once a period [deg]."""
-    model, data, bed, spheres = engine_scene(members, timestep=timestep, youngs_modulus=youngs)
+    model, data, bed, spheres = engine_scene(members, timestep=timestep, youngs_modulus=youngs, restitution=e,
+                                             wall_restitution=e)
     bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
     bed.flag[:] = 3.0
     mujoco.mj_step(model, data, nstep=round(0.3 / timestep))         # settle 0.3 s

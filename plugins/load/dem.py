@@ -30,7 +30,7 @@ ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "
               "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
               "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
               "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass",
-              "clump_inertia")
+              "clump_inertia", "rotation")
 _registered = False
 _load_error = ""
 

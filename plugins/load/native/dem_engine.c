@@ -98,6 +98,7 @@ static const char* kAttributes[] = {
   "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
   "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
   "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass", "clump_inertia",
+  "rotation",
 };
 #define NATTR ((int)(sizeof(kAttributes) / sizeof(kAttributes[0])))
 
@@ -144,6 +145,7 @@ typedef struct {
   double porigin[3], pbasis[9], plen;     // pbasis: three orthonormal axes (rows), the first the period's
   float color[4];
   int cap_spring_only;
+  int rotation_locked;  // config rotation=locked: no particle turns (LIGGGHTS's template tflag off off off)
   int threads;                            // OpenMP threads of a step (results repeat for a given count)
   double *thread_force, *thread_wall;     // sums on the later threads' particles: (3 + 3 + 1) N and nwall each
   int* thread_touched;                    // the particles each of those sums touched (N each)
@@ -455,6 +457,13 @@ static Dem* configure(const mjModel* m, int instance) {
     goto fail;
   }
   s->cap_spring_only = cap && !strcmp(cap, "spring");
+  const char* rotation = mj_getPluginConfig(m, instance, "rotation");
+  if (rotation && rotation[0] && strcmp(rotation, "free") && strcmp(rotation, "locked")) {
+    mju_warning("%s: config rotation=%s must be free or locked (the particles only translate)", PLUGIN_NAME,
+                rotation);
+    goto fail;
+  }
+  s->rotation_locked = rotation && !strcmp(rotation, "locked");
   s->probe = -1;
   const char* probe = mj_getPluginConfig(m, instance, "probe_geom");
   if (probe && probe[0]) {
@@ -2119,7 +2128,8 @@ static double advance_range(const Dem* s, mjtNum* state, double dt, int i0, int 
   double* restrict flag = state + s->off_flag;
   const double mass_factor = s->density * s->mass_factor, inertia = s->density * s->inertia_factor[0];
   const double fall0 = s->gravity[0] * dt, fall1 = s->gravity[1] * dt, fall2 = s->gravity[2] * dt, h = 0.5 * dt;
-  const int isotropic = s->isotropic, periodic = s->periodic, turns = s->offset_max > 0;
+  const int isotropic = s->isotropic, periodic = s->periodic, turns = s->offset_max > 0,
+            locked = s->rotation_locked;
   double wraps = 0;
   double* restrict pos = state + s->off_pos;
   double* restrict vel = state + s->off_vel;
@@ -2136,7 +2146,9 @@ static double advance_range(const Dem* s, mjtNum* state, double dt, int i0, int 
     const double* restrict f = force + 3 * (size_t)i;
     const double* restrict t = torque + 3 * (size_t)i;
     double r = radius[i], r3 = r * r * r, r5 = r3 * r * r;
-    if (isotropic) {
+    if (locked) {  // the particle only translates: its orientation stays the one it was given
+      w[0] = w[1] = w[2] = 0;
+    } else if (isotropic) {
       double dw = dt / (inertia * r5);
       w[0] += t[0] * dw;
       w[1] += t[1] * dw;

@@ -1,5 +1,6 @@
-"""Clumps of spheres in the native engine: their mass properties, their rotation, a non-rolling
-grain against the material-point theory, and a bed of them on the trough."""
+"""Clumps of spheres in the native engine: their mass properties, their rotation, a flat grain's
+restitution, a grain that cannot turn against the material-point theory, and a bed of them on
+the trough."""
 
 from __future__ import annotations
 
@@ -20,6 +21,8 @@ SPHERE = 4.0 / 3.0 * math.pi
 BETA, MU, F = math.radians(30.0), 0.5, 50.0
 #: a flat grain: four overlapping spheres in a square (it cannot roll, and lies on four points)
 TABLET = np.array([[sx * 0.5, sy * 0.5, 0.0, 0.6] for sx in (-1, 1) for sy in (-1, 1)])
+#: a flat grain of 7 spheres: one at the centre, six on a ring of radius r
+HEXAGON = np.array([[0.0, 0.0, 0.0, 0.6]] + [[math.cos(a), math.sin(a), 0.0, 0.6] for a in np.arange(6) * math.pi / 3])
 
 
 def test_union_of_spheres_has_the_closed_form_mass_and_inertia():
@@ -74,14 +77,14 @@ def test_a_tumbling_dumbbell_keeps_its_angular_momentum_and_energy():
     assert later_energy == pytest.approx(energy, rel=1e-3)
 
 
-def grain_on_trough(members: np.ndarray, gamma: float, e: float = 0.1, youngs: float = 1e7,
-                    timestep: float = 2e-5) -> tuple[float, float, list[float]]:
-    """One non-rolling grain on the kinematic trough (mu 0.5, beta 30 deg, 50 Hz, throw number
-    gamma), settled 0.3 s, 10 periods of run-in, 30 timed: its mean velocity along the trough,
-    the point theory's (vibro.references.point_theory.simulate_point with restitution e) [m/s],
-    and its tilt (the angle of its axis from the vertical) once a period [deg]."""
+def grain_on_trough(members: np.ndarray, gamma: float, e: float = 0.1, youngs: float = 1e9,
+                    timestep: float = 3e-6, **config) -> tuple[float, list[float]]:
+    """One grain on the kinematic trough (mu 0.5, beta 30 deg, 50 Hz, throw number gamma, contact
+    restitution e), settled 0.3 s, 10 periods of run-in, 30 timed: its mean velocity along the
+    trough [m/s] and its tilt (the angle of its axis from the vertical) once a period [deg].
+    ``config``: more engine config (rotation, tangential_cap)."""
     model, data, bed, spheres = engine_scene(members, timestep=timestep, youngs_modulus=youngs, restitution=e,
-                                             wall_restitution=e)
+                                             wall_restitution=e, **config)
     bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
     bed.flag[:] = 3.0
     mujoco.mj_step(model, data, nstep=round(0.3 / timestep))         # settle 0.3 s
@@ -96,24 +99,53 @@ def grain_on_trough(members: np.ndarray, gamma: float, e: float = 0.1, youngs: f
         mujoco.mj_step(model, data, nstep=per_period)
         q = bed.quat[0]
         tilts.append(math.degrees(2 * math.asin(min(1.0, math.hypot(q[1], q[2])))))
-    ours = (bed.pos[0, 0] - x0) / (data.time - t0)
-    return ours, point_theory.simulate_point(amplitude, F, BETA, 0.0, MU, e=e).mean_velocity, tilts
+    return (bed.pos[0, 0] - x0) / (data.time - t0), tilts
 
 
-@pytest.mark.parametrize("gamma, e, youngs, timestep", [(0.5, 0.1, 1e7, 2e-5), (0.8, 0.1, 1e7, 2e-5),
-                                                       (2.0, 0.1, 1e7, 2e-5), (1.2, 0.1, 1e9, 3e-6)])
-def test_a_flat_grain_follows_the_material_point_theory(gamma, e, youngs, timestep):
+def point_on_trough(gamma: float, e: float) -> float:
+    """The material-point theory's velocity on the same trough, with restitution e and the Coulomb
+    impulse at landing (vibro.references.point_theory.simulate_point) [m/s]."""
+    amplitude = point_theory.amplitude_for_throw_number(gamma, F, BETA)
+    return point_theory.simulate_point(amplitude, F, BETA, 0.0, MU, e=e).mean_velocity
+
+
+def flat_drop(members: np.ndarray, e: float, youngs: float = 1e9, timestep: float = 3e-7,
+              speed: float = 0.3) -> float:
+    """The restitution of a grain that meets a plane flat at ``speed`` (no gravity): its rebound
+    speed over its impact speed."""
+    model, data, bed, spheres = engine_scene(members, timestep=timestep, gravity="0 0 0", youngs_modulus=youngs,
+                                             restitution=e, wall_restitution=e)
+    bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min()) + 1e-5]
+    bed.vel[0] = [0.0, 0.0, -speed]
+    mujoco.mj_step(model, data, nstep=round(4 * 0.005 * 0.5 / speed / timestep))  # well past the impact
+    return float(bed.vel[0, 2]) / speed
+
+
+@pytest.mark.parametrize("members, e", [(TABLET, 0.5), (TABLET, 0.3), (HEXAGON, 0.5)])
+def test_a_grain_landing_flat_rebounds_as_one_contact_with_sqrt_n_times_the_damping(members, e):
+    # reference: each of the n spheres' contacts takes the grain's mass for m* (as LIGGGHTS's fix
+    # multisphere), so n at once are one contact of mass m/n with sqrt(n) times the damping:
+    # beta_n = sqrt(n) beta(e), e_n = exp(pi beta_n / sqrt(1 - beta_n^2))
+    # (dem.flat_landing_restitution: 0.223 for the tablet at e = 0.5; LIGGGHTS 3.8 rebounds at
+    # 0.2226, bench/flat_grain_peer.py). 1 % (one sphere's own rebound is 0.4 % off this mapping).
+    expected = dem.flat_landing_restitution(e, len(members))
+    assert expected < 0.8 * e
+    assert flat_drop(members, e) == pytest.approx(expected, rel=0.01)
+
+
+@pytest.mark.parametrize("gamma", [0.5, 0.8, 1.2, 2.0, 3.0])
+def test_a_grain_that_cannot_turn_follows_the_material_point_theory(gamma):
     # reference: vibro.references.point_theory.simulate_point (mu = 0.5, beta = 30 deg, f = 50 Hz,
-    # restitution e, Coulomb impulse at landing): a grain that cannot roll moves as the point
-    # does; 5 % (the issue's) in sliding (Gamma 0.5, 0.8) and hopping (2.0). Near lift-off
-    # (Gamma 1.2) the theory's plate is rigid and the short flights start and end in the contact
-    # springs: at E = 1e7 Pa the grain is 15 % slow, at 1e8 7 %, at 1e9 Pa 2.7 % (this case).
-    # At Gamma 3 it stays 5-8 % slow at any stiffness: it lands on an edge and tips (6.6 deg on
-    # average, up to 18 deg; at Gamma 2 under 0.05 deg), so it is no longer a point: docs/validation.md.
-    # The Gamma 2 case is not converged in the stiffness: at E = 1e9 Pa the grain is +5.6 %
-    # (bench/flat_grain_shapes.py), so in hopping this checks the 1e7 Pa grain only.
-    ours, theory, _ = grain_on_trough(TABLET, gamma, e, youngs, timestep)
-    assert ours == pytest.approx(theory, rel=0.05)
+    # Coulomb impulse at landing) with the grain's own restitution 0.1: the tablet lands on its
+    # 4 spheres at once, so its contacts get e = dem.restitution_for_flat_landing(0.1, 4) = 0.378.
+    # The theory's point neither rolls nor tips: rotation=locked (LIGGGHTS's tflag off off off:
+    # LIGGGHTS 3.8 gives the same grain 77.47 mm/s at Gamma 2 against our 77.47 with its
+    # Coulomb cap, bench/flat_grain_peer.py). E = 1e9 Pa, where the flights no longer start
+    # and end in the contact springs (near lift-off the gap is -15 % at 1e7 Pa). 5 % (the issue's).
+    e = dem.restitution_for_flat_landing(0.1, len(TABLET))
+    ours, tilts = grain_on_trough(TABLET, gamma, e, rotation="locked")
+    assert max(tilts) == 0.0
+    assert ours == pytest.approx(point_on_trough(gamma, 0.1), rel=0.05)
 
 
 def test_a_bed_of_clumps_runs_on_the_engine(tmp_path, monkeypatch):

@@ -115,14 +115,14 @@ def test_oblique_impact_near_normal_does_not_slide_through():
     assert 0 < spin < 2.5 * mu * (1 + e) * vn / R
 
 
-def incline(angle_deg: float, friction: float, rolling: float = 0.0, duration: float = 0.3):
+def incline(angle_deg: float, friction: float, rolling: float = 0.0, duration: float = 0.3, rotation: str = "free"):
     """A sphere released on a plane tilted by angle: (acceleration along the slope [m/s^2],
     travel [m], spin [rad/s])."""
     a = math.radians(angle_deg)
     quat = f"{math.cos(a / 2)} 0 {math.sin(a / 2)} 0"       # tilted about y: +x runs downhill
     model = scene(1, f'<geom type="plane" size="1 1 1" quat="{quat}"/>',
                   {"restitution": 0.1, "wall_restitution": 0.1, "friction": friction, "wall_friction": friction,
-                   "rolling_friction": rolling, "wall_rolling_friction": rolling},
+                   "rolling_friction": rolling, "wall_rolling_friction": rolling, "rotation": rotation},
                   timestep=2e-5, gravity=f"0 0 {-G}")
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)
@@ -154,6 +154,23 @@ def test_sphere_slides_on_a_steep_incline():
     acceleration, _, _ = incline(angle, mu)
     a = math.radians(angle)
     assert acceleration == pytest.approx(G * (math.sin(a) - mu * math.cos(a)), rel=0.01)
+
+
+def test_a_sphere_that_cannot_turn_sticks_or_slides_as_a_block():
+    # reference: a particle that does not rotate (rotation=locked) is a block: it sticks while
+    # tan(alpha) <= mu and slides with a = g (sin(alpha) - mu cos(alpha)) beyond; 1 %, and it
+    # keeps no spin. At 10 deg and mu 0.5 a free sphere rolls at 5/7 g sin(alpha) instead.
+    acceleration, travel, spin = incline(10.0, 0.5, rotation="locked")
+    assert abs(travel) < 1e-6 and spin == 0.0
+    a = math.radians(30.0)
+    acceleration, _, spin = incline(30.0, 0.3, rotation="locked")
+    assert acceleration == pytest.approx(G * (math.sin(a) - 0.3 * math.cos(a)), rel=0.01)
+    assert spin == 0.0
+
+
+def test_an_unknown_rotation_is_refused():
+    with pytest.raises(ValueError, match="plugin->init failed"):
+        scene(1, FAR_PLANE, {"rotation": "tumbling"})
 
 
 def test_rolling_resistance_holds_a_sphere_below_its_angle():

@@ -144,10 +144,11 @@ def marker(log: str, tag: str) -> dict:
     return _parse_kv(next(line for line in log.splitlines() if line.startswith(tag)))
 
 
-def run_deck(variables: dict, workdir: Path, timeout_s: float = 3600.0) -> tuple[str, float]:
-    """Run the bed deck with these ``-var`` values in ``workdir``; its log and the process's wall
-    time [s]. A run that fails or does not reach PEER_DONE raises RuntimeError with the log's tail."""
-    cmd = [executable(), "-in", str(DECK), "-echo", "none", "-log", "log.liggghts", "-nocite"]
+def run_deck(variables: dict, workdir: Path, timeout_s: float = 3600.0, deck: Path = DECK) -> tuple[str, float]:
+    """Run ``deck`` (the bed's by default) with these ``-var`` values in ``workdir``; its log and
+    the process's wall time [s]. A run that fails or does not reach PEER_DONE raises RuntimeError
+    with the log's tail."""
+    cmd = [executable(), "-in", str(deck), "-echo", "none", "-log", "log.liggghts", "-nocite"]
     for k, v in variables.items():
         cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
     start = time.perf_counter()

@@ -268,6 +268,36 @@ def longest_timestep(radius: float, density: float, youngs: float, poisson: floa
 
 
 # -- clumps ----------------------------------------------------------------------------------------
+def damping_beta(restitution: float) -> float:
+    """LIGGGHTS's damping factor of a restitution e, beta = ln e / sqrt(ln^2 e + pi^2) (the
+    engine's and LIGGGHTS's Hertz dashpot: gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*)); -1 at e = 0."""
+    if restitution <= 0.0:
+        return -1.0
+    log = math.log(restitution)
+    return log / math.sqrt(log * log + math.pi**2)
+
+
+def restitution_of_beta(beta: float) -> float:
+    """The restitution of damping factor beta, e = exp(pi beta / sqrt(1 - beta^2)) (the inverse of
+    damping_beta); 0 (no rebound) from beta = -1 on."""
+    return 0.0 if beta <= -1.0 else math.exp(math.pi * beta / math.sqrt(1.0 - beta * beta))
+
+
+def flat_landing_restitution(restitution: float, spheres: int) -> float:
+    """Restitution of a clump that meets a wall on ``spheres`` of its spheres at once, each
+    contact with restitution e. Every contact takes the clump's mass for m* (as LIGGGHTS's fix
+    multisphere does), so n equal contacts at once act as one of mass m / n with sqrt(n) times
+    the damping: beta_n = sqrt(n) beta(e). A tablet on 4 spheres at e = 0.5 rebounds at 0.223;
+    at e = 0.1 it does not rebound."""
+    return restitution_of_beta(math.sqrt(spheres) * damping_beta(restitution))
+
+
+def restitution_for_flat_landing(target: float, spheres: int) -> float:
+    """The contacts' restitution that gives a clump landing flat on ``spheres`` spheres the
+    restitution ``target`` (the inverse of flat_landing_restitution)."""
+    return restitution_of_beta(damping_beta(target) / math.sqrt(spheres))
+
+
 def union_properties(members: np.ndarray, cells: int = 96) -> tuple[float, np.ndarray, np.ndarray]:
     """Volume, centre and inertia tensor (about the centre, unit density) of a union of spheres
     (rows x, y, z, r), by the midpoint rule on a grid of ``cells``^3 over their bounding box

@@ -1,0 +1,136 @@
+"""Row 3 against the peer: one rigid grain of spheres on the kinematic trough, in vibro.dem and in
+LIGGGHTS 3.8 (fix multisphere, bench/peers/liggghts/grain.in), against the material-point theory.
+
+Three flat grains (radius 5 mm, 2500 kg/m^3): the test's tablet (4 spheres of 0.6 r in a square of
+side r), a wider square (side 2 r) and a hexagon (7 spheres of 0.6 r, r from the centre). E = 1e9
+Pa, nu = 0.3, mu = 0.5, 50 Hz, beta = 30 deg, on a plane, 3 us steps; settled 0.3 s, 10 periods of
+run-in, 30 timed.
+
+1. Drops: the grain meets the floor flat at 0.3 m/s (no gravity); its restitution in both codes
+   against dem.flat_landing_restitution (each contact takes the grain's mass: sqrt(n) times the
+   damping on n spheres at once).
+2. Transport at Gamma 2 and 3, the grain free to turn or not turning (vibro: rotation=locked;
+   LIGGGHTS: tflag off off off), with the contacts' e = 0.1 (the flat grain does not rebound)
+   and with the e that gives the flat grain a restitution of 0.1; vibro with both Coulomb caps
+   (total, and spring as LIGGGHTS). Reference: vibro.references.point_theory.simulate_point with
+   the grain's flat restitution (Coulomb impulse at landing).
+3. The test's case over Gamma 0.5 to 3 (tablet, not turning, flat restitution 0.1).
+
+    python bench/flat_grain_peer.py [--no-peer]
+
+Writes bench/results/flat_grain_peer.json (about 8 min with the peer).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "bench" / "peers"))
+
+RADIUS, YOUNGS, TIMESTEP, DROP_STEP, DROP_SPEED = 0.005, 1e9, 3e-6, 3e-7, 0.3
+SHAPES = {
+    "tablet (test)": [[sx * 0.5, sy * 0.5, 0.0, 0.6] for sx in (-1, 1) for sy in (-1, 1)],
+    "wide square": [[sx * 1.0, sy * 1.0, 0.0, 0.6] for sx in (-1, 1) for sy in (-1, 1)],
+    "hexagon": [[0.0, 0.0, 0.0, 0.6]] + [[math.cos(a), math.sin(a), 0.0, 0.6] for a in np.arange(6) * math.pi / 3],
+}
+DECK = ROOT / "bench" / "peers" / "liggghts" / "grain.in"
+
+
+def peer(members: list, variables: dict) -> dict:
+    """One LIGGGHTS run of the deck on this grain (members in units of RADIUS)."""
+    import liggghts_peer
+
+    with tempfile.TemporaryDirectory(prefix="vibro_grain_") as work:
+        work = Path(work)
+        (work / "grain.ms").write_text("".join(" ".join(f"{RADIUS * v:.12g}" for v in m) + "\n" for m in members))
+        values = {"E": YOUNGS, "nsph": len(members), "msfile": "grain.ms", "dt": TIMESTEP, **variables}
+        log, _ = liggghts_peer.run_deck(values, work, deck=DECK)
+        if variables.get("drop"):
+            return {"restitution": liggghts_peer.marker(log, "PEER_REBOUND")["vz"] / DROP_SPEED}
+        a, b = liggghts_peer.marker(log, "PEER_X0"), liggghts_peer.marker(log, "PEER_X1")
+        spread = max(float(line.split()[2]) for line in (work / "spread.txt").read_text().splitlines()
+                     if line.startswith("PEER_SPREAD"))
+        span = 2 * RADIUS * max(math.hypot(m[0], m[1]) for m in members)
+        return {"velocity_mm_s": 1e3 * (b["x"] - a["x"]) / (b["t"] - a["t"]),
+                "tilt_max_deg": math.degrees(math.asin(min(1.0, spread / span)))}
+
+
+def ours(members: list, gamma: float, e: float, rotation: str, cap: str) -> dict:
+    from test_dem_clumps import grain_on_trough
+
+    velocity, tilts = grain_on_trough(np.array(members), gamma, e, YOUNGS, TIMESTEP, rotation=rotation,
+                                      tangential_cap=cap)
+    return {"velocity_mm_s": 1e3 * velocity, "tilt_max_deg": float(np.max(tilts))}
+
+
+def main(argv: list[str] | None = None) -> int:
+    import liggghts_peer
+    from test_dem_clumps import flat_drop, point_on_trough
+    from vibro.analysis.summary import versions
+    from vibro.plugins.load import dem
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-peer", action="store_true", help="vibro and the theory only")
+    args = parser.parse_args(argv)
+    with_peer = not args.no_peer and liggghts_peer.available() and DECK.exists()
+    if not with_peer:
+        print("LIGGGHTS is not run (--no-peer, or no liggghts binary on PATH)")
+    pool = ThreadPoolExecutor(max_workers=2)   # the peer's runs, beside ours
+    out = {"versions": versions(), "peer": liggghts_peer.version() if with_peer else None,
+           "case": {"radius_m": RADIUS, "youngs_modulus": YOUNGS, "timestep_s": TIMESTEP, "friction": 0.5,
+                    "frequency_hz": 50.0, "beta_deg": 30.0}, "drops": [], "runs": []}
+
+    for name, members in SHAPES.items():
+        for e in (0.1, 0.5):
+            job = pool.submit(peer, members, {"drop": 1, "e": e, "dt": DROP_STEP, "h": 0.6 * RADIUS + 5e-5,
+                                              "vdrop": DROP_SPEED, "nrun": 6000}) if with_peer else None
+            row = {"shape": name, "spheres": len(members), "e": e,
+                   "flat_restitution_formula": dem.flat_landing_restitution(e, len(members)),
+                   "vibro": flat_drop(np.array(members), e, YOUNGS, DROP_STEP, DROP_SPEED),
+                   "liggghts": job.result()["restitution"] if job else None}
+            out["drops"].append(row)
+            print(f"drop {name:14} e {e}: formula {row['flat_restitution_formula']:.4f}, vibro {row['vibro']:.4f}, "
+                  f"LIGGGHTS {row['liggghts'] if row['liggghts'] is None else round(row['liggghts'], 4)}", flush=True)
+
+    cases = [(name, gamma, flat, rotation) for name in SHAPES for gamma in (2.0, 3.0) for flat in (None, 0.1)
+             for rotation in ("free", "locked")]
+    cases += [("tablet (test)", gamma, 0.1, "locked") for gamma in (0.5, 0.8, 1.2)]
+    for name, gamma, flat, rotation in cases:
+        members = SHAPES[name]
+        n = len(members)
+        e = 0.1 if flat is None else dem.restitution_for_flat_landing(flat, n)
+        e_flat = dem.flat_landing_restitution(e, n)
+        amplitude = liggghts_peer.amplitude_from_gamma(gamma, 50.0, 30.0)
+        job = pool.submit(peer, members, {"e": e, "A": amplitude, "h": 0.6 * RADIUS + 1e-4,
+                                          "rotflags": "tflag off off off" if rotation == "locked" else " "}) \
+            if with_peer else None
+        theory = 1e3 * point_on_trough(gamma, e_flat)
+        row = {"shape": name, "gamma": gamma, "rotation": rotation, "e": e, "flat_restitution": e_flat,
+               "theory_mm_s": theory, "vibro_total_cap": ours(members, gamma, e, rotation, "total"),
+               "vibro_spring_cap": ours(members, gamma, e, rotation, "spring"),
+               "liggghts": job.result() if job else None}
+        out["runs"].append(row)
+        text = ", ".join(f"{k} {row[k]['velocity_mm_s']:.2f} ({100 * (row[k]['velocity_mm_s'] / theory - 1):+.1f} %, "
+                         f"tilt {row[k]['tilt_max_deg']:.2f})" for k in ("vibro_total_cap", "vibro_spring_cap", "liggghts")
+                         if row[k])
+        print(f"{name:14} Gamma {gamma} {rotation:6} e {e:.3f} (flat {e_flat:.3f}): theory {theory:.2f}; {text}",
+              flush=True)
+    path = ROOT / "bench" / "results" / "flat_grain_peer.json"
+    path.write_text(json.dumps(out, indent=1))
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

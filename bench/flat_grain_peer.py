@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     with_peer = not args.no_peer and liggghts_peer.available() and DECK.exists()
     if not with_peer:
         print("LIGGGHTS is not run (--no-peer, or no liggghts binary on PATH)")
-    pool = ThreadPoolExecutor(max_workers=2)   # the peer's runs, beside ours
+    pool = ThreadPoolExecutor(max_workers=1)   # each peer run beside our own of the same case
     out = {"versions": versions(), "peer": liggghts_peer.version() if with_peer else None,
            "case": {"radius_m": RADIUS, "youngs_modulus": YOUNGS, "timestep_s": TIMESTEP, "friction": 0.5,
                     "frequency_hz": 50.0, "beta_deg": 30.0}, "drops": [], "runs": []}

@@ -110,14 +110,16 @@ def point_on_trough(gamma: float, e: float) -> float:
 
 
 def flat_drop(members: np.ndarray, e: float, youngs: float = 1e9, timestep: float = 3e-7,
-              speed: float = 0.3) -> float:
-    """The restitution of a grain that meets a plane flat at ``speed`` (no gravity): its rebound
-    speed over its impact speed."""
+              speed: float = 0.3, duration: float = 2e-3) -> float:
+    """The restitution of a grain that meets a plane flat at ``speed`` (no gravity, from 10 um
+    above it): its speed after ``duration`` (past the impact, which lasts about 0.3 ms here)
+    over its impact speed."""
     model, data, bed, spheres = engine_scene(members, timestep=timestep, gravity="0 0 0", youngs_modulus=youngs,
                                              restitution=e, wall_restitution=e)
     bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min()) + 1e-5]
     bed.vel[0] = [0.0, 0.0, -speed]
-    mujoco.mj_step(model, data, nstep=round(4 * 0.005 * 0.5 / speed / timestep))  # well past the impact
+    mujoco.mj_step(model, data, nstep=round(duration / timestep))
+    assert bed.value("contacts") == 0 or abs(bed.vel[0, 2]) < 1e-3 * speed, "the grain is still in its impact"
     return float(bed.vel[0, 2]) / speed
 
 

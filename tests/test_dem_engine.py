@@ -160,7 +160,7 @@ def test_a_sphere_that_cannot_turn_sticks_or_slides_as_a_block():
     # reference: a particle that does not rotate (rotation=locked) is a block: it sticks while
     # tan(alpha) <= mu and slides with a = g (sin(alpha) - mu cos(alpha)) beyond; 1 %, and it
     # keeps no spin. At 10 deg and mu 0.5 a free sphere rolls at 5/7 g sin(alpha) instead.
-    acceleration, travel, spin = incline(10.0, 0.5, rotation="locked")
+    _, travel, spin = incline(10.0, 0.5, rotation="locked")
     assert abs(travel) < 1e-6 and spin == 0.0
     a = math.radians(30.0)
     acceleration, _, spin = incline(30.0, 0.3, rotation="locked")

@@ -15,10 +15,14 @@ run-in, 30 timed.
    (total, and spring as LIGGGHTS). Reference: vibro.references.point_theory.simulate_point with
    the grain's flat restitution (Coulomb impulse at landing).
 3. The test's case over Gamma 0.5 to 3 (tablet, not turning, flat restitution 0.1).
+4. The normal force that never pulls (vibro: limit_force=on; LIGGGHTS: limitForce on): the
+   drops, against dem.flat_landing_restitution(e, n, limit_force=True) (the damped Hertz
+   contact's equation of motion, integrated to where its force would pull), and transport at
+   Gamma 2 and 3 with the contacts' e = 0.1, against the theory at that rebound.
 
     python bench/flat_grain_peer.py [--no-peer]
 
-Writes bench/results/flat_grain_peer.json (about 8 min with the peer).
+Writes bench/results/flat_grain_peer.json (about 12 min with the peer).
 """
 
 from __future__ import annotations
@@ -66,11 +70,11 @@ def peer(members: list, variables: dict) -> dict:
                 "tilt_max_deg": math.degrees(math.asin(min(1.0, spread / span)))}
 
 
-def ours(members: list, gamma: float, e: float, rotation: str, cap: str) -> dict:
+def ours(members: list, gamma: float, e: float, rotation: str, cap: str, limit: str) -> dict:
     from test_dem_clumps import grain_on_trough
 
     velocity, tilts = grain_on_trough(np.array(members), gamma, e, YOUNGS, TIMESTEP, rotation=rotation,
-                                      tangential_cap=cap)
+                                      tangential_cap=cap, limit_force=limit)
     return {"velocity_mm_s": 1e3 * velocity, "tilt_max_deg": float(np.max(tilts))}
 
 
@@ -91,40 +95,47 @@ def main(argv: list[str] | None = None) -> int:
            "case": {"radius_m": RADIUS, "youngs_modulus": YOUNGS, "timestep_s": TIMESTEP, "friction": 0.5,
                     "frequency_hz": 50.0, "beta_deg": 30.0}, "drops": [], "runs": []}
 
-    for name, members in SHAPES.items():
-        for e in (0.1, 0.5):
-            job = pool.submit(peer, members, {"drop": 1, "e": e, "dt": DROP_STEP, "h": 0.6 * RADIUS + 5e-5,
-                                              "vdrop": DROP_SPEED, "nrun": 6000}) if with_peer else None
-            row = {"shape": name, "spheres": len(members), "e": e,
-                   "flat_restitution_formula": dem.flat_landing_restitution(e, len(members)),
-                   "vibro": flat_drop(np.array(members), e, YOUNGS, DROP_STEP, DROP_SPEED),
-                   "liggghts": job.result()["restitution"] if job else None}
-            out["drops"].append(row)
-            print(f"drop {name:14} e {e}: formula {row['flat_restitution_formula']:.4f}, vibro {row['vibro']:.4f}, "
-                  f"LIGGGHTS {row['liggghts'] if row['liggghts'] is None else round(row['liggghts'], 4)}", flush=True)
+    for limit in ("off", "on"):
+        for name, members in SHAPES.items():
+            for e in (0.1, 0.5):
+                job = pool.submit(peer, members, {"drop": 1, "e": e, "dt": DROP_STEP, "h": 0.6 * RADIUS + 5e-5,
+                                                  "vdrop": DROP_SPEED, "nrun": 6000, "limit": limit}) \
+                    if with_peer else None
+                row = {"shape": name, "spheres": len(members), "e": e, "limit_force": limit,
+                       "flat_restitution_formula": dem.flat_landing_restitution(e, len(members), limit == "on"),
+                       "vibro": flat_drop(np.array(members), e, YOUNGS, DROP_STEP, DROP_SPEED, limit_force=limit),
+                       "liggghts": job.result()["restitution"] if job else None}
+                out["drops"].append(row)
+                print(f"drop {name:14} e {e} limit_force {limit}: formula {row['flat_restitution_formula']:.4f}, "
+                      f"vibro {row['vibro']:.4f}, "
+                      f"LIGGGHTS {row['liggghts'] if row['liggghts'] is None else round(row['liggghts'], 4)}", flush=True)
 
-    cases = [(name, gamma, flat, rotation) for name in SHAPES for gamma in (2.0, 3.0) for flat in (None, 0.1)
+    cases = [(name, gamma, flat, rotation, "off") for name in SHAPES for gamma in (2.0, 3.0) for flat in (None, 0.1)
              for rotation in ("free", "locked")]
-    cases += [("tablet (test)", gamma, 0.1, "locked") for gamma in (0.5, 0.8, 1.2)]
-    for name, gamma, flat, rotation in cases:
+    cases += [("tablet (test)", gamma, 0.1, "locked", "off") for gamma in (0.5, 0.8, 1.2)]
+    cases += [(name, gamma, None, rotation, "on") for name in SHAPES for gamma in (2.0, 3.0)
+              for rotation in ("free", "locked")]
+    for name, gamma, flat, rotation, limit in cases:
         members = SHAPES[name]
         n = len(members)
         e = 0.1 if flat is None else dem.restitution_for_flat_landing(flat, n)
-        e_flat = dem.flat_landing_restitution(e, n)
+        e_flat = dem.flat_landing_restitution(e, n, limit == "on")
         amplitude = liggghts_peer.amplitude_from_gamma(gamma, 50.0, 30.0)
-        job = pool.submit(peer, members, {"e": e, "A": amplitude, "h": 0.6 * RADIUS + 1e-4,
+        job = pool.submit(peer, members, {"e": e, "A": amplitude, "h": 0.6 * RADIUS + 1e-4, "limit": limit,
                                           "rotflags": "tflag off off off" if rotation == "locked" else " "}) \
             if with_peer else None
         theory = 1e3 * point_on_trough(gamma, e_flat)
-        row = {"shape": name, "gamma": gamma, "rotation": rotation, "e": e, "flat_restitution": e_flat,
-               "theory_mm_s": theory, "vibro_total_cap": ours(members, gamma, e, rotation, "total"),
-               "vibro_spring_cap": ours(members, gamma, e, rotation, "spring"),
+        row = {"shape": name, "gamma": gamma, "rotation": rotation, "limit_force": limit, "e": e,
+               "flat_restitution": e_flat, "theory_mm_s": theory,
+               "vibro_total_cap": ours(members, gamma, e, rotation, "total", limit),
+               "vibro_spring_cap": ours(members, gamma, e, rotation, "spring", limit),
                "liggghts": job.result() if job else None}
         out["runs"].append(row)
         text = ", ".join(f"{k} {row[k]['velocity_mm_s']:.2f} ({100 * (row[k]['velocity_mm_s'] / theory - 1):+.1f} %, "
                          f"tilt {row[k]['tilt_max_deg']:.2f})" for k in ("vibro_total_cap", "vibro_spring_cap", "liggghts")
                          if row[k])
-        print(f"{name:14} Gamma {gamma} {rotation:6} e {e:.3f} (flat {e_flat:.3f}): theory {theory:.2f}; {text}",
+        print(f"{name:14} Gamma {gamma} {rotation:6} limit {limit:3} e {e:.3f} (flat {e_flat:.3f}): theory {theory:.2f}; "
+              f"{text}",
               flush=True)
     path = ROOT / "bench" / "results" / "flat_grain_peer.json"
     path.write_text(json.dumps(out, indent=1))

@@ -110,12 +110,12 @@ def point_on_trough(gamma: float, e: float) -> float:
 
 
 def flat_drop(members: np.ndarray, e: float, youngs: float = 1e9, timestep: float = 3e-7,
-              speed: float = 0.3, duration: float = 2e-3) -> float:
+              speed: float = 0.3, duration: float = 2e-3, **config) -> float:
     """The restitution of a grain that meets a plane flat at ``speed`` (no gravity, from 10 um
     above it): its speed after ``duration`` (past the impact, which lasts about 0.3 ms here)
-    over its impact speed."""
+    over its impact speed. ``config``: more engine config (limit_force)."""
     model, data, bed, spheres = engine_scene(members, timestep=timestep, gravity="0 0 0", youngs_modulus=youngs,
-                                             restitution=e, wall_restitution=e)
+                                             restitution=e, wall_restitution=e, **config)
     bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min()) + 1e-5]
     bed.vel[0] = [0.0, 0.0, -speed]
     mujoco.mj_step(model, data, nstep=round(duration / timestep))
@@ -133,6 +133,25 @@ def test_a_grain_landing_flat_rebounds_as_one_contact_with_sqrt_n_times_the_damp
     expected = dem.flat_landing_restitution(e, len(members))
     assert expected < 0.8 * e
     assert flat_drop(members, e) == pytest.approx(expected, rel=0.01)
+
+
+@pytest.mark.parametrize("members, e", [(TABLET, 0.1), (TABLET, 0.5), (HEXAGON, 0.3)])
+def test_a_grain_whose_normal_force_cannot_pull_rebounds_as_its_equation_of_motion_says(members, e):
+    # reference: with limit_force=on the n contacts at once are still one contact of sqrt(n)
+    # times the damping, which lets go where its force would pull: dem.hertz_rebound
+    # (0.1075 for the tablet at e = 0.1, where it does not rebound without the limit). LIGGGHTS
+    # 3.8 with limitForce on: 0.1069, 0.3410, 0.1449 (bench/flat_grain_peer.py). 1 %.
+    expected = dem.flat_landing_restitution(e, len(members), limit_force=True)
+    assert expected > dem.flat_landing_restitution(e, len(members)) + 0.1
+    assert flat_drop(members, e, limit_force="on") == pytest.approx(expected, rel=0.01)
+
+
+def test_a_grain_whose_normal_force_cannot_pull_moves_as_in_liggghts():
+    # reference: LIGGGHTS 3.8, the same locked tablet (contacts' e = 0.1) at Gamma 2 with
+    # limitForce on and its Coulomb cap (tangential_cap=spring): 82.14 mm/s
+    # (bench/flat_grain_peer.py; 77.47 with limitForce off, where vibro gives 77.47). 0.5 %.
+    ours, _ = grain_on_trough(TABLET, 2.0, 0.1, rotation="locked", limit_force="on", tangential_cap="spring")
+    assert 1e3 * ours == pytest.approx(82.14, rel=0.005)
 
 
 @pytest.mark.parametrize("gamma", [0.5, 0.8, 1.2, 2.0, 3.0])

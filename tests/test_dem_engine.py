@@ -32,9 +32,9 @@ def scene(count: int, walls: str, config: dict | None = None, timestep: float = 
 FAR_PLANE = '<geom type="plane" size="1 1 1" pos="0 0 -1"/>'
 
 
-def head_on(restitution: float, speed: float):
+def head_on(restitution: float, speed: float, limit_force: str = "off"):
     """Two equal spheres meeting at ``speed``: (restitution measured, contact duration)."""
-    model = scene(2, FAR_PLANE, {"restitution": restitution})
+    model = scene(2, FAR_PLANE, {"restitution": restitution, "limit_force": limit_force})
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)
     bed.pos[:] = [[-1.0005 * R, 0, 0], [1.0005 * R, 0, 0]]
@@ -69,11 +69,12 @@ def test_restitution_is_the_one_asked_at_any_speed(restitution, speed):
     assert e == pytest.approx(restitution, rel=0.01)
 
 
-def oblique(mu: float, e: float, vn: float, vt: float):
+def oblique(mu: float, e: float, vn: float, vt: float, limit_force: str = "off"):
     """A sphere hitting a plane with normal speed vn and tangential speed vt: after the impact
     (normal speed, tangential speed, spin, normal impulse / mass)."""
     model = scene(1, '<geom type="plane" size="1 1 1"/>', {"restitution": e, "wall_restitution": e,
-                                                            "friction": mu, "wall_friction": mu})
+                                                            "friction": mu, "wall_friction": mu,
+                                                            "limit_force": limit_force})
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)
     bed.pos[0] = [0, 0, 1.0005 * R]
@@ -103,6 +104,43 @@ def test_oblique_impact_in_gross_sliding(e):
         assert impulse == pytest.approx((1 + e) * vn, rel=1e-3)
     assert tangential == pytest.approx(vt - mu * impulse, rel=0.01)
     assert spin == pytest.approx(2.5 * mu * impulse / R, rel=0.01)
+
+
+@pytest.mark.parametrize("restitution", [0.9, 0.5, 0.1])
+@pytest.mark.parametrize("speed", [0.1, 1.0])
+def test_a_normal_force_that_cannot_pull_rebounds_as_its_equation_of_motion_says(restitution, speed):
+    # reference: with limit_force=on (LIGGGHTS's limitForce on) the spheres part where the damped
+    # Hertz force m x'' = -(kn x + gn x') would turn tensile, at the speed they have then:
+    # dem.hertz_rebound, that equation integrated by scipy to 1e-10 (e = 0.5 -> 0.550,
+    # e = 0.1 -> 0.253; a flat grain's landing in both codes, tests/test_dem_clumps.py, agrees
+    # with it to 0.7 % in LIGGGHTS 3.8). 1 % (the issue's).
+    expected = dem.hertz_rebound(dem.damping_beta(restitution), limit_force=True)
+    e, _ = head_on(restitution, speed, limit_force="on")
+    assert e == pytest.approx(expected, rel=0.01)
+    if restitution < 0.9:
+        assert expected > 1.09 * restitution     # the limit matters here
+
+
+def test_a_normal_force_that_cannot_pull_gives_the_rigid_body_impulse():
+    # reference: rigid-body theory in gross sliding (as test_oblique_impact_in_gross_sliding):
+    # the normal impulse J/m = (1 + e') vn and the tangential one mu J/m, where e' is the
+    # rebound; with limit_force=on the normal force never pulls, so J is the integral of Fn
+    # itself (no 7 % of tensile end as with it off). 1e-3 on J, 1 % on the rest.
+    mu, e, vn, vt = 0.3, 0.5, 0.2, 0.5
+    normal, tangential, spin, impulse = oblique(mu, e, vn, vt, limit_force="on")
+    assert normal == pytest.approx(dem.hertz_rebound(dem.damping_beta(e), limit_force=True) * vn, rel=0.01)
+    assert impulse == pytest.approx(vn + normal, rel=1e-3)
+    assert tangential == pytest.approx(vt - mu * impulse, rel=0.01)
+    assert spin == pytest.approx(2.5 * mu * impulse / R, rel=0.01)
+
+
+def test_the_equation_of_motion_gives_the_restitution_asked_without_the_limit():
+    # reference: LIGGGHTS's mapping beta(e) (dem.damping_beta) is exact for the damped Hertz
+    # contact gn ~ dn^(1/4) (Tsuji et al. 1992: e depends on beta alone); the integration
+    # returns e to 1e-6
+    for e in (0.9, 0.5, 0.1):
+        assert dem.hertz_rebound(dem.damping_beta(e)) == pytest.approx(e, rel=1e-6)
+    assert dem.hertz_rebound(-1.2) == 0.0          # overdamped: it never lets go
 
 
 def test_oblique_impact_near_normal_does_not_slide_through():
@@ -171,6 +209,11 @@ def test_a_sphere_that_cannot_turn_sticks_or_slides_as_a_block():
 def test_an_unknown_rotation_is_refused():
     with pytest.raises(ValueError, match="plugin->init failed"):
         scene(1, FAR_PLANE, {"rotation": "tumbling"})
+
+
+def test_an_unknown_limit_force_is_refused():
+    with pytest.raises(ValueError, match="plugin->init failed"):
+        scene(1, FAR_PLANE, {"limit_force": "yes"})
 
 
 def test_rolling_resistance_holds_a_sphere_below_its_angle():

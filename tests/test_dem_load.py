@@ -87,12 +87,21 @@ def test_settled_start_is_the_same_cached_or_not(tmp_path):
                                "sim.timestep_s"]),
     (["load.poisson_ratio=0.5"], ["'load'", "poisson_ratio=0.5", "below 0.5"]),
     (["load.tangential_cap=both"], ["load.tangential_cap", "both"]),
+    (["load.limit_force=yes"], ["load.limit_force", "yes"]),
 ])
 def test_bad_engine_input_names_the_file_the_element_and_the_value(assignments, words):
     with pytest.raises(SceneError) as error:
         load(KINEMATIC, DEM + assignments)
     for word in words:
         assert word in str(error.value)
+
+
+def test_the_contact_law_options_reach_the_engine():
+    scene = load(KINEMATIC, DEM + ["load.limit_force=on", "load.tangential_cap=spring"])
+    config = dem.config(scene.model, dem.instance_of(scene.model))
+    assert (config["limit_force"], config["tangential_cap"]) == ("on", "spring")
+    plain = load(KINEMATIC, DEM).model
+    assert dem.config(plain, dem.instance_of(plain))["limit_force"] == "off"
 
 
 def test_moving_bottom_parts_need_mujoco_contacts():

@@ -118,6 +118,9 @@ class BulkLoad(ForceModel):
               minimum=-1.0, exclusive=True),
         Param("tangential_cap", "-", "engine dem: Coulomb limit on the whole tangential force, or on its spring "
               "only (LIGGGHTS)", "total", choices=("total", "spring")),
+        Param("limit_force", "-", "engine dem: on: the normal force never pulls (LIGGGHTS's limitForce on; a "
+              "damped contact then rebounds faster than e, dem.hertz_rebound); off: it may at a contact's end",
+              "off", choices=("off", "on")),
         Param("threads", "-", "engine dem: threads of a step (OpenMP; a run repeats for a given count)", 1.0,
               minimum=1.0, integer=True),
         Param("impact_speed_m_s", "m/s", "largest impact speed the time step must resolve (engine dem)", 0.5,
@@ -248,7 +251,8 @@ class BulkLoad(ForceModel):
             "rolling_friction": repr(p["rolling_friction"]), "wall_youngs_modulus": repr(wall_youngs),
             "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
             "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
-            "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"], "threads": str(int(p["threads"])),
+            "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"],
+            "limit_force": p["limit_force"], "threads": str(int(p["threads"])),
             # the probes, computed by the engine: the bottom, the section, a flight
             "probe_geom": bottom.name,
             "probe": f"{length - p['section_m']!r} {FELL_OFF!r} {TOUCH_STEPS} {FLIGHT_RISE!r} "

@@ -30,7 +30,7 @@ ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "
               "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
               "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
               "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass",
-              "clump_inertia", "rotation")
+              "clump_inertia", "rotation", "limit_force")
 _registered = False
 _load_error = ""
 
@@ -283,13 +283,50 @@ def restitution_of_beta(beta: float) -> float:
     return 0.0 if beta <= -1.0 else math.exp(math.pi * beta / math.sqrt(1.0 - beta * beta))
 
 
-def flat_landing_restitution(restitution: float, spheres: int) -> float:
+def hertz_rebound(beta: float, limit_force: bool = False) -> float:
+    """Restitution of one damped Hertz contact of damping factor beta (the engine's law and
+    LIGGGHTS's), from its equation of motion m x'' = -Fn, Fn = kn x + gn x',
+    kn = 4/3 E* sqrt(R* x), gn = -2 sqrt(5/6) beta sqrt(2 E* sqrt(R* x) m), integrated (scipy,
+    rtol 1e-10) from x = 0 to the separation: where x is back at 0, or with ``limit_force``
+    (config limit_force=on, LIGGGHTS's limitForce on) where Fn would pull, the particle leaving
+    at the speed it has then. It depends on beta alone (units m = E* = R* = v0 = 1). Without the
+    limit it is restitution_of_beta(beta) to 1e-8 (the mapping is exact for this damping); with
+    it, more: 0.253 at e = 0.1, 0.550 at e = 0.5. 0 where the contact never lets go (heavy
+    damping without the limit)."""
+    from scipy.integrate import solve_ivp
+
+    damping = -2.0 * math.sqrt(5.0 / 6.0) * beta * math.sqrt(2.0)   # gn / x^(1/4)
+
+    def force(x, rate):
+        x = max(x, 0.0)
+        return 4.0 / 3.0 * x**1.5 + damping * x**0.25 * rate
+
+    def motion(_, y):
+        return [y[1], -force(y[0], y[1])]
+
+    def back_at_zero(_, y):
+        return y[0]
+
+    def pulls(_, y):
+        return force(y[0], y[1]) if y[0] > 1e-9 else 1.0
+
+    for event in (back_at_zero, pulls):
+        event.terminal, event.direction = True, -1.0
+    result = solve_ivp(motion, (0.0, 200.0), [0.0, 1.0], events=[pulls if limit_force else back_at_zero],
+                       rtol=1e-10, atol=1e-13, max_step=0.05)
+    hits = result.y_events[0]
+    return float(-hits[0][1]) if len(hits) else 0.0
+
+
+def flat_landing_restitution(restitution: float, spheres: int, limit_force: bool = False) -> float:
     """Restitution of a clump that meets a wall on ``spheres`` of its spheres at once, each
     contact with restitution e. Every contact takes the clump's mass for m* (as LIGGGHTS's fix
     multisphere does), so n equal contacts at once act as one of mass m / n with sqrt(n) times
     the damping: beta_n = sqrt(n) beta(e). A tablet on 4 spheres at e = 0.5 rebounds at 0.223;
-    at e = 0.1 it does not rebound."""
-    return restitution_of_beta(math.sqrt(spheres) * damping_beta(restitution))
+    at e = 0.1 it does not rebound. With ``limit_force`` (the normal force never pulls) the
+    rebound is hertz_rebound(beta_n, True): the tablet's are then 0.341 and 0.107."""
+    beta = math.sqrt(spheres) * damping_beta(restitution)
+    return hertz_rebound(beta, True) if limit_force else restitution_of_beta(beta)
 
 
 def restitution_for_flat_landing(target: float, spheres: int) -> float:

@@ -15,7 +15,8 @@
 //   1/E* = (1 - nui^2)/Ei + (1 - nuj^2)/Ej,  1/G* = 2 (2 - nui)(1 + nui)/Ei + 2 (2 - nuj)(1 + nuj)/Ej,
 //   Sn = 2 E* sqrt(R* dn), kn = 4/3 E* sqrt(R* dn), kt = St = 8 G* sqrt(R* dn),
 //   beta = ln e / sqrt(ln^2 e + pi^2), gn = -2 sqrt(5/6) beta sqrt(Sn m*), gt = -2 sqrt(5/6) beta sqrt(St m*),
-//   Fn = kn dn - gn vn (no cut-off of the tensile end, as LIGGGHTS's default limitForce off),
+//   Fn = kn dn - gn vn (its tensile end kept, as LIGGGHTS's default limitForce off; config
+//   limit_force=on sets a pulling Fn to 0, as limitForce on),
 //   xi += vt dt (projected on the tangent plane), Ft = -(kt xi + gt vt) while kt |xi| <= mu |Fn|,
 //   else Ft = -mu |Fn| xi / |xi| (sliding, xi rescaled to it); |Ft| never exceeds mu |Fn|
 //   (config tangential_cap=total), or, as LIGGGHTS does, the dashpot comes on top of a sticking
@@ -98,7 +99,7 @@ static const char* kAttributes[] = {
   "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
   "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
   "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass", "clump_inertia",
-  "rotation",
+  "rotation", "limit_force",
 };
 #define NATTR ((int)(sizeof(kAttributes) / sizeof(kAttributes[0])))
 
@@ -146,6 +147,7 @@ typedef struct {
   float color[4];
   int cap_spring_only;
   int rotation_locked;  // config rotation=locked: no particle turns (LIGGGHTS's template tflag off off off)
+  int limit_force;      // config limit_force=on: the normal force never pulls (LIGGGHTS's limitForce on)
   int threads;                            // OpenMP threads of a step (results repeat for a given count)
   double *thread_force, *thread_wall;     // sums on the later threads' particles: (3 + 3 + 1) N and nwall each
   int* thread_touched;                    // the particles each of those sums touched (N each)
@@ -464,6 +466,12 @@ static Dem* configure(const mjModel* m, int instance) {
     goto fail;
   }
   s->rotation_locked = rotation && !strcmp(rotation, "locked");
+  const char* limit = mj_getPluginConfig(m, instance, "limit_force");
+  if (limit && limit[0] && strcmp(limit, "off") && strcmp(limit, "on")) {
+    mju_warning("%s: config limit_force=%s must be off or on (the normal force never pulls)", PLUGIN_NAME, limit);
+    goto fail;
+  }
+  s->limit_force = limit && !strcmp(limit, "on");
   s->probe = -1;
   const char* probe = mj_getPluginConfig(m, instance, "probe_geom");
   if (probe && probe[0]) {
@@ -1038,12 +1046,14 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
 typedef struct {
   double estar, gstar, friction, rolling;
   int cap_spring_only;  // LIGGGHTS: the Coulomb limit caps the spring, the dashpot comes on top
+  int limit_force;      // a pulling normal force is set to 0 (LIGGGHTS's limitForce on)
   double damp_n, damp_t;  // -2 sqrt(5/6) beta sqrt(2 E*) and with sqrt(8 G*): the dashpots over sqrt(m sqrt(R dn))
 } Law;
 
-static Law make_law(double estar, double gstar, double beta, double friction, double rolling, int cap_spring_only) {
+static Law make_law(double estar, double gstar, double beta, double friction, double rolling, int cap_spring_only,
+                     int limit_force) {
   const double sqrt_five_sixths = 0.91287092917527685576;
-  Law law = {estar, gstar, friction, rolling, cap_spring_only,
+  Law law = {estar, gstar, friction, rolling, cap_spring_only, limit_force,
              -2 * sqrt_five_sixths * beta * sqrt(2 * estar), -2 * sqrt_five_sixths * beta * sqrt(8 * gstar)};
   return law;
 }
@@ -1082,7 +1092,7 @@ static inline __attribute__((always_inline)) void contact_lanes(Batch* b, double
   const Law* law = b->law;
   const double estar = law->estar, gstar = law->gstar, friction = law->friction, rolling = law->rolling,
                damp_n = law->damp_n, damp_t = law->damp_t;
-  const int cap_total = !law->cap_spring_only, count = b->count;
+  const int cap_total = !law->cap_spring_only, limit_force = law->limit_force, count = b->count;
 #pragma omp simd
   for (int k = 0; k < count; k++) {
     double n0 = b->n[0][k], n1 = b->n[1][k], n2 = b->n[2][k], dn = b->dn[k], reff = b->reff[k];
@@ -1095,6 +1105,7 @@ static inline __attribute__((always_inline)) void contact_lanes(Batch* b, double
     double gt = damp_t * root;
     double vn = v0 * n0 + v1 * n1 + v2 * n2;
     double fn = kn * dn - gn * vn;
+    fn = (limit_force & (fn < 0)) ? 0.0 : fn;  // then its Coulomb limit is 0 too
     double vt0 = v0 - vn * n0, vt1 = v1 - vn * n1, vt2 = v2 - vn * n2;
     double s0 = b->shear[0][k] + vt0 * dt, s1 = b->shear[1][k] + vt1 * dt, s2 = b->shear[2][k] + vt2 * dt;
     double shrmag = sqrt(s0 * s0 + s1 * s1 + s2 * s2);
@@ -2062,9 +2073,9 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   memset(wall_normal, 0, sizeof(double) * s->nwall);
   Pass pass = {s, m, d, dt, pos, vel, omega, radius, flag, count_old, slots_old, count_new, slots_new, use_masks,
                make_law(s->pp_estar, s->pp_gstar, s->pp_beta, s->particle.friction, s->particle.rolling,
-                        s->cap_spring_only),
+                        s->cap_spring_only, s->limit_force),
                make_law(s->pw_estar, s->pw_gstar, s->pw_beta, s->wall_mat.friction, s->wall_mat.rolling,
-                        s->cap_spring_only),
+                        s->cap_spring_only, s->limit_force),
                {0}, {0}};
   mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, pass.body_vel, 0);  // (angular, linear) at xpos, world axes
   memcpy(pass.body_pos, d->xpos + 3 * s->body, sizeof(double) * 3);

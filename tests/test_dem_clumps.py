@@ -135,12 +135,12 @@ def test_a_grain_landing_flat_rebounds_as_one_contact_with_sqrt_n_times_the_damp
     assert flat_drop(members, e) == pytest.approx(expected, rel=0.01)
 
 
-@pytest.mark.parametrize("members, e", [(TABLET, 0.1), (TABLET, 0.5), (HEXAGON, 0.3)])
+@pytest.mark.parametrize("members, e", [(TABLET, 0.1), (TABLET, 0.5), (HEXAGON, 0.5)])
 def test_a_grain_whose_normal_force_cannot_pull_rebounds_as_its_equation_of_motion_says(members, e):
     # reference: with limit_force=on the n contacts at once are still one contact of sqrt(n)
     # times the damping, which lets go where its force would pull: dem.hertz_rebound
     # (0.1075 for the tablet at e = 0.1, where it does not rebound without the limit). LIGGGHTS
-    # 3.8 with limitForce on: 0.1069, 0.3410, 0.1449 (bench/flat_grain_peer.py). 1 %.
+    # 3.8 with limitForce on: 0.1069, 0.3410, 0.2619 (bench/flat_grain_peer.py). 1 %.
     expected = dem.flat_landing_restitution(e, len(members), limit_force=True)
     assert expected > dem.flat_landing_restitution(e, len(members)) + 0.1
     assert flat_drop(members, e, limit_force="on") == pytest.approx(expected, rel=0.01)

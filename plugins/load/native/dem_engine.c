@@ -1588,29 +1588,54 @@ static __attribute__((noinline)) void pair_touch_member(const Pass* c, int i, in
   pair_touch_body(c, i, j, a, b, ca, cb, ra, rb, dx, dist2, force, torque, touching, tally, c->s->nmem, 0);
 }
 
+// sphere-sphere contacts of the particles i0..i1 with their listed partners j > i (a parked
+// partner's NaN fails the test); a function of its own, once with the period's seam and once
+// without, so that the loop over the partners keeps its values in registers
+static inline __attribute__((always_inline)) void sphere_pairs(const Pass* c, int i0, int i1, double* restrict force,
+                                                               double* restrict torque, double* restrict touching,
+                                                               Tally* tally, const int periodic) {
+  const Dem* s = c->s;
+  const double *restrict packed = s->packed, *restrict flag = c->flag;
+  const int *restrict start = s->nbr_start, *restrict nbr = s->nbr;
+  for (int i = i0; i < i1; i++) {
+    if (flag[i] == 0) continue;
+    const double* xi = packed + 4 * (size_t)i;
+    const double xi0 = xi[0], xi1 = xi[1], xi2 = xi[2], si = xi[3];
+    for (int q = start[i], end = start[i + 1]; q < end; q++) {
+      int j = nbr[q];
+      const double* xj = packed + 4 * (size_t)j;
+      double dx[3] = {xi0 - xj[0], xi1 - xj[1], xi2 - xj[2]};
+      if (periodic) min_image(s, dx);
+      double dist2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2], reach = si + xj[3];
+      if (dist2 < reach * reach && dist2 > 0) pair_touch_sphere(c, i, j, dx, dist2, force, torque, touching, tally);
+    }
+  }
+}
+
+static __attribute__((noinline)) void sphere_pass(const Pass* c, int i0, int i1, double* restrict force,
+                                                  double* restrict torque, double* restrict touching, Tally* tally) {
+  if (c->s->periodic) {
+    sphere_pairs(c, i0, i1, force, torque, touching, tally, 1);
+  } else {
+    sphere_pairs(c, i0, i1, force, torque, touching, tally, 0);
+  }
+}
+
 // particle-particle contacts of the particles i0..i1 with their partners j > i (sphere by
 // sphere for clumps)
 static void pair_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
                       double* restrict touching, Tally* tally) {
   const Dem* s = c->s;
-  const double *restrict pos = c->pos, *restrict radius = c->radius, *restrict flag = c->flag;
+  const double *restrict radius = c->radius, *restrict flag = c->flag;
   const int *restrict start = s->nbr_start, *restrict nbr = s->nbr;
-  const int nm = s->nmem, spheres = s->nmem == 1 && s->offset_max == 0, periodic = s->periodic;
-  const double* restrict packed = s->packed;
+  const int nm = s->nmem;
+  if (s->nmem == 1 && s->offset_max == 0) {
+    sphere_pass(c, i0, i1, force, torque, touching, tally);
+    return;
+  }
   for (int i = i0; i < i1; i++) {
     if (flag[i] == 0) continue;
-    const double xi0 = pos[3 * i], xi1 = pos[3 * i + 1], xi2 = pos[3 * i + 2], si = radius[i];
-    if (spheres) {  // a parked partner's NaN fails the test
-      for (int q = start[i], end = start[i + 1]; q < end; q++) {
-        int j = nbr[q];
-        const double* xj = packed + 4 * (size_t)j;
-        double dx[3] = {xi0 - xj[0], xi1 - xj[1], xi2 - xj[2]};
-        if (periodic) min_image(s, dx);
-        double dist2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2], reach = si + xj[3];
-        if (dist2 < reach * reach && dist2 > 0) pair_touch_sphere(c, i, j, dx, dist2, force, torque, touching, tally);
-      }
-      continue;
-    }
+    const double si = radius[i];
     for (int q = start[i], end = start[i + 1]; q < end; q++) {
       int j = nbr[q];
       if (flag[j] == 0) continue;

@@ -16,9 +16,9 @@ fitted to it over the rings between 20 % and 90 % of the plate's half-width. The
 the spheres on the plate is written with it (the heap is at rest). Each seed of the lattice's
 jitter runs in both codes, so the seeds' spread shows how far one heap is from another.
 
-    python bench/dem_repose.py [--rolling 0.1 0.2 0.3] [--seeds 1 2 3 4 5 6 7 8] [--batches 100] [--no-peer]
+    python bench/dem_repose.py [--rolling 0.1 0.2 0.3] [--seeds 1 2 ...] (1 to 16 by default) [--batches 100] [--no-peer]
 
-Writes bench/results/dem_repose.json (about 35 minutes with the peer).
+Writes bench/results/dem_repose.json (about 75 minutes with the peer).
 """
 
 from __future__ import annotations
@@ -165,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batches", type=int, default=100, help="batches of 20 spheres poured")
     parser.add_argument("--rolling", type=float, nargs="+", default=[0.1, 0.2, 0.3])
-    parser.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 9)), help="seeds of the batches' jitter")
+    parser.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 17)), help="seeds of the batches' jitter")
     parser.add_argument("--no-peer", action="store_true")
     parser.add_argument("--save", help="a folder for the final states (npz), for a look at them")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_repose.json"))

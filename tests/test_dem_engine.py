@@ -125,7 +125,8 @@ def test_a_normal_force_that_cannot_pull_gives_the_rigid_body_impulse():
     # reference: rigid-body theory in gross sliding (as test_oblique_impact_in_gross_sliding):
     # the normal impulse J/m = (1 + e') vn and the tangential one mu J/m, where e' is the
     # rebound; with limit_force=on the normal force never pulls, so J is the integral of Fn
-    # itself (no 7 % of tensile end as with it off). 1e-3 on J, 1 % on the rest.
+    # itself (with it off the tensile end adds 7 % to the integral of |Fn|). 1e-3 on J, 1 % on
+    # the rest.
     mu, e, vn, vt = 0.3, 0.5, 0.2, 0.5
     normal, tangential, spin, impulse = oblique(mu, e, vn, vt, limit_force="on")
     assert normal == pytest.approx(dem.hertz_rebound(dem.damping_beta(e), limit_force=True) * vn, rel=0.01)

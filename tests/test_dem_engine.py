@@ -142,6 +142,7 @@ def test_the_equation_of_motion_gives_the_restitution_asked_without_the_limit():
     for e in (0.9, 0.5, 0.1):
         assert dem.hertz_rebound(dem.damping_beta(e)) == pytest.approx(e, rel=1e-6)
     assert dem.hertz_rebound(-1.2) == 0.0          # overdamped: it never lets go
+    assert dem.hertz_rebound(0.0, limit_force=True) == pytest.approx(1.0, rel=1e-6)   # undamped: it never pulls
 
 
 def test_oblique_impact_near_normal_does_not_slide_through():

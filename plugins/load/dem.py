@@ -312,10 +312,10 @@ def hertz_rebound(beta: float, limit_force: bool = False) -> float:
 
     for event in (back_at_zero, pulls):
         event.terminal, event.direction = True, -1.0
-    result = solve_ivp(motion, (0.0, 200.0), [0.0, 1.0], events=[pulls if limit_force else back_at_zero],
-                       rtol=1e-10, atol=1e-13, max_step=0.05)
-    hits = result.y_events[0]
-    return float(-hits[0][1]) if len(hits) else 0.0
+    events = [back_at_zero, pulls] if limit_force else [back_at_zero]   # the first one ends it
+    result = solve_ivp(motion, (0.0, 200.0), [0.0, 1.0], events=events, rtol=1e-10, atol=1e-13, max_step=0.05)
+    hits = [y for found in result.y_events for y in found]
+    return float(-hits[0][1]) if hits else 0.0
 
 
 def flat_landing_restitution(restitution: float, spheres: int, limit_force: bool = False) -> float:

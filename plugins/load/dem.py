@@ -307,7 +307,7 @@ def hertz_rebound(beta: float, limit_force: bool = False) -> float:
     def back_at_zero(_, y):
         return y[0]
 
-    def pulls(_, y):
+    def pulls(_, y):   # Fn, while there is an overlap (at x = 0 it is 0 on the way in too)
         return force(y[0], y[1]) if y[0] > 1e-9 else 1.0
 
     for event in (back_at_zero, pulls):

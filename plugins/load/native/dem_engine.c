@@ -299,6 +299,19 @@ static double damping_beta(double e) {
   return l / sqrt(l * l + VIBRO_PI * VIBRO_PI);
 }
 
+// a config key of two values: *on = 1 for the second, 0 for the first or none; -1 (with a
+// warning naming the key, its value and the two allowed) for anything else
+static int read_choice(const mjModel* m, int instance, const char* key, const char* first, const char* second,
+                       const char* meaning, int* on) {
+  const char* value = mj_getPluginConfig(m, instance, key);
+  if (value && value[0] && strcmp(value, first) && strcmp(value, second)) {
+    mju_warning("%s: config %s=%s must be %s %s", PLUGIN_NAME, key, value, first, meaning);
+    return -1;
+  }
+  *on = value && !strcmp(value, second);
+  return 0;
+}
+
 static int read_material(const mjModel* m, int instance, const char* prefix, Material* mat,
                          const Material* dflt) {
   char key[64];
@@ -453,25 +466,13 @@ static Dem* configure(const mjModel* m, int instance) {
     goto fail;
   }
   for (int i = 0; i < 4; i++) s->color[i] = (float)color[i];
-  const char* cap = mj_getPluginConfig(m, instance, "tangential_cap");
-  if (cap && cap[0] && strcmp(cap, "total") && strcmp(cap, "spring")) {
-    mju_warning("%s: config tangential_cap=%s must be total (|Ft| <= mu |Fn|) or spring (LIGGGHTS)", PLUGIN_NAME, cap);
+  if (read_choice(m, instance, "tangential_cap", "total", "spring", "(|Ft| <= mu |Fn|) or spring (LIGGGHTS)",
+                  &s->cap_spring_only) ||
+      read_choice(m, instance, "rotation", "free", "locked", "or locked (the particles only translate)",
+                  &s->rotation_locked) ||
+      read_choice(m, instance, "limit_force", "off", "on", "or on (the normal force never pulls)", &s->limit_force)) {
     goto fail;
   }
-  s->cap_spring_only = cap && !strcmp(cap, "spring");
-  const char* rotation = mj_getPluginConfig(m, instance, "rotation");
-  if (rotation && rotation[0] && strcmp(rotation, "free") && strcmp(rotation, "locked")) {
-    mju_warning("%s: config rotation=%s must be free or locked (the particles only translate)", PLUGIN_NAME,
-                rotation);
-    goto fail;
-  }
-  s->rotation_locked = rotation && !strcmp(rotation, "locked");
-  const char* limit = mj_getPluginConfig(m, instance, "limit_force");
-  if (limit && limit[0] && strcmp(limit, "off") && strcmp(limit, "on")) {
-    mju_warning("%s: config limit_force=%s must be off or on (the normal force never pulls)", PLUGIN_NAME, limit);
-    goto fail;
-  }
-  s->limit_force = limit && !strcmp(limit, "on");
   s->probe = -1;
   const char* probe = mj_getPluginConfig(m, instance, "probe_geom");
   if (probe && probe[0]) {

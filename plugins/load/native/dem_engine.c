@@ -175,6 +175,7 @@ typedef struct {
   double *built_quat;                     // orientations at the last build (4N; clumps)
   double *mpos;                           // member centres this step (3 N nmem; clumps)
   double *coord;                          // cell coordinates of the last build (3N)
+  double *cell_pack;                      // x, y, z, r of the last build in cell order (4N)
   int have_list;
   int *cell_of, *cell_start, *cell_items;  // cell_of: a particle's cell during a build (then its list's fill cursor)
   int cell_cap;
@@ -361,6 +362,7 @@ static void release(Dem* s) {
   free(s->built_quat);
   free(s->mpos);
   free(s->coord);
+  free(s->cell_pack);
   free(s->cell_of);
   free(s->cell_start);
   free(s->cell_items);
@@ -400,6 +402,7 @@ static int allocate(Dem* s) {
   s->built_quat = zalloc(4 * (size_t)n, sizeof(double));
   s->mpos = zalloc(3 * (size_t)n * s->nmem, sizeof(double));
   s->coord = zalloc(3 * (size_t)n, sizeof(double));
+  s->cell_pack = zalloc(4 * (size_t)n, sizeof(double));
   s->cell_of = zalloc((size_t)n, sizeof(int));
   s->cell_items = zalloc((size_t)n, sizeof(int));
   s->wall_mask = zalloc((size_t)n, sizeof(uint32_t));
@@ -413,7 +416,7 @@ static int allocate(Dem* s) {
   s->batch = allocate_batches(s->threads);
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
-          s->built_pos && s->packed && s->built_quat && s->mpos && s->coord && s->cell_of && s->cell_items && s->wall_mask && s->thread_force && s->thread_touched &&
+          s->built_pos && s->packed && s->built_quat && s->mpos && s->coord && s->cell_pack && s->cell_of && s->cell_items && s->wall_mask && s->thread_force && s->thread_touched &&
           s->thread_wall && s->p_along && s->p_height && s->batch) ? 0 : -1;
 }
 
@@ -857,26 +860,30 @@ static int forward_cells(const long* dims, long (*off)[3]) {
 }
 
 // the pairs closer than ri + rj + skin between cell c's particles and those of c's forward
-// cells (within c: each pair once), appended to `out`; -2 when it cannot grow
-static int cell_pairs(const Dem* s, long c, const long* dims, const long (*off)[3], int noff, const double* pos,
-                      const double* radius, PairBuffer* out) {
+// cells (within c: each pair once), appended to `out`; -2 when it cannot grow. The cells'
+// particles are read from `packed`: x, y, z, r in cell order (one cache line each, in a row).
+static inline __attribute__((always_inline)) int cell_pairs_of(const Dem* s, long c, const long* dims,
+                                                               const long (*off)[3], int noff,
+                                                               const double* restrict packed, PairBuffer* out,
+                                                               const int periodic) {
   long cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
-  int wraps = s->periodic && dims[0] >= 3;
+  int wraps = periodic && dims[0] >= 3;
+  const int* restrict start = s->cell_start;
+  const double bound = s->bound, skin = s->skin;
   for (int o = 0; o < noff; o++) {
     long x = cx + off[o][0], y = cy + off[o][1], z = cz + off[o][2];
     if (wraps) x = (x + dims[0]) % dims[0];
     if (x < 0 || x >= dims[0] || y < 0 || y >= dims[1] || z < 0 || z >= dims[2]) continue;
     long other = (z * dims[1] + y) * dims[0] + x;
-    for (int p = s->cell_start[c]; p < s->cell_start[c + 1]; p++) {
-      int i = s->cell_items[p];
-      const double* xi = pos + 3 * i;
-      double ri = radius[i];
-      for (int q = other == c ? p + 1 : s->cell_start[other]; q < s->cell_start[other + 1]; q++) {
-        int j = s->cell_items[q];
-        double d[3] = {pos[3 * j] - xi[0], pos[3 * j + 1] - xi[1], pos[3 * j + 2] - xi[2]};
-        min_image(s, d);
-        double reach = (ri + radius[j]) * s->bound + s->skin;
-        if (dot3(d, d) >= reach * reach) continue;
+    for (int p = start[c]; p < start[c + 1]; p++) {
+      const double* xi = packed + 4 * (size_t)p;
+      const double xi0 = xi[0], xi1 = xi[1], xi2 = xi[2], ri = xi[3];
+      for (int q = other == c ? p + 1 : start[other], end = start[other + 1]; q < end; q++) {
+        const double* xj = packed + 4 * (size_t)q;
+        double d[3] = {xj[0] - xi0, xj[1] - xi1, xj[2] - xi2};
+        if (periodic) min_image(s, d);
+        double reach = (ri + xj[3]) * bound + skin;
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach * reach) continue;
         if (out->count == out->cap) {
           long cap = 2 * out->cap + 1024;
           int* grown = realloc(out->ij, sizeof(int) * 2 * cap);
@@ -884,6 +891,7 @@ static int cell_pairs(const Dem* s, long c, const long* dims, const long (*off)[
           out->ij = grown;
           out->cap = cap;
         }
+        int i = s->cell_items[p], j = s->cell_items[q];
         out->ij[2 * out->count] = i < j ? i : j;
         out->ij[2 * out->count + 1] = i < j ? j : i;
         out->count++;
@@ -891,6 +899,12 @@ static int cell_pairs(const Dem* s, long c, const long* dims, const long (*off)[
     }
   }
   return 0;
+}
+
+static int cell_pairs(const Dem* s, long c, const long* dims, const long (*off)[3], int noff, const double* packed,
+                      PairBuffer* out) {
+  return s->periodic ? cell_pairs_of(s, c, dims, off, noff, packed, out, 1)
+                     : cell_pairs_of(s, c, dims, off, noff, packed, out, 0);
 }
 
 static int build_list(Dem* s, const double* pos, const double* radius, const double* flag, const double* quat) {
@@ -988,6 +1002,12 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     if (s->cell_of[i] >= 0) s->cell_items[cursor[s->cell_of[i]]++] = i;
   }
   free(cursor);
+  double* cell_pack = s->cell_pack;
+  for (int p = 0; p < active; p++) {
+    int i = s->cell_items[p];
+    for (int a = 0; a < 3; a++) cell_pack[4 * (size_t)p + a] = pos[3 * i + a];
+    cell_pack[4 * (size_t)p + 3] = radius[i];
+  }
   // the pairs, cell by cell (a thread's cells: a consecutive range of about equal particles)
   long off[14][3];
   int noff = forward_cells(dims, off), threads = s->threads, failed = 0;
@@ -1000,7 +1020,7 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     int from = (int)((long)active * t / threads), to = (int)((long)active * (t + 1) / threads);
     for (long c = 0; c < ncell; c++) {  // the cells whose first particle falls in this share
       if (s->cell_start[c] == s->cell_start[c + 1] || s->cell_start[c] < from || s->cell_start[c] >= to) continue;
-      if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, pos, radius, out)) failed = 1;
+      if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, cell_pack, out)) failed = 1;
     }
   }
   if (failed) return -2;

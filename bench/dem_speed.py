@@ -11,7 +11,9 @@ Each N runs in its own process (its peak memory is its own): pour on a lattice, 
 undriven (not timed), then `seconds` of driven bed in one mj_step(nstep) call, timed. LIGGGHTS
 runs the same bed in the same invocation where it is installed (skipped with a message where
 not). For N <= 5000 the two codes run in turn `--repeats` times and the best of each counts:
-this machine's slow spells (up to 1.5 times the time) then hit both. The MuJoCo-contact engine's figures on the same case come from
+this machine's slow spells (up to 1.6 times the time) then hit both. Also written: the median of
+the tries' ratios in turn (each vibro try over the LIGGGHTS try right after it) and the ratio of
+the two codes' median tries. The MuJoCo-contact engine's figures on the same case come from
 bench/results/transport_speed.json (bench/transport_speed.py), for the ratio.
 
     python bench/dem_speed.py [--counts 1000 5000 20000 100000] [--seconds 0.2] [--no-peer]
@@ -27,6 +29,7 @@ import math
 import os
 import platform
 import resource
+import statistics
 import subprocess
 import sys
 import time
@@ -140,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=0.2, help="driven time timed for N <= 5000 [s]")
     parser.add_argument("--large-seconds", type=float, default=0.04, help="driven time timed for N > 5000 [s]")
     parser.add_argument("--no-peer", action="store_true")
-    parser.add_argument("--repeats", type=int, default=5, help="runs of each code in turn for N <= 5000 (best taken)")
+    parser.add_argument("--repeats", type=int, default=9, help="runs of each code in turn for N <= 5000 (best taken)")
     parser.add_argument("--threads", type=int, default=2, help="also time this many threads at --thread-count")
     parser.add_argument("--thread-count", type=int, default=20000, help="N of the thread comparison")
     parser.add_argument("--one", type=int, help=argparse.SUPPRESS)
@@ -182,9 +185,11 @@ def main(argv: list[str] | None = None) -> int:
             peer = dict(max(peer_tries, key=lambda r: r["sim_s_per_wall_s"]),
                         tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in peer_tries])
             peers.append(peer)
+            pairs = [a / b for a, b in zip(row["tries_sim_s_per_wall_s"], peer["tries_sim_s_per_wall_s"])]
+            row["pair_ratios"] = pairs
             print(f"LIGGGHTS  n={count}: {peer['sim_s_per_wall_s']:.3f} sim s / wall s "
-                  f"(best of {peer['tries_sim_s_per_wall_s']}; ratio {row['sim_s_per_wall_s'] / peer['sim_s_per_wall_s']:.2f})",
-                  flush=True)
+                  f"(best of {peer['tries_sim_s_per_wall_s']}; ratio {row['sim_s_per_wall_s'] / peer['sim_s_per_wall_s']:.2f}, "
+                  f"median of the tries in turn {statistics.median(pairs):.2f})", flush=True)
     if args.threads > 1:
         seconds = args.seconds if args.thread_count <= 5000 else args.large_seconds
         ones, manys = [], []
@@ -211,6 +216,13 @@ def main(argv: list[str] | None = None) -> int:
         "ratios": {
             "vs_liggghts": {str(p["n"]): r["sim_s_per_wall_s"] / p["sim_s_per_wall_s"]
                             for p in peers for r in rows if r["n"] == p["n"]},
+            # each vibro try over the LIGGGHTS try run right after it: a slow spell that hits both
+            # cancels; their median
+            "vs_liggghts_median_of_pairs": {str(r["n"]): statistics.median(r["pair_ratios"])
+                                            for r in rows if r.get("pair_ratios")},
+            "vs_liggghts_medians": {str(p["n"]): statistics.median(r["tries_sim_s_per_wall_s"])
+                                    / statistics.median(p["tries_sim_s_per_wall_s"])
+                                    for p in peers for r in rows if r["n"] == p["n"]},
             "particle_steps_vs_first_n": {str(r["n"]): r["particle_steps_per_s"] / base for r in rows},
             "threads_vs_one": (threaded[1]["sim_s_per_wall_s"] / threaded[0]["sim_s_per_wall_s"]) if threaded else None,
         },

@@ -6,8 +6,11 @@ r = 7 mm, 10 s), each with ``load.engine=mujoco`` (the scene's settings) and ``l
 (E = 1e7 Pa, nu = 0.3, the same e and mu; a step under half the Rayleigh time), three pour seeds
 each. Figures: the machine's response (trough double amplitude and response frequency, coil
 current; the conveyor's work-direction amplitude and rotor speed) and the load's (transport
-velocity, per section, normal force on the bottom against the load's weight). The engines agree
-where the difference of their seed means is within the seeds' spread.
+velocity, per section, normal force on the bottom against the load's weight), and what the load
+does to the machine: the bed's apparent mass along the drive (from the load's force on the
+trough and the trough's motion) and, on a linear model of each machine, the resonance shift and
+the amplitude that it gives. The engines agree where the difference of their seed means is
+within the seeds' spread.
 
     python bench/dem_machines.py [--machines feeder conveyor] [--seeds 1 2 3]
 
@@ -22,13 +25,14 @@ import sys
 import time
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.analysis.summary import bulk_load, simulate, versions  # noqa: E402
 
 # the scenes run on the native engine; MuJoCo's contacts at the settings of their own tables
 # (the scenes' comments): 0.2 ms on the feeder, 0.4 ms on the conveyor
@@ -43,10 +47,86 @@ MACHINES = {
 DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
 
 
+# the machines without their load (the validation table, scenes' comments): the feeder's working
+# mode (`vibro modes scenes/em_feeder_50hz.xml`) and masses; the conveyor's moving mass (trough
+# and both vibrators, `vibro info scenes/inertial_conveyor_loaded.xml`)
+FEEDER_MODE_HZ, FEEDER_MODE_ZETA, FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG = 52.0172, 0.034, 15.0, 35.0
+CONVEYOR_MOVING_KG = 50.92 + 2 * 4.0
+
+
+def force_on_trough(load_model, data) -> np.ndarray:
+    """The load's force on the trough now, world axes [N]: the engine's reaction on its walls, or
+    minus the constraint forces on the particles (their contacts with each other cancel)."""
+    if load_model.engine == "dem":
+        return np.array(load_model.dem.value("wall_force"), dtype=float)
+    v0 = int(load_model.vadr[0])
+    return -data.qfrc_constraint[v0:v0 + 6 * load_model.n].reshape(-1, 6)[:, :3].sum(axis=0)
+
+
+def first_harmonic(t: np.ndarray, x: np.ndarray, frequency: float) -> np.ndarray:
+    """Complex amplitudes X of x(t) ~ Re(X e^(i w t)) + const (least squares, per column)."""
+    w = 2 * np.pi * frequency
+    basis = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
+    coef = np.linalg.lstsq(basis, x, rcond=None)[0]
+    return coef[0] - 1j * coef[1]
+
+
+def apparent_mass(samples: np.ndarray, lag: float, frequency: float, mass: float) -> dict:
+    """The bed's apparent mass on the machine (bench/load_reaction.py: 1 for a bed glued to the
+    trough, its real part the mass the machine carries, its imaginary part the damping), from the
+    first harmonics of the load's force on the trough F1 and of the trough's motion X1 at the bed:
+    M_app = F1 . d / (M w^2 X1 . d), along the drive d (the trough's main direction of motion).
+    ``lag``: how much earlier the force samples are than the motion's (MuJoCo's constraint force
+    read after mj_step1 is that of the step before)."""
+    t, point, force = samples[:, 0], samples[:, 1:4], samples[:, 4:7]
+    x1 = first_harmonic(t, point, frequency)
+    f1 = first_harmonic(t - lag, force, frequency)
+    u, _, _ = np.linalg.svd(np.column_stack([x1.real, x1.imag]))
+    drive = u[:, 0] * np.sign(u[:, 0] @ np.ones(3))
+    m_app = complex(f1 @ drive) / (mass * (2 * np.pi * frequency) ** 2 * complex(x1 @ drive))
+    return {"drive": [m_app.real, m_app.imag], "drive_direction": drive.tolist(),
+            "drive_double_amplitude_mm": 2e3 * abs(complex(x1 @ drive))}
+
+
+def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, object, dict]:
+    """One run: the summary, the record, and the bed's apparent mass over the last half of the
+    run (the trough's motion at the bed's centre, a point fixed to the trough)."""
+    scene = load(path, assignments)
+    load_model = bulk_load(scene)
+    bottom = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_GEOM, load_model.p["bottom"])
+    trough = int(scene.model.geom_bodyid[bottom])
+    lag = 0.0 if load_model.engine == "dem" else float(scene.model.opt.timestep)
+    samples, where = [], []
+
+    def sample(d) -> None:
+        if not where:   # the bed's centre at the start, in the trough's frame
+            centre = (load_model.mass @ load_model.positions) / load_model.mass.sum()
+            where.append(d.xmat[trough].reshape(3, 3).T @ (centre - d.xpos[trough]))
+        point = d.xpos[trough] + d.xmat[trough].reshape(3, 3) @ where[0]
+        samples.append((d.time, *point, *force_on_trough(load_model, d)))
+
+    summary, record = simulate(scene, seconds, watch=(1, sample))
+    samples = np.array(samples)
+    steady = samples[samples[:, 0] >= samples[-1, 0] / 2]   # the last half of the run
+    rotors = summary.get("rotor_speed_hz")
+    out = {"load_mass_kg": load_model.total_mass}
+    if rotors is not None:   # the vibrators' speed; else the electromagnet's supply (its pull's fundamental)
+        frequency = float(np.mean(rotors))
+    else:
+        exciter = scene.machine["exciter"]
+        frequency = float(scene.force(exciter).p["frequency_hz"])
+        late = record.time >= record.time[-1] / 2
+        out["exciter_force_harmonic_n"] = abs(complex(first_harmonic(record.time[late],
+                                                                     record[f"{exciter}.force_n"][late], frequency)))
+    return summary, record, dict(apparent_mass(steady, lag, frequency, load_model.total_mass), frequency_hz=frequency,
+                                 **out)
+
+
 def figures(summary: dict, record) -> dict:
     load = summary.get("load", {})
     out = {key: summary.get(key) for key in ("trough_double_amplitude_mm", "dominant_frequency_hz", "current_rms_a",
-                                             "work_direction_double_amplitude_mm", "rotor_speed_hz")
+                                             "work_direction_double_amplitude_mm", "rotor_speed_hz",
+                                             "phase_difference_deg")
            if summary.get(key) is not None}
     if isinstance(out.get("rotor_speed_hz"), list):
         out["rotor_speed_hz"] = float(np.mean(out["rotor_speed_hz"]))
@@ -77,6 +157,55 @@ def compare(rows: dict) -> dict:
     return out
 
 
+def machine_model(machine: str, rows: dict) -> dict:
+    """What each engine's bed does to the machine, from its apparent mass M_app along the drive
+    (seed means) on a linear model of the machine without the load:
+    - the feeder, two masses (trough m1, reactive mass m2) on the spring of its working mode:
+      the trough's amplitude X1 = F / (K (m1 + Ma + m2) / m2 - w^2 (m1 + Ma)), Ma = M_app M,
+      K = k + i w c from the mode's 52.0 Hz and zeta 0.034 (`vibro modes`); the resonance
+      shift from Re(Ma): f = f0 sqrt((1/(m1 + Re Ma) + 1/m2) / (1/m1 + 1/m2));
+    - the conveyor, a free body (its isolators' modes are near 3 Hz, the drive near 25 Hz):
+      X = F / (w^2 (m + Ma)).
+    Returns each engine's resonance shift (feeder) and the amplitude of vibro.dem over MuJoCo's
+    contacts that the model predicts (the feeder's times the ratio of the magnet's pulls, which
+    follow the gap), beside the measured ones (the summary's peak-to-peak, and the drive
+    frequency's harmonic at the bed)."""
+    means = {engine: np.mean([complex(r["apparent_mass_drive_re"], r["apparent_mass_drive_im"])
+                              * r["apparent_mass"]["load_mass_kg"] for r in runs])
+             for engine, runs in rows.items()}
+    w = 2 * np.pi * rows["dem"][0]["apparent_mass"]["frequency_hz"]
+    out = {"added_mass_kg": {e: [m.real, m.imag] for e, m in means.items()}}
+    if machine == "feeder":
+        m1, m2 = FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG
+        mu = m1 * m2 / (m1 + m2)
+        k = (2 * np.pi * FEEDER_MODE_HZ) ** 2 * mu
+        stiffness = k + 1j * w * 2 * FEEDER_MODE_ZETA * np.sqrt(k * mu)
+
+        def amplitude(ma):
+            return 1 / abs(stiffness * (m1 + ma + m2) / m2 - w**2 * (m1 + ma))
+
+        out["resonance_shift_hz"] = {e: FEEDER_MODE_HZ * (np.sqrt((1 / (m1 + m.real) + 1 / m2) / (1 / m1 + 1 / m2)) - 1)
+                                     for e, m in means.items()}
+        # the magnet's pull is not a given force: it follows the gap (the bed's own share of the
+        # difference, through the pull's first harmonic in each run)
+        pull = [np.mean([r["apparent_mass"]["exciter_force_harmonic_n"] for r in rows[e]]) for e in ("dem", "mujoco")]
+        out["exciter_force_dem_over_mujoco"] = pull[0] / pull[1]
+        measured = "trough_double_amplitude_mm"
+    else:
+        def amplitude(ma):
+            return 1 / abs(CONVEYOR_MOVING_KG + ma)
+
+        measured = "work_direction_double_amplitude_mm"
+    out["amplitude_dem_over_mujoco_model"] = (amplitude(means["dem"]) / amplitude(means["mujoco"])
+                                              * out.get("exciter_force_dem_over_mujoco", 1.0))
+    out["amplitude_dem_over_mujoco_measured"] = (np.mean([r[measured] for r in rows["dem"]])
+                                                 / np.mean([r[measured] for r in rows["mujoco"]]))
+    out["harmonic_amplitude_dem_over_mujoco_measured"] = (
+        np.mean([r["harmonic_double_amplitude_mm"] for r in rows["dem"]])
+        / np.mean([r["harmonic_double_amplitude_mm"] for r in rows["mujoco"]]))
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--machines", nargs="+", default=list(MACHINES), choices=list(MACHINES))
@@ -91,13 +220,16 @@ def main(argv: list[str] | None = None) -> int:
             for seed in args.seeds:
                 assignments = [f"load.seed={seed}"] + settings[engine] + (DEM if engine == "dem" else [])
                 start = time.perf_counter()
-                summary, record = simulate(load(path, assignments), seconds)
-                row = dict(figures(summary, record), seed=seed, wall_s=time.perf_counter() - start)
+                summary, record, mass = run(path, seconds, assignments)
+                row = dict(figures(summary, record), seed=seed, wall_s=time.perf_counter() - start,
+                           apparent_mass=mass, apparent_mass_drive_re=mass["drive"][0],
+                           apparent_mass_drive_im=mass["drive"][1],
+                           harmonic_double_amplitude_mm=mass["drive_double_amplitude_mm"])
                 rows[engine].append(row)
                 print(f"{machine} {engine:6} seed {seed}: {json.dumps({k: v for k, v in row.items() if k != 'seed'})}",
                       flush=True)
         out["machines"][machine] = {"scene": str(path.relative_to(ROOT)), "seconds": seconds, "runs": rows,
-                                    "comparison": compare(rows)}
+                                    "comparison": compare(rows), "model": machine_model(machine, rows)}
     Path(args.out).write_text(json.dumps(out, indent=1))
     print(f"wrote {args.out}")
     return 0

@@ -44,11 +44,12 @@ def axis_and_normal(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return axis, normal / np.linalg.norm(normal)
 
 
-def simulate(scene: Scene, duration_s: float) -> tuple[dict, Record]:
-    """Run a loaded scene from its initial state and return (summary, record)."""
+def simulate(scene: Scene, duration_s: float, watch=None) -> tuple[dict, Record]:
+    """Run a loaded scene from its initial state and return (summary, record). ``watch``:
+    (steps, function), the function called with the MjData every that many steps."""
     sim = Simulation(scene)
     axis = exciter_axis(scene, sim.model, sim.data)
-    record = sim.run(duration_s)
+    record = sim.run(duration_s, watch=watch)
     return summarize(scene, record, axis), record
 
 

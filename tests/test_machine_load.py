@@ -1,0 +1,82 @@
+"""What the bed does to the machine (bench/dem_machines.py): the load's force on the trough on
+both engines, and the bed's apparent mass from that force and the trough's motion."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+import pytest
+
+from vibro.analysis.summary import bulk_load
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "bench"))
+import dem_machines  # noqa: E402
+
+KINEMATIC = ROOT / "scenes" / "trough_kinematic.xml"
+STILL = ["drive.amplitude_m=0", "load.count=60", "load.fill_length_m=0.05", "trough.length_m=0.08",
+         "load.settle_s=0.2"]
+ENGINES = {"mujoco": [], "dem": ["load.engine=dem", "sim.timestep_s=7.4074074e-5"]}
+
+
+@pytest.fixture(autouse=True)
+def own_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("VIBRO_CACHE", str(tmp_path))
+
+
+@pytest.mark.parametrize("engine", list(ENGINES))
+def test_a_bed_at_rest_presses_on_the_trough_with_its_weight(engine):
+    # reference: statics, the bed's weight M g straight down (1 %): the engine's reaction on its
+    # walls, or minus MuJoCo's constraint forces on the particles
+    scene = load(KINEMATIC, STILL + ENGINES[engine])
+    sim = Simulation(scene, frame_rate_hz=0)
+    model_load = bulk_load(scene)
+    forces = []
+    sim.run(0.05, watch=(1, lambda d: forces.append(dem_machines.force_on_trough(model_load, d))))
+    force = np.mean(forces[-100:], axis=0)
+    weight = model_load.total_mass * 9.81
+    assert force[2] == pytest.approx(-weight, rel=0.01)
+    assert abs(force[0]) < 0.01 * weight and abs(force[1]) < 0.01 * weight
+
+
+@pytest.mark.parametrize("lag", [0.0, 2e-4])
+def test_a_glued_bed_has_an_apparent_mass_of_one(lag):
+    # reference: a bed glued to the trough takes F = -M (a - g) from it, so F1 = M w^2 X1:
+    # apparent mass 1 + 0i along the drive (1e-9), with the force sampled `lag` earlier
+    mass, frequency, amplitude = 0.5, 50.0, 4e-4
+    w = 2 * math.pi * frequency
+    drive = np.array([math.cos(0.4), 0.0, math.sin(0.4)])
+    t = np.arange(0, 0.4, 1e-4)
+    point = np.array([0.1, 0.0, 0.02]) + amplitude * np.sin(w * t)[:, None] * drive
+    accel = -w**2 * amplitude * np.sin(w * (t - lag))[:, None] * drive
+    force = -mass * (accel - np.array([0.0, 0.0, -9.81]))
+    samples = np.column_stack([t, point, force])
+    out = dem_machines.apparent_mass(samples, lag, frequency, mass)
+    assert out["drive"][0] == pytest.approx(1.0, abs=1e-9)
+    assert out["drive"][1] == pytest.approx(0.0, abs=1e-9)
+    assert np.allclose(out["drive_direction"], drive, atol=1e-9)
+    assert out["drive_double_amplitude_mm"] == pytest.approx(2e3 * amplitude, rel=1e-9)
+
+
+def test_the_feeder_model_gives_the_shift_of_an_added_mass():
+    # reference: a real added mass Ma on the trough lowers the two-mass working mode to
+    # f0 sqrt((1/(m1 + Ma) + 1/m2) / (1/m1 + 1/m2)) (closed form, 1e-12); a bed that is not there
+    # changes nothing
+    def rows(ma: float) -> dict:
+        run = {"apparent_mass_drive_re": ma, "apparent_mass_drive_im": 0.0, "trough_double_amplitude_mm": 1.0,
+               "harmonic_double_amplitude_mm": 1.0,
+               "apparent_mass": {"load_mass_kg": 1.0, "frequency_hz": 50.0, "exciter_force_harmonic_n": 10.0}}
+        return {"mujoco": [dict(run, apparent_mass_drive_re=0.0)], "dem": [run]}
+
+    out = dem_machines.machine_model("feeder", rows(0.5))
+    m1, m2, f0 = dem_machines.FEEDER_TROUGH_KG, dem_machines.FEEDER_REACTIVE_KG, dem_machines.FEEDER_MODE_HZ
+    expected = f0 * (math.sqrt((1 / (m1 + 0.5) + 1 / m2) / (1 / m1 + 1 / m2)) - 1)
+    assert out["resonance_shift_hz"]["dem"] == pytest.approx(expected, rel=1e-12)
+    assert out["resonance_shift_hz"]["mujoco"] == 0.0
+    # below its working mode, a heavier trough comes nearer resonance: more amplitude
+    assert out["amplitude_dem_over_mujoco_model"] > 1.0

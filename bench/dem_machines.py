@@ -14,7 +14,7 @@ within the seeds' spread.
 
     python bench/dem_machines.py [--machines feeder conveyor] [--seeds 1 2 3]
 
-Writes bench/results/dem_machines.json (about 15 minutes on 2 cores).
+Writes bench/results/dem_machines.json (about 10 minutes; the runs one after another).
 """
 
 from __future__ import annotations
@@ -96,14 +96,15 @@ def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, objec
     bottom = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_GEOM, load_model.p["bottom"])
     trough = int(scene.model.geom_bodyid[bottom])
     lag = 0.0 if load_model.engine == "dem" else float(scene.model.opt.timestep)
-    samples, where = [], []
+    samples, where = [], None   # where: the bed's centre at the start, in the trough's frame
 
     def sample(d) -> None:
-        if not where:   # the bed's centre at the start, in the trough's frame
+        nonlocal where
+        axes = d.xmat[trough].reshape(3, 3)
+        if where is None:
             centre = (load_model.mass @ load_model.positions) / load_model.mass.sum()
-            where.append(d.xmat[trough].reshape(3, 3).T @ (centre - d.xpos[trough]))
-        point = d.xpos[trough] + d.xmat[trough].reshape(3, 3) @ where[0]
-        samples.append((d.time, *point, *force_on_trough(load_model, d)))
+            where = axes.T @ (centre - d.xpos[trough])
+        samples.append((d.time, *(d.xpos[trough] + axes @ where), *force_on_trough(load_model, d)))
 
     summary, record = simulate(scene, seconds, watch=(1, sample))
     samples = np.array(samples)

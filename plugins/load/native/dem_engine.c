@@ -994,20 +994,19 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     s->cell_start[id + 1]++;
   }
   for (long c = 0; c < ncell; c++) s->cell_start[c + 1] += s->cell_start[c];
-  // fill cells in id order (each cell's items ascending)
+  // fill cells in id order (each cell's items ascending), with their centres and radii
   int* cursor = malloc(sizeof(int) * ncell);
   if (!cursor) return -2;
   memcpy(cursor, s->cell_start, sizeof(int) * ncell);
-  for (int i = 0; i < n; i++) {
-    if (s->cell_of[i] >= 0) s->cell_items[cursor[s->cell_of[i]]++] = i;
-  }
-  free(cursor);
   double* cell_pack = s->cell_pack;
-  for (int p = 0; p < active; p++) {
-    int i = s->cell_items[p];
+  for (int i = 0; i < n; i++) {
+    if (s->cell_of[i] < 0) continue;
+    int p = cursor[s->cell_of[i]]++;
+    s->cell_items[p] = i;
     for (int a = 0; a < 3; a++) cell_pack[4 * (size_t)p + a] = pos[3 * i + a];
     cell_pack[4 * (size_t)p + 3] = radius[i];
   }
+  free(cursor);
   // the pairs, cell by cell (a thread's cells: a consecutive range of about equal particles)
   long off[14][3];
   int noff = forward_cells(dims, off), threads = s->threads, failed = 0;

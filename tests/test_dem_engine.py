@@ -255,6 +255,33 @@ def test_free_trough_and_bed_conserve_momentum():
     assert drift < 1e-9 * scale
 
 
+def test_two_threads_share_the_walls_and_conserve_momentum():
+    # with threads, the wall contacts go in blocks of 128 particles to whichever thread is free,
+    # each block's reaction on the trough summed on its own and the blocks added in order: the
+    # free trough (five blocks, both threads' shares cut in more than one) still conserves the
+    # total linear momentum to 1e-9 of the bed's (Newton's third law), and the run repeats bit
+    # for bit, the trough's motion included, whichever thread took which block
+    half = 0.02
+    walls = "".join(f'<geom type="box" size="{s}" pos="{p}"/>' for s, p in [
+        (f"{half} {half} 0.001", f"0 0 {-half - 0.001}"), (f"{half} {half} 0.001", f"0 0 {half + 0.001}"),
+        (f"0.001 {half} {half}", f"{-half - 0.001} 0 0"), (f"0.001 {half} {half}", f"{half + 0.001} 0 0"),
+        (f"{half} 0.001 {half}", f"0 {-half - 0.001} 0"), (f"{half} 0.001 {half}", f"0 {half + 0.001} 0")])
+
+    def run():
+        model = scene(600, walls, {"restitution": 0.5, "friction": 0.5, "threads": 2,
+                                   "fill": f"{-half} {-half} {-half} {half} {half} {half}"},
+                      timestep=2e-5, joint='<freejoint/>')
+        data = mujoco.MjData(model)
+        drift, exchanged, scale = momentum_drift(model, data, steps=2000)
+        return drift, exchanged, scale, np.concatenate([data.qpos, data.qvel, data.plugin_state])
+
+    drift, exchanged, scale, first = run()
+    assert exchanged > 0.01 * scale                       # the walls were hit
+    assert drift < 1e-9 * scale
+    *_, second = run()
+    assert np.array_equal(first, second)
+
+
 def momentum_drift(model, data, steps: int = 5000, trough: int = 1) -> tuple[float, float, float]:
     """Stir the bed of a free trough (random velocities, 0.2 m/s) and run ``steps`` steps: the
     largest change of the total linear momentum, the largest momentum the trough took up, and

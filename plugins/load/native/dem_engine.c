@@ -55,6 +55,7 @@
 // Contact lists, forces and cells are plugin data, rebuilt from the state when needed.
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,6 +70,8 @@
 #define VIBRO_PI 3.14159265358979323846
 #define MAX_THREADS 64
 #define MAX_MEMBERS 8   // spheres of a clump
+#define WALL_BLOCK 128  // particles of a block of wall work (threads)
+#define WEIGHT_BLOCK 64  // particles of a block of the shares' weights (threads)
 #define RAYLEIGH_SHARE 0.5  // largest step / Rayleigh time (dem.py: RAYLEIGH_SHARE)
 
 // header layout
@@ -123,10 +126,27 @@ typedef struct {
 typedef struct {
   int* ij;
   long count, cap;
+  char pad[64 - sizeof(int*) - 2 * sizeof(long)];  // one thread's count a cache line from another's
 } PairBuffer;
+_Static_assert(sizeof(PairBuffer) == 64, "a pair buffer is a cache line");
 
 typedef struct Batch Batch;  // contacts waiting for the law (one per thread)
 static Batch* allocate_batches(int threads);
+typedef struct Tally Tally;  // a pass's sums besides the particles' forces
+struct Tally {
+  double overflow, max_overlap, contacts;
+  double reaction[6];   // force and torque about the body's origin of the particles on the walls
+  double* wall_normal;  // per wall
+  // a thread's pair sums on its own particles (below own_end) go to the step's arrays; on a
+  // later thread's, to `far` (force 3N, torque 3N, contacts N), listed in `touched`
+  int own_end, ntouched;
+  double* far;
+  int* touched;
+  Batch* batch;  // contacts found and not yet through the law
+  char pad[128 - 9 * sizeof(double) - sizeof(double*) - 2 * sizeof(int) - sizeof(double*) - sizeof(int*) -
+           sizeof(Batch*)];  // two cache lines each, in arrays aligned to 64 bytes: no thread writes another's
+};
+_Static_assert(sizeof(Tally) == 128, "a tally is two cache lines");
 
 typedef struct {
   // configuration
@@ -151,6 +171,13 @@ typedef struct {
   int threads;                            // OpenMP threads of a step (results repeat for a given count)
   double *thread_force, *thread_wall;     // sums on the later threads' particles: (3 + 3 + 1) N and nwall each
   int* thread_touched;                    // the particles each of those sums touched (N each)
+  double* block_weight;                   // threads: the shares' weights summed by WEIGHT_BLOCK particles
+  // threads: each share's wall contacts in blocks of WALL_BLOCK particles, taken by whichever
+  // thread is free once that share's pairs are done; a block's sums on the walls are its own
+  Tally* block_tally;
+  double* block_wall;                     // each block's normal force per wall
+  int block0[MAX_THREADS + 1];            // the first block of each share
+  atomic_int next_block[MAX_THREADS], pairs_done[MAX_THREADS];
   int body;                 // body the plugin is attached to
   int nwall, *wall;         // its colliding geoms (boxes, planes and meshes)
   int* face_base;           // per wall: the number of its first face (a box or plane is one face)
@@ -374,6 +401,9 @@ static void release(Dem* s) {
   free(s->p_height);
   free(s->thread_wall);
   free(s->thread_touched);
+  free(s->block_tally);
+  free(s->block_wall);
+  free(s->block_weight);
   for (int w = 0; s->mesh && w < s->nwall; w++) {
     if (!s->mesh[w]) continue;
     free(s->mesh[w]->tri);
@@ -411,13 +441,17 @@ static int allocate(Dem* s) {
   s->p_along = zalloc((size_t)n, sizeof(double));
   s->p_height = zalloc((size_t)n, sizeof(double));
   s->thread_wall = zalloc((size_t)(s->nwall ? s->nwall : 1) * s->threads, sizeof(double));
+  size_t blocks = s->threads > 1 ? (size_t)n / WALL_BLOCK + s->threads + 1 : 1;
+  s->block_tally = aligned_alloc(64, blocks * sizeof(Tally));
+  s->block_wall = zalloc(blocks * (s->nwall ? s->nwall : 1), sizeof(double));
+  s->block_weight = zalloc((size_t)n / WEIGHT_BLOCK + 1, sizeof(double));
   s->cell_cap = 0;
   s->cell_start = NULL;
   s->batch = allocate_batches(s->threads);
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
           s->built_pos && s->packed && s->built_quat && s->mpos && s->coord && s->cell_pack && s->cell_of && s->cell_items && s->wall_mask && s->thread_force && s->thread_touched &&
-          s->thread_wall && s->p_along && s->p_height && s->batch) ? 0 : -1;
+          s->thread_wall && s->block_tally && s->block_wall && s->block_weight && s->p_along && s->p_height && s->batch) ? 0 : -1;
 }
 
 
@@ -777,15 +811,30 @@ static double max_radius(const Dem* s, const double* radius, const double* flag)
   return r * s->bound;
 }
 
+// a particle's weight in its thread's share, in twentieths of a contact (so that the sums are
+// exact in any order): its contacts of the last step (its history count: the pairs it computes,
+// j > i, and its walls) and half a contact more (its list and its integration; a parked one
+// 0.05). These weights balanced the two threads' pairs and walls of the hopping bed at
+// N = 20 000 to 4 % (1334 and 1287 us a step; with 4 a particle, 2108 and 1141).
+static inline double share_weight(const double* flag, const double* count_old, int i) {
+  return flag[i] == 0 ? 1 : 10 + 20 * count_old[i];
+}
+
 // the largest squared displacement of the particles i0..i1 since the last build (with a
-// list), and their centres and radii packed for the pair loop (one cache line a particle)
+// list), and their centres and radii packed for the pair loop (one cache line a particle);
+// with `weight`, the shares' weights of their blocks of WEIGHT_BLOCK (i0 starts a block)
 static double displacement_range(const Dem* s, const double* restrict pos, const double* restrict flag,
-                                 const double* restrict quat, const double* restrict radius, int i0, int i1) {
+                                 const double* restrict quat, const double* restrict radius,
+                                 const double* restrict count_old, double* restrict weight, int i0, int i1) {
   const double* restrict built = s->built_pos;
   double* restrict packed = s->packed;
   const int clumps = s->offset_max > 0, listed = s->have_list;
   double largest = 0;
   for (int i = i0; i < i1; i++) {
+    if (weight) {
+      if (i % WEIGHT_BLOCK == 0) weight[i / WEIGHT_BLOCK] = 0;
+      weight[i / WEIGHT_BLOCK] += share_weight(flag, count_old, i);
+    }
     double* x = packed + 4 * (size_t)i;
     if (flag[i] == 0) {  // a parked particle is out of every distance test
       x[0] = NAN;
@@ -809,20 +858,21 @@ static double displacement_range(const Dem* s, const double* restrict pos, const
 }
 
 // the largest displacement of an active particle since the last build (infinite: no list);
-// packs the particles for this step's pair loop
-static double largest_displacement(const Dem* s, const double* pos, const double* flag, const double* quat,
-                                   const double* radius) {
+// packs the particles for this step's pair loop, and with threads weighs their shares' blocks
+static double largest_displacement(Dem* s, const double* pos, const double* flag, const double* quat,
+                                   const double* radius, const double* count_old) {
   int n = s->n, threads = s->threads;
   double largest = 0;
   if (threads == 1) {
-    largest = displacement_range(s, pos, flag, quat, radius, 0, n);
+    largest = displacement_range(s, pos, flag, quat, radius, count_old, NULL, 0, n);
   } else {
+    long blocks = (n + WEIGHT_BLOCK - 1) / WEIGHT_BLOCK;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) reduction(max : largest) num_threads(threads)
 #endif
     for (int t = 0; t < threads; t++) {
-      double part = displacement_range(s, pos, flag, quat, radius, (int)((long)n * t / threads),
-                                       (int)((long)n * (t + 1) / threads));
+      int i0 = (int)(blocks * t / threads * WEIGHT_BLOCK), i1 = (int)(blocks * (t + 1) / threads * WEIGHT_BLOCK);
+      double part = displacement_range(s, pos, flag, quat, radius, count_old, s->block_weight, i0, i1 < n ? i1 : n);
       if (part > largest) largest = part;
     }
   }
@@ -1007,18 +1057,23 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
     cell_pack[4 * (size_t)p + 3] = radius[i];
   }
   free(cursor);
-  // the pairs, cell by cell (a thread's cells: a consecutive range of about equal particles)
+  // the pairs, cell by cell (with threads, runs of cells to whichever thread is free: each
+  // particle's partners are sorted below, so the lists do not depend on who found which pair)
   long off[14][3];
   int noff = forward_cells(dims, off), threads = s->threads, failed = 0;
+  for (int t = 0; t < threads; t++) s->pairs[t].count = 0;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : failed) if (threads > 1)
+#pragma omp parallel num_threads(threads) reduction(| : failed) if (threads > 1)
 #endif
-  for (int t = 0; t < threads; t++) {
-    PairBuffer* out = &s->pairs[t];
-    out->count = 0;
-    int from = (int)((long)active * t / threads), to = (int)((long)active * (t + 1) / threads);
-    for (long c = 0; c < ncell; c++) {  // the cells whose first particle falls in this share
-      if (s->cell_start[c] == s->cell_start[c + 1] || s->cell_start[c] < from || s->cell_start[c] >= to) continue;
+  {
+#ifdef _OPENMP
+    PairBuffer* out = &s->pairs[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 64)
+#else
+    PairBuffer* out = &s->pairs[0];
+#endif
+    for (long c = 0; c < ncell; c++) {
+      if (s->cell_start[c] == s->cell_start[c + 1]) continue;
       if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, cell_pack, out)) failed = 1;
     }
   }
@@ -1472,17 +1527,6 @@ typedef struct {
   double body_vel[6], body_pos[3];
 } Pass;
 
-typedef struct {
-  double overflow, max_overlap, contacts;
-  double reaction[6];   // force and torque about the body's origin of the particles on the walls
-  double* wall_normal;  // per wall
-  // a thread's pair sums on its own particles (below own_end) go to the step's arrays; on a
-  // later thread's, to `far` (force 3N, torque 3N, contacts N), listed in `touched`
-  int own_end, ntouched;
-  double* far;
-  int* touched;
-  Batch* batch;  // contacts found and not yet through the law
-} Tally;
 
 // The batch through the law, then each contact's history kept and its force and torques
 // summed, in the order the contacts were found (so the sums are the same whatever BATCH is).
@@ -1990,33 +2034,69 @@ static void count(Dem* s, mjtNum* state) {
 }
 
 // The threads' shares of the particles: consecutive ranges of about equal work, weighed from
-// the state alone, so that a run repeats bit for bit for a given thread count, restored or not:
-// a particle weighs its contacts of the last step (its history count: the pairs it computes,
-// j > i, and its walls) and half a contact more (its list and its integration; a parked one
-// 0.05). These weights balanced the two threads' pairs and walls of the hopping bed at
-// N = 20 000 to 4 % (1334 and 1287 us a step; with 4 a particle, 2108 and 1141).
-static inline double share_weight(const double* flag, const double* count_old, int i) {
-  return flag[i] == 0 ? 0.05 : 0.5 + count_old[i];
-}
-
+// the state alone (share_weight), so that a run repeats bit for bit for a given thread count,
+// restored or not: a share ends at the first particle whose weights' sum reaches its part of
+// the total (found by the blocks' sums, then within one block).
 static void balance(const Dem* s, const double* flag, const double* count_old, int threads, int* split) {
-  int n = s->n;
+  int n = s->n, blocks = (n + WEIGHT_BLOCK - 1) / WEIGHT_BLOCK;
+  const double* weight = s->block_weight;
   double total = 0;
-  for (int i = 0; i < n; i++) total += share_weight(flag, count_old, i);
+  for (int b = 0; b < blocks; b++) total += weight[b];
   double sum = 0;
   int t = 1;
   split[0] = 0;
-  for (int i = 0; i < n && t < threads; i++) {
-    sum += share_weight(flag, count_old, i);
-    while (t < threads && sum >= total * t / threads) split[t++] = i + 1;
+  for (int b = 0; b < blocks && t < threads; b++) {
+    if ((sum + weight[b]) * threads < total * t) {  // the next share ends past this block
+      sum += weight[b];
+      continue;
+    }
+    for (int i = b * WEIGHT_BLOCK, end = i + WEIGHT_BLOCK < n ? i + WEIGHT_BLOCK : n; i < end && t < threads; i++) {
+      sum += share_weight(flag, count_old, i);
+      while (t < threads && sum * threads >= total * t) split[t++] = i + 1;
+    }
   }
   while (t <= threads) split[t++] = n;
 }
 
-// one thread's share of a step (its particles i0..i1): their pair contacts and their wall
-// contacts, then the earlier threads' sums on them (one wait, so that each thread's pairs and
-// walls together are its share). Each particle's sum runs in the same order whatever the
-// timing: its own thread's pairs, its walls, the earlier threads' pairs in thread order.
+static inline void relax(void) {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// With threads, the wall contacts of every share in blocks of WALL_BLOCK particles: a thread
+// takes its own share's blocks, then those of the other shares once their pairs are done (the
+// walls come after a particle's own pairs), so that a faster core, or a share with fewer wall
+// contacts, takes more of them. A block's contacts go through the law in its particles' order
+// and its sums on the walls into its own tally, added in block order after the step: the
+// results do not depend on which thread took which block.
+static void shared_walls(Dem* s, const Pass* pass, double* contacts, const int* split, int t, int threads) {
+  Batch* batch = s->batch + t;
+  batch->law = &pass->pw;
+  atomic_store_explicit(&s->pairs_done[t], 1, memory_order_release);
+  for (int k = 0; k < threads; k++) {
+    int u = (t + k) % threads, nb = s->block0[u + 1] - s->block0[u];
+    while (!atomic_load_explicit(&s->pairs_done[u], memory_order_acquire)) {
+      if (atomic_load_explicit(&s->next_block[u], memory_order_relaxed) >= nb) break;
+      relax();
+    }
+    for (int b; (b = atomic_fetch_add_explicit(&s->next_block[u], 1, memory_order_relaxed)) < nb;) {
+      int i0 = split[u] + b * WALL_BLOCK, i1 = i0 + WALL_BLOCK < split[u + 1] ? i0 + WALL_BLOCK : split[u + 1];
+      Tally* block = s->block_tally + s->block0[u] + b;
+      memset(block, 0, sizeof(*block));
+      block->wall_normal = s->block_wall + (size_t)s->nwall * (s->block0[u] + b);
+      memset(block->wall_normal, 0, sizeof(double) * s->nwall);
+      block->batch = batch;
+      wall_pass(pass, i0, i1, s->force, s->torque, contacts, block);
+      flush(pass, s->force, s->torque, contacts, block);
+    }
+  }
+}
+
+// one thread's share of a step (its particles i0..i1): their pair contacts, the wall contacts
+// (with threads, shared_walls), then the earlier threads' sums on them (one wait). Each
+// particle's sum runs in the same order whatever the timing: its own thread's pairs, its
+// walls, the earlier threads' pairs in thread order.
 static void step_share(Dem* s, const Pass* pass, double* contacts, double* count_new, Tally* tally, const int* split,
                        int t, int threads) {
   int n = s->n, i0 = split[t], i1 = split[t + 1];
@@ -2035,13 +2115,15 @@ static void step_share(Dem* s, const Pass* pass, double* contacts, double* count
   batch->law = &pass->pp;
   pair_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
   flush(pass, s->force, s->torque, contacts, &tally[t]);
-  batch->law = &pass->pw;
-  wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
-  flush(pass, s->force, s->torque, contacts, &tally[t]);
-#ifdef _OPENMP
-  if (threads > 1) {  // the earlier threads' sums are complete
-#pragma omp barrier
+  if (threads == 1) {
+    batch->law = &pass->pw;
+    wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
+    flush(pass, s->force, s->torque, contacts, &tally[t]);
+    return;
   }
+  shared_walls(s, pass, contacts, split, t, threads);
+#ifdef _OPENMP
+#pragma omp barrier  // the walls and the earlier threads' sums are complete
 #endif
   for (int u = 0; u < t; u++) {  // the earlier threads' sums on this thread's particles, cleared as taken
     double* far = tally[u].far;
@@ -2099,7 +2181,7 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   }
   // lists are valid while nothing has moved half the skin since they were built: particles
   // against particles, and (for the walls) particles plus the walls themselves
-  double moved = largest_displacement(s, pos, flag, state + s->off_quat, radius);
+  double moved = largest_displacement(s, pos, flag, state + s->off_quat, radius, count_old);
   if (moved > 0.5 * s->skin) {
     if (build_list(s, pos, radius, flag, state + s->off_quat)) {
       mju_warning("%s: a particle's position is not finite at t = %g s", PLUGIN_NAME, d->time);
@@ -2125,12 +2207,18 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, pass.body_vel, 0);  // (angular, linear) at xpos, world axes
   memcpy(pass.body_pos, d->xpos + 3 * s->body, sizeof(double) * 3);
   int threads = s->threads, split[MAX_THREADS + 1] = {0, n};
-  Tally tally[MAX_THREADS];
+  _Alignas(64) Tally tally[MAX_THREADS];
   memset(tally, 0, sizeof(tally));
   if (threads == 1) {
     step_share(s, &pass, contacts, count_new, tally, split, 0, 1);
   } else {
     balance(s, flag, count_old, threads, split);
+    s->block0[0] = 0;
+    for (int t = 0; t < threads; t++) {
+      s->block0[t + 1] = s->block0[t] + (split[t + 1] - split[t] + WALL_BLOCK - 1) / WALL_BLOCK;
+      atomic_store_explicit(&s->next_block[t], 0, memory_order_relaxed);
+      atomic_store_explicit(&s->pairs_done[t], 0, memory_order_relaxed);
+    }
 #ifdef _OPENMP
 #pragma omp parallel num_threads(threads)
     step_share(s, &pass, contacts, count_new, tally, split, omp_get_thread_num(), threads);
@@ -2147,6 +2235,17 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
       total_torque[a] += tally[t].reaction[3 + a];
     }
     for (int w = 0; w < s->nwall; w++) wall_normal[w] += tally[t].wall_normal[w];
+  }
+  for (int b = 0; threads > 1 && b < s->block0[threads]; b++) {  // the walls' blocks, in order
+    const Tally* block = s->block_tally + b;
+    overflow += block->overflow;
+    ncontact += block->contacts;
+    if (block->max_overlap > max_overlap) max_overlap = block->max_overlap;
+    for (int a = 0; a < 3; a++) {
+      total_force[a] += block->reaction[a];
+      total_torque[a] += block->reaction[3 + a];
+    }
+    for (int w = 0; w < s->nwall; w++) wall_normal[w] += block->wall_normal[w];
   }
   const double* bx = pass.body_pos;
   for (int a = 0; a < 3; a++) state[H_WALL_FORCE + a] = total_force[a];

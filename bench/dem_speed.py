@@ -198,9 +198,10 @@ def main(argv: list[str] | None = None) -> int:
             manys.append(measure(args.thread_count, seconds, args.threads))
         one, many = (dict(max(tries, key=lambda r: r["sim_s_per_wall_s"]),
                           tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in tries]) for tries in (ones, manys))
+        many["pair_ratios"] = [b / a for a, b in zip(one["tries_sim_s_per_wall_s"], many["tries_sim_s_per_wall_s"])]
         threaded = [one, many]
         print(f"vibro.dem n={args.thread_count}: {args.threads} threads {many['sim_s_per_wall_s'] / one['sim_s_per_wall_s']:.2f}"
-              " times one thread", flush=True)
+              f" times one thread (median of the tries in turn {statistics.median(many['pair_ratios']):.2f})", flush=True)
     base = rows[0]["particle_steps_per_s"]
     out = {
         "machine": {"platform": platform.platform(), "processor": platform.processor(), "cpus": os.cpu_count(),
@@ -225,6 +226,10 @@ def main(argv: list[str] | None = None) -> int:
                                     for p in peers for r in rows if r["n"] == p["n"]},
             "particle_steps_vs_first_n": {str(r["n"]): r["particle_steps_per_s"] / base for r in rows},
             "threads_vs_one": (threaded[1]["sim_s_per_wall_s"] / threaded[0]["sim_s_per_wall_s"]) if threaded else None,
+            # each threaded try over the one-thread try right before it; the ratio of the medians
+            "threads_vs_one_median_of_pairs": statistics.median(threaded[1]["pair_ratios"]) if threaded else None,
+            "threads_vs_one_medians": (statistics.median(threaded[1]["tries_sim_s_per_wall_s"])
+                                       / statistics.median(threaded[0]["tries_sim_s_per_wall_s"])) if threaded else None,
         },
         "mujoco_contacts_sim_s_per_wall_s": mujoco_contacts_before(),
     }

@@ -126,12 +126,15 @@ typedef struct {
 typedef struct {
   int* ij;
   long count, cap;
-  char pad[64 - sizeof(int*) - 2 * sizeof(long)];  // one thread's count a cache line from another's
 } PairBuffer;
-_Static_assert(sizeof(PairBuffer) == 64, "a pair buffer is a cache line");
 
 typedef struct Batch Batch;  // contacts waiting for the law (one per thread)
 static Batch* allocate_batches(int threads);
+// each share's next wall block and whether its pairs are done (threads)
+struct Sync {
+  atomic_int next_block[MAX_THREADS], pairs_done[MAX_THREADS];
+};
+
 typedef struct Tally Tally;  // a pass's sums besides the particles' forces
 struct Tally {
   double overflow, max_overlap, contacts;
@@ -177,7 +180,7 @@ typedef struct {
   Tally* block_tally;
   double* block_wall;                     // each block's normal force per wall
   int block0[MAX_THREADS + 1];            // the first block of each share
-  atomic_int next_block[MAX_THREADS], pairs_done[MAX_THREADS];
+  struct Sync* sync;                      // the blocks' counters, in cache lines of their own
   int body;                 // body the plugin is attached to
   int nwall, *wall;         // its colliding geoms (boxes, planes and meshes)
   int* face_base;           // per wall: the number of its first face (a box or plane is one face)
@@ -404,6 +407,7 @@ static void release(Dem* s) {
   free(s->block_tally);
   free(s->block_wall);
   free(s->block_weight);
+  free(s->sync);
   for (int w = 0; s->mesh && w < s->nwall; w++) {
     if (!s->mesh[w]) continue;
     free(s->mesh[w]->tri);
@@ -445,13 +449,14 @@ static int allocate(Dem* s) {
   s->block_tally = aligned_alloc(64, blocks * sizeof(Tally));
   s->block_wall = zalloc(blocks * (s->nwall ? s->nwall : 1), sizeof(double));
   s->block_weight = zalloc((size_t)n / WEIGHT_BLOCK + 1, sizeof(double));
+  s->sync = aligned_alloc(64, (sizeof(struct Sync) + 63) / 64 * 64);
   s->cell_cap = 0;
   s->cell_start = NULL;
   s->batch = allocate_batches(s->threads);
   (void)k;
   return (s->force && s->torque && s->nbr_start && s->nbr &&
           s->built_pos && s->packed && s->built_quat && s->mpos && s->coord && s->cell_pack && s->cell_of && s->cell_items && s->wall_mask && s->thread_force && s->thread_touched &&
-          s->thread_wall && s->block_tally && s->block_wall && s->block_weight && s->p_along && s->p_height && s->batch) ? 0 : -1;
+          s->thread_wall && s->block_tally && s->block_wall && s->block_weight && s->sync && s->p_along && s->p_height && s->batch) ? 0 : -1;
 }
 
 
@@ -1067,15 +1072,19 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
 #endif
   {
 #ifdef _OPENMP
-    PairBuffer* out = &s->pairs[omp_get_thread_num()];
-#pragma omp for schedule(dynamic, 64)
+    PairBuffer* own = &s->pairs[omp_get_thread_num()];
 #else
-    PairBuffer* out = &s->pairs[0];
+    PairBuffer* own = &s->pairs[0];
+#endif
+    PairBuffer out = *own;  // on this thread's stack while it fills (no other thread's count in its line)
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 64)
 #endif
     for (long c = 0; c < ncell; c++) {
       if (s->cell_start[c] == s->cell_start[c + 1]) continue;
-      if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, cell_pack, out)) failed = 1;
+      if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, cell_pack, &out)) failed = 1;
     }
+    *own = out;
   }
   if (failed) return -2;
   // each particle's partners j > i, ascending in j (so that the force sums do not depend on
@@ -1143,7 +1152,7 @@ static Law make_law(double estar, double gstar, double beta, double friction, do
 // (rolling included; subtracted for the partner), the normal force (signed).
 #define BATCH 128
 struct Batch {
-  int count;
+  _Alignas(64) int count;  // a batch in cache lines of its own (allocate_batches)
   const Law* law;
   int i[BATCH], partner[BATCH];
   double key[BATCH], rel[BATCH];
@@ -1153,7 +1162,7 @@ struct Batch {
 };
 
 static Batch* allocate_batches(int threads) {
-  return aligned_alloc(64, (sizeof(Batch) * threads + 63) / 64 * 64);
+  return aligned_alloc(64, sizeof(Batch) * threads);
 }
 
 // The contact law on a batch (the same arithmetic as one contact at a time, lane by lane; both
@@ -2073,14 +2082,14 @@ static inline void relax(void) {
 static void shared_walls(Dem* s, const Pass* pass, double* contacts, const int* split, int t, int threads) {
   Batch* batch = s->batch + t;
   batch->law = &pass->pw;
-  atomic_store_explicit(&s->pairs_done[t], 1, memory_order_release);
+  atomic_store_explicit(&s->sync->pairs_done[t], 1, memory_order_release);
   for (int k = 0; k < threads; k++) {
     int u = (t + k) % threads, nb = s->block0[u + 1] - s->block0[u];
-    while (!atomic_load_explicit(&s->pairs_done[u], memory_order_acquire)) {
-      if (atomic_load_explicit(&s->next_block[u], memory_order_relaxed) >= nb) break;
+    while (!atomic_load_explicit(&s->sync->pairs_done[u], memory_order_acquire)) {
+      if (atomic_load_explicit(&s->sync->next_block[u], memory_order_relaxed) >= nb) break;
       relax();
     }
-    for (int b; (b = atomic_fetch_add_explicit(&s->next_block[u], 1, memory_order_relaxed)) < nb;) {
+    for (int b; (b = atomic_fetch_add_explicit(&s->sync->next_block[u], 1, memory_order_relaxed)) < nb;) {
       int i0 = split[u] + b * WALL_BLOCK, i1 = i0 + WALL_BLOCK < split[u + 1] ? i0 + WALL_BLOCK : split[u + 1];
       Tally* block = s->block_tally + s->block0[u] + b;
       memset(block, 0, sizeof(*block));
@@ -2216,8 +2225,8 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
     s->block0[0] = 0;
     for (int t = 0; t < threads; t++) {
       s->block0[t + 1] = s->block0[t] + (split[t + 1] - split[t] + WALL_BLOCK - 1) / WALL_BLOCK;
-      atomic_store_explicit(&s->next_block[t], 0, memory_order_relaxed);
-      atomic_store_explicit(&s->pairs_done[t], 0, memory_order_relaxed);
+      atomic_store_explicit(&s->sync->next_block[t], 0, memory_order_relaxed);
+      atomic_store_explicit(&s->sync->pairs_done[t], 0, memory_order_relaxed);
     }
 #ifdef _OPENMP
 #pragma omp parallel num_threads(threads)

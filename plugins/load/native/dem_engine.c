@@ -1067,25 +1067,27 @@ static int build_list(Dem* s, const double* pos, const double* radius, const dou
   long off[14][3];
   int noff = forward_cells(dims, off), threads = s->threads, failed = 0;
   for (int t = 0; t < threads; t++) s->pairs[t].count = 0;
-#ifdef _OPENMP
-#pragma omp parallel num_threads(threads) reduction(| : failed) if (threads > 1)
-#endif
-  {
-#ifdef _OPENMP
-    PairBuffer* own = &s->pairs[omp_get_thread_num()];
-#else
-    PairBuffer* own = &s->pairs[0];
-#endif
-    PairBuffer out = *own;  // on this thread's stack while it fills (no other thread's count in its line)
-#ifdef _OPENMP
-#pragma omp for schedule(dynamic, 64)
-#endif
+  if (threads == 1) {
     for (long c = 0; c < ncell; c++) {
       if (s->cell_start[c] == s->cell_start[c + 1]) continue;
-      if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, cell_pack, &out)) failed = 1;
+      if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, cell_pack, s->pairs)) failed = 1;
     }
-    *own = out;
   }
+#ifdef _OPENMP
+  else {
+#pragma omp parallel num_threads(threads) reduction(| : failed)
+    {
+      PairBuffer* own = &s->pairs[omp_get_thread_num()];
+      PairBuffer out = *own;  // on this thread's stack while it fills (no other thread's count in its line)
+#pragma omp for schedule(dynamic, 64)
+      for (long c = 0; c < ncell; c++) {
+        if (s->cell_start[c] == s->cell_start[c + 1]) continue;
+        if (cell_pairs(s, c, dims, (const long(*)[3])off, noff, cell_pack, &out)) failed = 1;
+      }
+      *own = out;
+    }
+  }
+#endif
   if (failed) return -2;
   // each particle's partners j > i, ascending in j (so that the force sums do not depend on
   // when the list was built)

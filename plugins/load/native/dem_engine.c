@@ -35,10 +35,12 @@
 //
 // Threads (config threads, OpenMP): each thread takes a consecutive range of particles of about
 // equal work, weighed from the state (each particle's contacts of the last step), and sums the
-// forces of its pairs (i in its range, j > i) and of its walls into the step's arrays, those on
-// a later thread's particles into a buffer of its own that the owner adds after its own pairs
-// and walls; so a run repeats bit for bit for a given thread count, restored from its state or
-// not, and one thread adds in the order of the list.
+// forces of its pairs (i in its range, j > i) into the step's arrays, those on a later thread's
+// particles into a buffer of its own that the owner adds after the particle's walls. The wall
+// contacts go in blocks of particles to whichever thread is free once the block's pairs are
+// done, each block's reaction on the walls summed on its own and the blocks added in order; so
+// a run repeats bit for bit for a given thread count, restored from its state or not, and one
+// thread adds in the order of the list.
 //
 // Plugin state (mjData.plugin_state, so mj_copyData / mj_getState carry it), doubles:
 //   header[HEADER]  frame acceleration a0 + a1 sin(omega t + phase) [m/s^2], steps, counters
@@ -137,7 +139,8 @@ struct Sync {
 
 typedef struct Tally Tally;  // a pass's sums besides the particles' forces
 struct Tally {
-  double overflow, max_overlap, contacts;
+  _Alignas(64) double overflow;  // tallies in cache lines of their own: no thread writes another's
+  double max_overlap, contacts;
   double reaction[6];   // force and torque about the body's origin of the particles on the walls
   double* wall_normal;  // per wall
   // a thread's pair sums on its own particles (below own_end) go to the step's arrays; on a
@@ -146,10 +149,7 @@ struct Tally {
   double* far;
   int* touched;
   Batch* batch;  // contacts found and not yet through the law
-  char pad[128 - 9 * sizeof(double) - sizeof(double*) - 2 * sizeof(int) - sizeof(double*) - sizeof(int*) -
-           sizeof(Batch*)];  // two cache lines each, in arrays aligned to 64 bytes: no thread writes another's
 };
-_Static_assert(sizeof(Tally) == 128, "a tally is two cache lines");
 
 typedef struct {
   // configuration
@@ -819,8 +819,8 @@ static double max_radius(const Dem* s, const double* radius, const double* flag)
 // a particle's weight in its thread's share, in twentieths of a contact (so that the sums are
 // exact in any order): its contacts of the last step (its history count: the pairs it computes,
 // j > i, and its walls) and half a contact more (its list and its integration; a parked one
-// 0.05). These weights balanced the two threads' pairs and walls of the hopping bed at
-// N = 20 000 to 4 % (1334 and 1287 us a step; with 4 a particle, 2108 and 1141).
+// 0.05). With the walls shared in blocks (shared_walls), the two threads' pairs and walls of
+// the hopping bed at N = 20 000 took 0.420 and 0.411 s over 1080 steps, and waited 2 ms.
 static inline double share_weight(const double* flag, const double* count_old, int i) {
   return flag[i] == 0 ? 1 : 10 + 20 * count_old[i];
 }
@@ -2218,8 +2218,8 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
   mj_objectVelocity(m, d, mjOBJ_XBODY, s->body, pass.body_vel, 0);  // (angular, linear) at xpos, world axes
   memcpy(pass.body_pos, d->xpos + 3 * s->body, sizeof(double) * 3);
   int threads = s->threads, split[MAX_THREADS + 1] = {0, n};
-  _Alignas(64) Tally tally[MAX_THREADS];
-  memset(tally, 0, sizeof(tally));
+  Tally tally[MAX_THREADS];
+  memset(tally, 0, sizeof(Tally) * threads);
   if (threads == 1) {
     step_share(s, &pass, contacts, count_new, tally, split, 0, 1);
   } else {

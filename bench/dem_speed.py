@@ -13,8 +13,9 @@ runs the same bed in the same invocation where it is installed (skipped with a m
 not). For N <= 5000 the two codes run in turn `--repeats` times and the best of each counts:
 this machine's slow spells (up to 1.6 times the time) then hit both. Also written: the median of
 the tries' ratios in turn (each vibro try over the LIGGGHTS try right after it) and the ratio of
-the two codes' median tries. The MuJoCo-contact engine's figures on the same case come from
-bench/results/transport_speed.json (bench/transport_speed.py), for the ratio.
+the two codes' median tries, and the same for the thread comparison at --thread-count. The
+MuJoCo-contact engine's figures on the same case come from bench/results/transport_speed.json
+(bench/transport_speed.py), for the ratio.
 
     python bench/dem_speed.py [--counts 1000 5000 20000 100000] [--seconds 0.2] [--no-peer]
 

@@ -239,15 +239,19 @@ def box_of_planes(half: float) -> str:
     return "".join(f'<geom type="plane" size="1 1 1" pos="{p.format(h=half)}" quat="{q}"/>' for p, q in faces)
 
 
+def closed_box(half: float) -> str:
+    """Six boxes 1 mm thick closing the cube of half-width ``half`` about the body's origin."""
+    return "".join(f'<geom type="box" size="{s}" pos="{p}"/>' for s, p in [
+        (f"{half} {half} 0.001", f"0 0 {-half - 0.001}"), (f"{half} {half} 0.001", f"0 0 {half + 0.001}"),
+        (f"0.001 {half} {half}", f"{-half - 0.001} 0 0"), (f"0.001 {half} {half}", f"{half + 0.001} 0 0"),
+        (f"{half} 0.001 {half}", f"0 {-half - 0.001} 0"), (f"{half} 0.001 {half}", f"0 {half + 0.001} 0")])
+
+
 def test_free_trough_and_bed_conserve_momentum():
     # reference: Newton's third law; the reaction of every wall contact goes onto the trough
     # (a free body, no gravity): total linear momentum constant to 1e-9 of the bed's momentum
     half = 0.01
-    walls = "".join(f'<geom type="box" size="{s}" pos="{p}"/>' for s, p in [
-        (f"{half} {half} 0.001", f"0 0 {-half - 0.001}"), (f"{half} {half} 0.001", f"0 0 {half + 0.001}"),
-        (f"0.001 {half} {half}", f"{-half - 0.001} 0 0"), (f"0.001 {half} {half}", f"{half + 0.001} 0 0"),
-        (f"{half} 0.001 {half}", f"0 {-half - 0.001} 0"), (f"{half} 0.001 {half}", f"0 {half + 0.001} 0")])
-    model = scene(40, walls, {"restitution": 0.5, "friction": 0.5, "fill": f"{-half} {-half} {-half} {half} {half} {half}"},
+    model = scene(40, closed_box(half), {"restitution": 0.5, "friction": 0.5, "fill": f"{-half} {-half} {-half} {half} {half} {half}"},
                   timestep=2e-5, joint='<freejoint/>')
     data = mujoco.MjData(model)
     drift, exchanged, scale = momentum_drift(model, data)
@@ -258,19 +262,14 @@ def test_free_trough_and_bed_conserve_momentum():
 def test_two_threads_share_the_walls_and_conserve_momentum():
     # with threads, the wall contacts go in blocks of 128 particles to whichever thread is free,
     # each block's reaction on the trough summed on its own and the blocks added in order: the
-    # free trough (five blocks, both threads' shares cut in more than one) still conserves the
-    # total linear momentum to 1e-9 of the bed's (Newton's third law), and the run repeats bit
+    # free trough (each thread's share of about 300 spheres cut in three blocks) conserves the
+    # total linear momentum to 1e-9 of the bed's (Newton's third law), and a run repeats bit
     # for bit, the trough's motion included, whichever thread took which block
     half = 0.02
-    walls = "".join(f'<geom type="box" size="{s}" pos="{p}"/>' for s, p in [
-        (f"{half} {half} 0.001", f"0 0 {-half - 0.001}"), (f"{half} {half} 0.001", f"0 0 {half + 0.001}"),
-        (f"0.001 {half} {half}", f"{-half - 0.001} 0 0"), (f"0.001 {half} {half}", f"{half + 0.001} 0 0"),
-        (f"{half} 0.001 {half}", f"0 {-half - 0.001} 0"), (f"{half} 0.001 {half}", f"0 {half + 0.001} 0")])
 
     def run():
-        model = scene(600, walls, {"restitution": 0.5, "friction": 0.5, "threads": 2,
-                                   "fill": f"{-half} {-half} {-half} {half} {half} {half}"},
-                      timestep=2e-5, joint='<freejoint/>')
+        config = {"restitution": 0.5, "friction": 0.5, "threads": 2, "fill": f"{-half} {-half} {-half} {half} {half} {half}"}
+        model = scene(600, closed_box(half), config, timestep=2e-5, joint='<freejoint/>')
         data = mujoco.MjData(model)
         drift, exchanged, scale = momentum_drift(model, data, steps=2000)
         return drift, exchanged, scale, np.concatenate([data.qpos, data.qvel, data.plugin_state])

@@ -56,7 +56,9 @@
 //   other; `advance` swaps them.
 // Contact lists, forces and cells are plugin data, rebuilt from the state when needed.
 
+#define _POSIX_C_SOURCE 200809L  // sched_yield
 #include <math.h>
+#include <sched.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -2087,9 +2089,13 @@ static void shared_walls(Dem* s, const Pass* pass, double* contacts, const int* 
   atomic_store_explicit(&s->sync->pairs_done[t], 1, memory_order_release);
   for (int k = 0; k < threads; k++) {
     int u = (t + k) % threads, nb = s->block0[u + 1] - s->block0[u];
-    while (!atomic_load_explicit(&s->sync->pairs_done[u], memory_order_acquire)) {
+    for (int spin = 1; !atomic_load_explicit(&s->sync->pairs_done[u], memory_order_acquire); spin++) {
       if (atomic_load_explicit(&s->sync->next_block[u], memory_order_relaxed) >= nb) break;
-      relax();
+      if (spin % 1024 == 0) {
+        sched_yield();  // more threads than cores: let the share's own thread run
+      } else {
+        relax();
+      }
     }
     for (int b; (b = atomic_fetch_add_explicit(&s->sync->next_block[u], 1, memory_order_relaxed)) < nb;) {
       int i0 = split[u] + b * WALL_BLOCK, i1 = i0 + WALL_BLOCK < split[u + 1] ? i0 + WALL_BLOCK : split[u + 1];

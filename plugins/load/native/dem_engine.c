@@ -2159,6 +2159,15 @@ static void step_share(Dem* s, const Pass* pass, double* contacts, double* count
   }
 }
 
+// a pass's tally added into `sum` (whose wall_normal are the step's)
+static void add_tally(Tally* sum, const Tally* part, int nwall) {
+  sum->overflow += part->overflow;
+  sum->contacts += part->contacts;
+  if (part->max_overlap > sum->max_overlap) sum->max_overlap = part->max_overlap;
+  for (int a = 0; a < 6; a++) sum->reaction[a] += part->reaction[a];
+  for (int w = 0; w < nwall; w++) sum->wall_normal[w] += part->wall_normal[w];
+}
+
 static void compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
   (void)capability_bit;
   Dem* s = (Dem*)d->plugin_data[instance];
@@ -2241,36 +2250,15 @@ static void compute(const mjModel* m, mjData* d, int instance, int capability_bi
     step_share(s, &pass, contacts, count_new, tally, split, omp_get_thread_num(), threads);
 #endif
   }
-  double overflow = 0, max_overlap = 0, ncontact = 0;
-  double total_force[3] = {0, 0, 0}, total_torque[3] = {0, 0, 0};
-  for (int t = 0; t < threads; t++) {
-    overflow += tally[t].overflow;
-    ncontact += tally[t].contacts;
-    if (tally[t].max_overlap > max_overlap) max_overlap = tally[t].max_overlap;
-    for (int a = 0; a < 3; a++) {
-      total_force[a] += tally[t].reaction[a];
-      total_torque[a] += tally[t].reaction[3 + a];
-    }
-    for (int w = 0; w < s->nwall; w++) wall_normal[w] += tally[t].wall_normal[w];
-  }
-  for (int b = 0; threads > 1 && b < s->block0[threads]; b++) {  // the walls' blocks, in order
-    const Tally* block = s->block_tally + b;
-    overflow += block->overflow;
-    ncontact += block->contacts;
-    if (block->max_overlap > max_overlap) max_overlap = block->max_overlap;
-    for (int a = 0; a < 3; a++) {
-      total_force[a] += block->reaction[a];
-      total_torque[a] += block->reaction[3 + a];
-    }
-    for (int w = 0; w < s->nwall; w++) wall_normal[w] += block->wall_normal[w];
-  }
-  const double* bx = pass.body_pos;
-  for (int a = 0; a < 3; a++) state[H_WALL_FORCE + a] = total_force[a];
-  state[H_OVERFLOW] += overflow;
-  state[H_MAX_OVERLAP] = max_overlap;
-  state[H_NCONTACT] = ncontact;
+  Tally sum = {.wall_normal = wall_normal};  // the threads' pair tallies, then the walls' blocks in order
+  for (int t = 0; t < threads; t++) add_tally(&sum, tally + t, s->nwall);
+  for (int b = 0; threads > 1 && b < s->block0[threads]; b++) add_tally(&sum, s->block_tally + b, s->nwall);
+  for (int a = 0; a < 3; a++) state[H_WALL_FORCE + a] = sum.reaction[a];
+  state[H_OVERFLOW] += sum.overflow;
+  state[H_MAX_OVERLAP] = sum.max_overlap;
+  state[H_NCONTACT] = sum.contacts;
   if (m->body_dofnum[s->body] > 0 || m->body_weldid[s->body] != 0) {
-    mj_applyFT(m, d, total_force, total_torque, bx, s->body, d->qfrc_passive);
+    mj_applyFT(m, d, sum.reaction, sum.reaction + 3, pass.body_pos, s->body, d->qfrc_passive);
   }
   if (s->probe >= 0) measure(s, m, d, state);
   s->computed = 1;

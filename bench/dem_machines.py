@@ -3,8 +3,10 @@
 The 50 Hz electromagnetic feeder carrying 400 spheres (scenes/em_feeder_50hz_loaded.xml, r = 5 mm)
 and the inertial conveyor of seed 001 carrying 1000 (scenes/inertial_conveyor_loaded.xml,
 r = 7 mm, 10 s), each with ``load.engine=mujoco`` (the scene's settings) and ``load.engine=dem``
-(E = 1e7 Pa, nu = 0.3, the same e and mu; a step under half the Rayleigh time), three pour seeds
-each. Figures: the machine's response (trough double amplitude and response frequency, coil
+(E = 1e7 Pa, nu = 0.3, the same e and mu; a step under half the Rayleigh time), the latter with
+its own Coulomb cap and with LIGGGHTS's (``load.tangential_cap=spring``, the law of the peer's
+runs: bench/load_reaction.py measures what the feeder's bed does on the kinematic trough on all
+of them and on LIGGGHTS), three pour seeds each. Figures: the machine's response (trough double amplitude and response frequency, coil
 current; the conveyor's work-direction amplitude and rotor speed) and the load's (transport
 velocity, per section, normal force on the bottom against the load's weight), and what the load
 does to the machine: the bed's apparent mass along the drive (from the load's force on the
@@ -14,7 +16,7 @@ within the seeds' spread.
 
     python bench/dem_machines.py [--machines feeder conveyor] [--seeds 1 2 3]
 
-Writes bench/results/dem_machines.json (about 10 minutes; the runs one after another).
+Writes bench/results/dem_machines.json (about 11 minutes; the runs one after another).
 """
 
 from __future__ import annotations
@@ -45,6 +47,9 @@ MACHINES = {
                  {"mujoco": ["load.engine=mujoco", "sim.timestep_s=4e-4"], "dem": ["sim.timestep_s=2.5e-4"]}),
 }
 DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
+# the engines compared: MuJoCo's contacts, vibro.dem, and vibro.dem with LIGGGHTS's Coulomb cap
+# (its tangential spring within mu |Fn|, the dashpot on top), the law of the peer's runs
+ENGINES = {"mujoco": [], "dem": DEM, "dem_liggghts_cap": DEM + ["load.tangential_cap=spring"]}
 
 
 # the machines without their load (the validation table, scenes' comments): the feeder's working
@@ -142,8 +147,9 @@ def figures(summary: dict, record) -> dict:
 
 
 def compare(rows: dict) -> dict:
-    """Per figure: each engine's seed mean and spread, and whether the means agree within the
-    larger spread (at least 1 % of the mean)."""
+    """Per figure: each engine's seed mean and spread, and for each native engine its difference
+    from MuJoCo's contacts and whether the two means agree within the larger spread (at least
+    1 % of the mean)."""
     out = {}
     keys = [k for k, v in rows["mujoco"][0].items() if isinstance(v, (int, float)) and k != "steady_from_s"]
     for key in keys:
@@ -151,9 +157,10 @@ def compare(rows: dict) -> dict:
         for engine, runs in rows.items():
             values = np.array([r[key] for r in runs if r.get(key) is not None], dtype=float)
             stats[engine] = {"mean": float(values.mean()), "spread": float(values.std(ddof=1)) if len(values) > 1 else 0.0}
-        allowed = max(stats["mujoco"]["spread"], stats["dem"]["spread"], 0.01 * abs(stats["mujoco"]["mean"]))
-        stats["difference"] = stats["dem"]["mean"] - stats["mujoco"]["mean"]
-        stats["agree"] = bool(abs(stats["difference"]) <= allowed)
+        for engine in [e for e in rows if e != "mujoco"]:
+            allowed = max(stats["mujoco"]["spread"], stats[engine]["spread"], 0.01 * abs(stats["mujoco"]["mean"]))
+            difference = stats[engine]["mean"] - stats["mujoco"]["mean"]
+            stats[engine].update(difference=difference, agree=bool(abs(difference) <= allowed))
         out[key] = stats
     return out
 
@@ -167,14 +174,14 @@ def machine_model(machine: str, rows: dict) -> dict:
       shift from Re(Ma): f = f0 sqrt((1/(m1 + Re Ma) + 1/m2) / (1/m1 + 1/m2));
     - the conveyor, a free body (its isolators' modes are near 3 Hz, the drive near 25 Hz):
       X = F / (w^2 (m + Ma)).
-    Returns each engine's resonance shift (feeder) and the amplitude of vibro.dem over MuJoCo's
-    contacts that the model predicts (the feeder's times the ratio of the magnet's pulls, which
+    Returns each engine's resonance shift (feeder) and the amplitude of each native engine over
+    MuJoCo's contacts that the model predicts (the feeder's times the ratio of the magnet's pulls, which
     follow the gap), beside the measured ones (the summary's peak-to-peak, and the drive
     frequency's harmonic at the bed)."""
     means = {engine: np.mean([complex(r["apparent_mass_drive_re"], r["apparent_mass_drive_im"])
                               * r["apparent_mass"]["load_mass_kg"] for r in runs])
              for engine, runs in rows.items()}
-    w = 2 * np.pi * rows["dem"][0]["apparent_mass"]["frequency_hz"]
+    w = 2 * np.pi * rows["mujoco"][0]["apparent_mass"]["frequency_hz"]
     out = {"added_mass_kg": {e: [m.real, m.imag] for e, m in means.items()}}
     if machine == "feeder":
         m1, m2 = FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG
@@ -189,21 +196,24 @@ def machine_model(machine: str, rows: dict) -> dict:
                                      for e, m in means.items()}
         # the magnet's pull is not a given force: it follows the gap (the bed's own share of the
         # difference, through the pull's first harmonic in each run)
-        pull = [np.mean([r["apparent_mass"]["exciter_force_harmonic_n"] for r in rows[e]]) for e in ("dem", "mujoco")]
-        out["exciter_force_dem_over_mujoco"] = pull[0] / pull[1]
+        pull = {e: np.mean([r["apparent_mass"]["exciter_force_harmonic_n"] for r in runs]) for e, runs in rows.items()}
+        out["exciter_force_over_mujoco"] = {e: pull[e] / pull["mujoco"] for e in rows if e != "mujoco"}
         measured = "trough_double_amplitude_mm"
     else:
         def amplitude(ma):
             return 1 / abs(CONVEYOR_MOVING_KG + ma)
 
         measured = "work_direction_double_amplitude_mm"
-    out["amplitude_dem_over_mujoco_model"] = (amplitude(means["dem"]) / amplitude(means["mujoco"])
-                                              * out.get("exciter_force_dem_over_mujoco", 1.0))
-    out["amplitude_dem_over_mujoco_measured"] = (np.mean([r[measured] for r in rows["dem"]])
-                                                 / np.mean([r[measured] for r in rows["mujoco"]]))
-    out["harmonic_amplitude_dem_over_mujoco_measured"] = (
-        np.mean([r["harmonic_double_amplitude_mm"] for r in rows["dem"]])
-        / np.mean([r["harmonic_double_amplitude_mm"] for r in rows["mujoco"]]))
+
+    def over_mujoco(key: str, engine: str) -> float:
+        return np.mean([r[key] for r in rows[engine]]) / np.mean([r[key] for r in rows["mujoco"]])
+
+    native = [e for e in rows if e != "mujoco"]
+    out["amplitude_over_mujoco_model"] = {e: amplitude(means[e]) / amplitude(means["mujoco"])
+                                          * out.get("exciter_force_over_mujoco", {}).get(e, 1.0) for e in native}
+    out["amplitude_over_mujoco_measured"] = {e: over_mujoco(measured, e) for e in native}
+    out["harmonic_amplitude_over_mujoco_measured"] = {e: over_mujoco("harmonic_double_amplitude_mm", e)
+                                                      for e in native}
     return out
 
 
@@ -216,10 +226,10 @@ def main(argv: list[str] | None = None) -> int:
     out = {"versions": versions(), "machines": {}}
     for machine in args.machines:
         path, seconds, settings = MACHINES[machine]
-        rows = {"mujoco": [], "dem": []}
-        for engine in ("mujoco", "dem"):
+        rows = {engine: [] for engine in ENGINES}
+        for engine, law in ENGINES.items():
             for seed in args.seeds:
-                assignments = [f"load.seed={seed}"] + settings[engine] + (DEM if engine == "dem" else [])
+                assignments = [f"load.seed={seed}"] + settings["mujoco" if engine == "mujoco" else "dem"] + law
                 start = time.perf_counter()
                 summary, record, mass = run(path, seconds, assignments)
                 row = dict(figures(summary, record), seed=seed, wall_s=time.perf_counter() - start,
@@ -227,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
                            apparent_mass_drive_im=mass["drive"][1],
                            harmonic_double_amplitude_mm=mass["drive_double_amplitude_mm"])
                 rows[engine].append(row)
-                print(f"{machine} {engine:6} seed {seed}: {json.dumps({k: v for k, v in row.items() if k != 'seed'})}",
+                print(f"{machine} {engine:16} seed {seed}: {json.dumps({k: v for k, v in row.items() if k != 'seed'})}",
                       flush=True)
         out["machines"][machine] = {"scene": str(path.relative_to(ROOT)), "seconds": seconds, "runs": rows,
                                     "comparison": compare(rows), "model": machine_model(machine, rows)}

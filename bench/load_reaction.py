@@ -1,27 +1,33 @@
 """What the bed does to the trough: the first harmonic of its mean motion, vibro.dem and MuJoCo's
 contacts against LIGGGHTS.
 
-A machine feels its load through the force of the bed on the trough. On the kinematic trough
-(the peer's bed of bench/peers/README.md: 1000 spheres r = 2 mm +-10 %, E = 1e7 Pa, nu = 0.3,
-mu = 0.5, e = 0.5, 50 Hz, beta = 30 deg), Newton for the bed gives that force from the bed's
-mean velocity relative to the trough v(t) and the trough's motion s(t) d alone:
-F_on_trough = -M (dv/dt + s'' d - g). Its first harmonic, per unit bed mass and over the
-trough's own acceleration amplitude,
+A machine feels its load through the force of the bed on the trough. On the kinematic trough,
+Newton for the bed gives that force from the bed's mass-weighted mean velocity relative to the
+trough v(t) and the trough's motion s(t) d alone: F_on_trough = -M (dv/dt + s'' d - g). Its
+first harmonic, per unit bed mass and over the trough's own acceleration amplitude,
 
     m_app = (i w V1 - w^2 S1 d) . d / (-w^2 S1)        (V1, S1: first harmonics of v and s)
 
-is the bed's apparent mass: 1 for a bed glued to the trough; its real part is the mass that
-shifts the machine's resonance, its imaginary part the damping the bed adds (negative: the bed
-takes energy from the trough, 1/2 M w^3 |S1|^2 |Im| a second). The same for the normal
-direction (z) and along the trough (x). vibro.dem and MuJoCo's contacts (load.engine=mujoco at
-the scene's 1 ms collisions) run the scene trough_kinematic.xml, LIGGGHTS its deck; all three
-in the trough's frame (the drive as an inertial force: plugins/drives/kinematic_drive.py),
-vibro.dem and LIGGGHTS at 48 % of the Rayleigh time. The mean velocity is
-the number mean in all three (LIGGGHTS's `compute reduce ave`); LIGGGHTS writes it as means
-of 10-step blocks, whose harmonic is corrected for the block (sinc) and its centre time.
-Averaged over the last half of a 1 s run (25 periods), pour seeds 1 and 2.
+is the bed's apparent mass: 1 for a bed glued to the trough, 0 for one in free flight; its real
+part is the mass that shifts the machine's resonance, its imaginary part the damping the bed
+adds (negative: the bed takes energy from the trough, 1/2 M w^3 |S1|^2 |Im| a second). The same
+for the normal direction (z) and along the trough (x) where the drive has a part there.
 
-    python bench/load_reaction.py [--seconds 1.0] [--seeds 1 2] [--no-peer]
+Beds (E = 1e7 Pa, nu = 0.3, mu = 0.5, 2500 kg/m^3, radii +-10 %, 50 Hz):
+- sliding (Gamma 0.8) and hopping (Gamma 2): the peer's bed of bench/peers/README.md, 1000
+  spheres r = 2 mm, e = 0.5, beta = 30 deg; vibro.dem and LIGGGHTS at 48 % of the Rayleigh
+  time, MuJoCo's contacts at the scene's 1 ms collisions;
+- feeder: the loaded feeder's bed (FEEDER_BED below) moved as the feeder moves it.
+vibro.dem runs with its own Coulomb cap (the whole tangential force within mu |Fn|) and with
+LIGGGHTS's (its spring only). vibro.dem and MuJoCo's contacts run the scene
+trough_kinematic.xml, LIGGGHTS its deck; all three in the trough's frame (the drive as an
+inertial force: plugins/drives/kinematic_drive.py). Both vibro engines step the velocity
+first, so a velocity sample belongs to the middle of its step (taken into account: without it
+the damping comes out w dt/2 |1 - m_app| too small, 0.03 for MuJoCo's contacts at 0.25 ms);
+LIGGGHTS writes means of 10-step blocks, whose harmonic is corrected for the block (sinc) and
+its centre time. Averaged over the last half of a 1 s run (25 periods), pour seeds 1 to 3.
+
+    python bench/load_reaction.py [--seconds 1.0] [--seeds 1 2 3] [--cases ...] [--no-peer]
 
 Writes bench/results/load_reaction.json.
 """
@@ -33,6 +39,7 @@ import json
 import math
 import sys
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -46,10 +53,57 @@ from transport_speed import SCENE, bed  # noqa: E402
 from transport_convergence import CASES  # noqa: E402
 from dem_speed import timestep  # noqa: E402
 
-FREQUENCY, BETA = 50.0, math.radians(30.0)
-DIRECTION = np.array([math.cos(BETA), 0.0, math.sin(BETA)])
-ENGINES = {"vibro.dem": ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"],
+FREQUENCY = 50.0
+DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
+# vibro.dem caps the whole tangential force at mu |Fn| (the default); LIGGGHTS only its spring
+ENGINES = {"vibro.dem": DEM, "vibro.dem, LIGGGHTS's cap": DEM + ["load.tangential_cap=spring"],
            "MuJoCo contacts": []}
+
+# The feeder's bed (scenes/em_feeder_50hz_loaded.xml: 400 spheres r = 5 mm +-10 %, e = 0.3,
+# mu = 0.5, poured over 200 mm of the 200 mm wide trough) on a periodic 200 x 200 mm trough,
+# moved as the loaded feeder moves it at the bed's centre: along the trough (beta = 0; the
+# drive direction measured there is (1, 0, 0.001)) with the amplitude of the 50 Hz harmonic,
+# 0.381 mm (half of 0.7675 and 0.7580 mm, the two engines' double amplitudes in
+# bench/results/dem_machines.json). The steps are the machine runs' (bench/dem_machines.py):
+# vibro.dem and LIGGGHTS 0.1 ms (a quarter of the Rayleigh time), MuJoCo's contacts 0.2 ms
+# with their collisions of 10 steps.
+FEEDER_AMPLITUDE_M = 0.381e-3
+FEEDER_BED = ["load.count=400", "load.feed=periodic", "trough.back_wall=0", "trough.length_m=0.2",
+              "trough.width_m=0.2", "load.fill_length_m=0", "load.radius_m=0.005", "load.restitution=0.3",
+              "load.wall_restitution=0.3", "drive.angle_deg=0", f"drive.amplitude_m={FEEDER_AMPLITUDE_M}"]
+
+
+@dataclass(frozen=True)
+class Bed:
+    """One bed on the kinematic trough: its scene assignments and the same bed as the peer's
+    run_case arguments; the drive's angle beta [deg] (its direction d = (cos b, 0, sin b))."""
+    beta_deg: float
+    vibro: tuple
+    peer: dict
+    dem_step: float            # vibro.dem's sim.timestep_s (LIGGGHTS's: in peer)
+    mujoco_step: float | None  # MuJoCo's contacts'; None: the scene's
+
+    @property
+    def direction(self) -> np.ndarray:
+        b = math.radians(self.beta_deg)
+        return np.array([math.cos(b), 0.0, math.sin(b)])
+
+
+def peer_bed(gamma: float) -> Bed:
+    """The peer's bed (bench/peers/README.md) at throw number gamma, beta = 30 deg."""
+    from vibro.references import point_theory
+
+    amplitude = point_theory.amplitude_for_throw_number(gamma, FREQUENCY, math.radians(30.0))
+    return Bed(30.0, tuple(bed(1000, [f"drive.amplitude_m={amplitude}"])),
+               dict(n=1000, gamma=gamma, radius_spread=0.1, rayleigh_fraction=0.48), timestep(), None)
+
+
+def beds() -> dict:
+    out = {case: peer_bed(gamma) for case, gamma in CASES.items()}
+    out["feeder"] = Bed(0.0, tuple(FEEDER_BED),
+                        dict(n=400, amplitude_m=FEEDER_AMPLITUDE_M, beta_deg=0.0, length_m=0.2, width_m=0.2,
+                             radius_m=0.005, radius_spread=0.1, restitution=0.3, timestep_s=1e-4), 1e-4, 2e-4)
+    return out
 
 
 def harmonic(t: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -58,77 +112,87 @@ def harmonic(t: np.ndarray, x: np.ndarray) -> np.ndarray:
     return 2.0 * (x * phase[:, None]).mean(axis=0)
 
 
-def apparent_mass(v1: np.ndarray, s1: complex) -> dict:
-    """The bed's apparent mass along the drive, normal to the bottom and along it (module doc)."""
+def apparent_mass(v1: np.ndarray, s1: complex, direction: np.ndarray) -> dict:
+    """The bed's apparent mass along the drive, and along x and z where the drive has a part
+    (module doc)."""
     w = 2 * math.pi * FREQUENCY
     glued = -w**2 * s1                                 # a glued bed's (i w V1 - w^2 S1 d) . d
-    total = 1j * w * v1 - w**2 * s1 * DIRECTION       # per component x, y, z
-    ratios = {"drive": complex(total @ DIRECTION) / glued, "x": complex(total[0]) / (glued * DIRECTION[0]),
-              "z": complex(total[2]) / (glued * DIRECTION[2])}
+    total = 1j * w * v1 - w**2 * s1 * direction       # per component x, y, z
+    ratios = {"drive": complex(total @ direction) / glued}
+    for key, axis in (("x", 0), ("z", 2)):
+        if abs(direction[axis]) > 1e-9:
+            ratios[key] = complex(total[axis]) / (glued * direction[axis])
     out = {key: [value.real, value.imag] for key, value in ratios.items()}
     out["v1_mm_s"] = [1e3 * abs(v1[0]), 1e3 * abs(v1[2])]
     return out
 
 
-def run_vibro(gamma: float, seconds: float, seed: int, engine: str) -> dict:
+def run_vibro(case: Bed, seconds: float, seed: int, engine: str) -> dict:
     from vibro.core.scene import load
     from vibro.core.simulation import Simulation
     from vibro.analysis.summary import bulk_load
-    from vibro.references import point_theory
 
-    amplitude = point_theory.amplitude_for_throw_number(gamma, FREQUENCY, BETA)
-    extra = [f"drive.amplitude_m={amplitude}", f"load.seed={seed}"] + ENGINES[engine]
-    extra += [f"sim.timestep_s={timestep()}"] if engine == "vibro.dem" else []
-    scene = load(SCENE, bed(1000, extra))
+    step = case.dem_step if engine.startswith("vibro.dem") else case.mujoco_step
+    extra = list(case.vibro) + [f"load.seed={seed}"] + ENGINES[engine]
+    extra += [f"sim.timestep_s={step}"] if step else []
+    scene = load(SCENE, extra)
     sim = Simulation(scene, frame_rate_hz=0)
     load_model = bulk_load(scene)
+    mass = load_model.mass / load_model.mass.sum()
     times, velocity = [], []
 
     def sample(data) -> None:
         times.append(data.time)
-        velocity.append(load_model._relative(data)[1].mean(axis=0))
+        velocity.append(mass @ load_model._relative(data)[1])
 
     sim.run(seconds, watch=(1, sample))
     t = np.array(times)   # the drive (plugins/drive/kinematic_drive.py): s = A sin(w t) along d, trough axes
-    return reduce(t, np.array(velocity), amplitude * np.sin(2 * math.pi * FREQUENCY * t), scene.model.opt.timestep)
+    amplitude = float(scene.force("drive").p["amplitude_m"])
+    # both engines step the velocity first (symplectic Euler: v_n+1 = v_n + a(t_n) dt): the velocity
+    # after a step is that of the step's middle to second order, half a step before data.time
+    dt = scene.model.opt.timestep
+    return reduce(t, np.array(velocity), amplitude * np.sin(2 * math.pi * FREQUENCY * t), dt, case.direction,
+                  velocity_lag=dt / 2)
 
 
-def reduce(t: np.ndarray, v: np.ndarray, s: np.ndarray, dt: float, block: int = 1) -> dict:
-    """The last half of the run, whole periods: harmonics of v (3 components) and s, apparent mass."""
+def reduce(t: np.ndarray, v: np.ndarray, s: np.ndarray, dt: float, direction: np.ndarray, block: int = 1,
+           velocity_lag: float = 0.0) -> dict:
+    """The last half of the run, whole periods: harmonics of v (3 components) and s, apparent mass.
+    velocity_lag: how much earlier than t the velocity samples are."""
     per = round(1.0 / FREQUENCY / (dt * block))
     n = len(t) // per * per
     keep = slice(n - (n // per // 2) * per, n)
-    v1 = harmonic(t[keep], v[keep])
+    v1 = harmonic(t[keep] - velocity_lag, v[keep])
     s1 = complex(harmonic(t[keep], s[keep, None])[0])
     if block > 1:   # block means: the harmonic shrinks by sinc(pi block / steps a period)
         v1 = v1 / (np.sinc(block / (per * block)))
-    out = apparent_mass(v1, s1)
+    out = apparent_mass(v1, s1, direction)
     out["transport_velocity_mm_s"] = 1e3 * float(v[keep, 0].mean())
     return out
 
 
-def run_peer(gamma: float, seconds: float, seed: int) -> dict:
+def run_peer(case: Bed, seconds: float, seed: int) -> dict:
     import liggghts_peer
 
     with tempfile.TemporaryDirectory(prefix="liggghts_reaction_") as wd:
-        out = liggghts_peer.run_case(n=1000, gamma=gamma, duration_s=seconds, average_s=seconds / 2,
-                                     radius_spread=0.1, rayleigh_fraction=0.48, seed=seed, workdir=wd,
-                                     keep_files=True)
+        out = liggghts_peer.run_case(duration_s=seconds, average_s=seconds / 2, seed=seed, workdir=wd,
+                                     keep_files=True, **case.peer)
         data = np.loadtxt(Path(wd) / "vx.dat", comments="#", ndmin=2)
     dt, nevery = out["timestep_s"], out["params"]["nevery"]
     step0 = round(out["settle_s"] / dt)
     data = data[data[:, 0] > step0]
     tau = (data[:, 0] - step0 - (nevery - 1) / 2) * dt      # block centres, from the drive's start
-    v = np.column_stack([data[:, 1], np.zeros(len(data)), data[:, 2]])
+    v = np.column_stack([data[:, 4], np.zeros(len(data)), data[:, 5]])   # the mass-weighted means
     s = out["params"]["amplitude_m"] * np.sin(2 * math.pi * FREQUENCY * tau)
-    return reduce(tau, v, s, dt, block=nevery)
+    return reduce(tau, v, s, dt, case.direction, block=nevery)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)
-    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     parser.add_argument("--no-peer", action="store_true")
+    parser.add_argument("--cases", nargs="+", default=[*CASES, "feeder"], choices=[*CASES, "feeder"])
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "load_reaction.json"))
     args = parser.parse_args(argv)
     import liggghts_peer
@@ -138,17 +202,20 @@ def main(argv: list[str] | None = None) -> int:
     codes = list(ENGINES) + ([] if args.no_peer or not liggghts_peer.available() else ["LIGGGHTS"])
     if "LIGGGHTS" not in codes:
         print("LIGGGHTS not installed or --no-peer: the peer is skipped", file=sys.stderr)
-    for case, gamma in CASES.items():
+    for case in args.cases:
+        bed_case = beds()[case]
+        out.setdefault("beds", {})[case] = {"assignments": list(bed_case.vibro), "peer": bed_case.peer,
+                                            "dem_step_s": bed_case.dem_step, "mujoco_step_s": bed_case.mujoco_step}
         for code in codes:
-            runs = [run_peer(gamma, args.seconds, seed) if code == "LIGGGHTS" else
-                    run_vibro(gamma, args.seconds, seed, code) for seed in args.seeds]
+            runs = [run_peer(bed_case, args.seconds, seed) if code == "LIGGGHTS" else
+                    run_vibro(bed_case, args.seconds, seed, code) for seed in args.seeds]
             out["cases"].setdefault(case, {})[code] = runs
-            for key in ("drive", "x", "z"):
+            for key in [k for k in ("drive", "x", "z") if k in runs[0]]:
                 parts = np.array([r[key] for r in runs])
-                print(f"{case:8} {code:16} apparent mass {key:5}: {parts[:, 0].mean():.3f} + "
+                print(f"{case:8} {code:26} apparent mass {key:5}: {parts[:, 0].mean():.3f} + "
                       f"{parts[:, 1].mean():.3f} i  (seeds {', '.join(f'{p[0]:.3f}{p[1]:+.3f}i' for p in parts)})",
                       flush=True)
-            print(f"{case:8} {code:16} transport {np.mean([r['transport_velocity_mm_s'] for r in runs]):.2f} mm/s",
+            print(f"{case:8} {code:26} transport {np.mean([r['transport_velocity_mm_s'] for r in runs]):.2f} mm/s",
                   flush=True)
     Path(args.out).write_text(json.dumps(out, indent=1))
     print(f"wrote {args.out}")

@@ -79,4 +79,26 @@ def test_the_feeder_model_gives_the_shift_of_an_added_mass():
     assert out["resonance_shift_hz"]["dem"] == pytest.approx(expected, rel=1e-12)
     assert out["resonance_shift_hz"]["mujoco"] == 0.0
     # below its working mode, a heavier trough comes nearer resonance: more amplitude
-    assert out["amplitude_dem_over_mujoco_model"] > 1.0
+    assert out["amplitude_over_mujoco_model"]["dem"] > 1.0
+
+
+@pytest.mark.parametrize("dt", [1e-4, 2.5e-4])
+def test_a_bed_in_free_flight_has_no_apparent_mass_on_the_kinematic_trough(dt):
+    # reference: a bed that touches nothing (no gravity) takes no force from the trough: apparent
+    # mass 0 + 0i (closed form). Its velocity relative to the trough, dv/dt = -a(t), stepped as both
+    # engines step it (velocity first, sampled after the step) belongs to the step's middle:
+    # taken so, the apparent mass is 0 to (w dt)^2 (1e-3); stamped at the step's end, its
+    # damping part comes out w dt/2 too small (5 %)
+    import load_reaction
+
+    w, amplitude = 2 * math.pi * load_reaction.FREQUENCY, 4e-4
+    drive = np.array([math.cos(0.5), 0.0, math.sin(0.5)])
+    steps = round(0.4 / dt)
+    t = dt * np.arange(1, steps + 1)                      # data.time after each step
+    kick = amplitude * w**2 * np.sin(w * (t - dt))        # -a(t_n) along the drive, at the step's start
+    v = np.cumsum(kick)[:, None] * dt * drive
+    s = amplitude * np.sin(w * t)
+    stepped = load_reaction.reduce(t, v, s, dt, drive, velocity_lag=dt / 2)
+    assert stepped["drive"] == pytest.approx([0.0, 0.0], abs=1e-3)
+    stamped = load_reaction.reduce(t, v, s, dt, drive)
+    assert stamped["drive"][1] == pytest.approx(w * dt / 2, rel=0.05)   # less damping than there is

@@ -174,10 +174,11 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
              friction: float = 0.5, rolling_friction: str | None = None,
              rolling_coefficient: float = 0.0, settle_s: float = 0.3,
              rayleigh_fraction: float = 0.12, nevery: int = 10, block_periods: int = 5,
-             timeout_s: float = 3600.0, keep_files: bool = False) -> dict:
+             timeout_s: float = 3600.0, keep_files: bool = False, amplitude_m: float | None = None) -> dict:
     """Run one bed case in LIGGGHTS and return its transport velocity and cost.
 
-    case: "sliding" (Gamma 0.8) or "hopping" (Gamma 2.0); `gamma` overrides it.
+    case: "sliding" (Gamma 0.8) or "hopping" (Gamma 2.0); `gamma` overrides it, and
+    `amplitude_m` (the drive's amplitude A itself, for any beta, 0 included) overrides both.
     The bed vibrates `duration_s` (rounded to whole periods); the mean x velocity
     (trough frame) is averaged over the last `average_s` (whole periods), and its
     spread is the std of the means of `block_periods`-period blocks in that window.
@@ -189,7 +190,10 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
     exe = executable()
     if exe is None:
         raise RuntimeError("liggghts not found (apt-get install -y liggghts)")
-    if gamma is None:
+    if amplitude_m is not None:
+        gamma = amplitude_m * (2.0 * math.pi * frequency_hz) ** 2 * math.sin(math.radians(beta_deg)) / (
+            G * math.cos(math.radians(alpha_deg)))
+    elif gamma is None:
         if case not in CASES:
             raise ValueError(f"unknown case {case!r}; give gamma or one of {sorted(CASES)}")
         gamma = CASES[case]
@@ -212,7 +216,8 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
         dt = timestep_s
     n_periods = max(1, round(duration_s * frequency_hz))
     n_avg = min(n_periods, max(1, round(average_s * frequency_hz)))
-    amplitude = amplitude_from_gamma(gamma, frequency_hz, beta_deg, alpha_deg)
+    amplitude = amplitude_m if amplitude_m is not None else amplitude_from_gamma(gamma, frequency_hz, beta_deg,
+                                                                                  alpha_deg)
     seeds = prime_seeds(seed)
 
     variables = {

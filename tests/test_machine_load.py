@@ -82,21 +82,58 @@ def test_the_feeder_model_gives_the_shift_of_an_added_mass():
     assert out["amplitude_over_mujoco_model"]["dem"] > 1.0
 
 
-@pytest.mark.parametrize("dt", [1e-4, 2.5e-4])
-def test_a_bed_in_free_flight_has_no_apparent_mass_on_the_kinematic_trough(dt):
-    # reference: a bed that touches nothing (no gravity) takes no force from the trough: apparent
-    # mass 0 + 0i (closed form). Its velocity relative to the trough, dv/dt = -a(t), stepped as both
-    # engines step it (velocity first, sampled after the step) belongs to the step's middle:
-    # taken so, the apparent mass is 0 to (w dt)^2 (1e-3); stamped at the step's end, its
-    # damping part comes out w dt/2 too small (5 %)
+def free_flight(engine: str, dt: float, field) -> tuple[np.ndarray, np.ndarray]:
+    """One sphere that touches nothing, without gravity, in the inertial field ``field(t)`` of a
+    trough frame, stepped by ``engine`` (vibro.dem, or a MuJoCo free body pushed by
+    qfrc_applied): data.time and the velocity after each step, 0.4 s."""
+    import mujoco
+
+    from vibro.plugins.load import dem
+
+    if engine == "dem":
+        xml = f"""<mujoco><option timestep="{dt}" gravity="0 0 0"/>
+          <extension><plugin plugin="vibro.dem"><instance name="load"><config key="count" value="1"/>
+            <config key="radius" value="0.01"/><config key="fill" value="-0.02 -0.02 0.5 0.02 0.02 0.6"/>
+          </instance></plugin></extension>
+          <worldbody><body name="trough"><plugin instance="load"/><geom type="plane" size="1 1 1"/></body>
+          </worldbody></mujoco>"""
+    else:
+        xml = f"""<mujoco><option timestep="{dt}" gravity="0 0 0" integrator="Euler"/><worldbody>
+          <body pos="0 0 0.5"><freejoint/><geom type="sphere" size="0.002" mass="1e-4"/></body>
+          </worldbody></mujoco>"""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    bed = dem.engine(model, data) if engine == "dem" else None
+    if bed is not None:
+        bed.frame_acceleration(*field(None))
+    times, velocity = [], []
+    for _ in range(round(0.4 / dt)):
+        if bed is None:
+            data.qfrc_applied[:3] = model.body_mass[1] * field(data.time)
+        mujoco.mj_step(model, data)
+        times.append(data.time)
+        velocity.append(np.array(bed.vel[0] if bed is not None else data.qvel[:3]))
+    return np.array(times), np.array(velocity)
+
+
+@pytest.mark.parametrize("engine,dt", [("dem", 1e-4), ("dem", 2.5e-4), ("mujoco", 2.5e-4)])
+def test_a_bed_in_free_flight_has_no_apparent_mass_on_the_kinematic_trough(engine, dt):
+    # reference: a bed that touches nothing takes no force from the trough: apparent mass 0 + 0i
+    # (closed form). Both engines step the velocity first (v_n+1 = v_n + a(t_n) dt), so the
+    # velocity after a step is the step's middle's: taken so (bench/load_reaction.py), the
+    # apparent mass is 0 to (w dt)^2 (1e-3); stamped at the step's end, its damping part comes
+    # out w dt/2 too small (5 %)
     import load_reaction
 
     w, amplitude = 2 * math.pi * load_reaction.FREQUENCY, 4e-4
     drive = np.array([math.cos(0.5), 0.0, math.sin(0.5)])
-    steps = round(0.4 / dt)
-    t = dt * np.arange(1, steps + 1)                      # data.time after each step
-    kick = amplitude * w**2 * np.sin(w * (t - dt))        # -a(t_n) along the drive, at the step's start
-    v = np.cumsum(kick)[:, None] * dt * drive
+
+    def field(t):   # the trough moves s = A sin(w t) d: the inertial field -s'' = A w^2 sin(w t) d
+        if t is None:   # vibro.dem's form: a0, a1, omega, phase of a0 + a1 sin(omega t + phase)
+            return (0.0, 0.0, 0.0), amplitude * w**2 * drive, w, 0.0
+        return amplitude * w**2 * math.sin(w * t) * drive
+
+    t, v = free_flight(engine, dt, field)
     s = amplitude * np.sin(w * t)
     stepped = load_reaction.reduce(t, v, s, dt, drive, velocity_lag=dt / 2)
     assert stepped["drive"] == pytest.approx([0.0, 0.0], abs=1e-3)

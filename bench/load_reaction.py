@@ -70,18 +70,19 @@ ENGINES = {"vibro.dem": DEM, "vibro.dem, LIGGGHTS's cap": DEM + ["load.tangentia
 FEEDER_AMPLITUDE_M = 0.381e-3
 FEEDER_BED = ["load.count=400", "load.feed=periodic", "trough.back_wall=0", "trough.length_m=0.2",
               "trough.width_m=0.2", "load.fill_length_m=0", "load.radius_m=0.005", "load.restitution=0.3",
-              "load.wall_restitution=0.3", "drive.angle_deg=0", f"drive.amplitude_m={FEEDER_AMPLITUDE_M}"]
+              "load.wall_restitution=0.3", f"drive.amplitude_m={FEEDER_AMPLITUDE_M}"]
 
 
 @dataclass(frozen=True)
 class Bed:
     """One bed on the kinematic trough: its scene assignments and the same bed as the peer's
-    run_case arguments; the drive's angle beta [deg] (its direction d = (cos b, 0, sin b))."""
+    run_case arguments, the drive's angle beta [deg] (its direction d = (cos b, 0, sin b)) and
+    the steps (vibro.dem's is LIGGGHTS's too)."""
     beta_deg: float
     vibro: tuple
     peer: dict
-    dem_step: float            # vibro.dem's sim.timestep_s (LIGGGHTS's: in peer)
-    mujoco_step: float | None  # MuJoCo's contacts'; None: the scene's
+    dem_step: float
+    mujoco_step: float | None  # None: the scene's
 
     @property
     def direction(self) -> np.ndarray:
@@ -95,14 +96,14 @@ def peer_bed(gamma: float) -> Bed:
 
     amplitude = point_theory.amplitude_for_throw_number(gamma, FREQUENCY, math.radians(30.0))
     return Bed(30.0, tuple(bed(1000, [f"drive.amplitude_m={amplitude}"])),
-               dict(n=1000, gamma=gamma, radius_spread=0.1, rayleigh_fraction=0.48), timestep(), None)
+               dict(n=1000, gamma=gamma, radius_spread=0.1), timestep(), None)
 
 
 def beds() -> dict:
     out = {case: peer_bed(gamma) for case, gamma in CASES.items()}
     out["feeder"] = Bed(0.0, tuple(FEEDER_BED),
-                        dict(n=400, amplitude_m=FEEDER_AMPLITUDE_M, beta_deg=0.0, length_m=0.2, width_m=0.2,
-                             radius_m=0.005, radius_spread=0.1, restitution=0.3, timestep_s=1e-4), 1e-4, 2e-4)
+                        dict(n=400, amplitude_m=FEEDER_AMPLITUDE_M, length_m=0.2, width_m=0.2, radius_m=0.005,
+                             radius_spread=0.1, restitution=0.3), 1e-4, 2e-4)
     return out
 
 
@@ -133,7 +134,7 @@ def run_vibro(case: Bed, seconds: float, seed: int, engine: str) -> dict:
     from vibro.analysis.summary import bulk_load
 
     step = case.dem_step if engine.startswith("vibro.dem") else case.mujoco_step
-    extra = list(case.vibro) + [f"load.seed={seed}"] + ENGINES[engine]
+    extra = list(case.vibro) + [f"drive.angle_deg={case.beta_deg}", f"load.seed={seed}"] + ENGINES[engine]
     extra += [f"sim.timestep_s={step}"] if step else []
     scene = load(SCENE, extra)
     sim = Simulation(scene, frame_rate_hz=0)
@@ -176,7 +177,8 @@ def run_peer(case: Bed, seconds: float, seed: int) -> dict:
 
     with tempfile.TemporaryDirectory(prefix="liggghts_reaction_") as wd:
         out = liggghts_peer.run_case(duration_s=seconds, average_s=seconds / 2, seed=seed, workdir=wd,
-                                     keep_files=True, **case.peer)
+                                     keep_files=True, beta_deg=case.beta_deg, timestep_s=case.dem_step,
+                                     **case.peer)
         data = np.loadtxt(Path(wd) / "vx.dat", comments="#", ndmin=2)
     dt, nevery = out["timestep_s"], out["params"]["nevery"]
     step0 = round(out["settle_s"] / dt)
@@ -202,8 +204,9 @@ def main(argv: list[str] | None = None) -> int:
     codes = list(ENGINES) + ([] if args.no_peer or not liggghts_peer.available() else ["LIGGGHTS"])
     if "LIGGGHTS" not in codes:
         print("LIGGGHTS not installed or --no-peer: the peer is skipped", file=sys.stderr)
+    all_beds = beds()
     for case in args.cases:
-        bed_case = beds()[case]
+        bed_case = all_beds[case]
         out.setdefault("beds", {})[case] = {"assignments": list(bed_case.vibro), "peer": bed_case.peer,
                                             "dem_step_s": bed_case.dem_step, "mujoco_step_s": bed_case.mujoco_step}
         for code in codes:

@@ -4,7 +4,7 @@
 import os
 from pathlib import Path
 
-from setuptools import Extension, setup
+from setuptools import Extension, find_packages, setup
 from setuptools.command.build_ext import build_ext
 
 NATIVE = "vibro.plugins.load._dem_engine"
@@ -59,4 +59,8 @@ extensions = [] if SKIP else [
                                   "-ffp-contract=off", "-Wall"]),
 ]
 
-setup(ext_modules=extensions, cmdclass={"build_ext": BuildNative})
+# every package under vibro/ and plugins/ (the latter installed as vibro.plugins), found, not listed
+packages = ["vibro", *(f"vibro.{p}" for p in find_packages("vibro")),
+            "vibro.plugins", *(f"vibro.plugins.{p}" for p in find_packages("plugins"))]
+
+setup(packages=packages, ext_modules=extensions, cmdclass={"build_ext": BuildNative})

@@ -23,7 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SECONDS = 8.0
 #: Table III.2 of seed 000 (omega_1 / 2 pi = 50 Hz, omega_0 / 2 pi = 24.8 Hz, F1 = 2290 N):

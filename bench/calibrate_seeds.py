@@ -30,9 +30,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.analysis import sweep, sync_torque  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
-from vibro.calibration.calibrate import calibrate  # noqa: E402
+from vibro.experiments import sweep, sync_torque  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
+from vibro.experiments.calibration.calibrate import calibrate  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 from vibro.references import blekhman  # noqa: E402
 from vibro.validation import SEED001_DECAY  # noqa: E402

@@ -6,7 +6,7 @@
    motion at the supply frequency (not the controller's own estimate); the frequencies tracked
    against the working mode of the machine as loaded (vibro modes); settling times.
 2. A setpoint the gap cannot give (3 mm, 800 V allowed): the limit that acts, impacts.
-3. Step tests on the locked machine (vibro.analysis.control): the plant's phase and amplitude
+3. Step tests on the locked machine (vibro.experiments.control): the plant's phase and amplitude
    responses, the loops' gain margins, and the phase loop run at 0.8 and 1.3 times its critical
    gain (held / not held).
 4. scenes/em_feeder_controlled_loaded.xml with a deeper bed, 14 s: 2500 spheres (3.3 kg), and
@@ -35,8 +35,8 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 import report  # noqa: E402
 
-from vibro.analysis import control  # noqa: E402
-from vibro.analysis.summary import simulate  # noqa: E402
+from vibro.experiments import control  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 
 LUMPED = ROOT / "scenes" / "em_feeder_controlled.xml"

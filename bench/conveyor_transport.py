@@ -33,7 +33,8 @@ sys.path.insert(0, str(ROOT))
 from vibro.references import point_theory  # noqa: E402
 from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
 from vibro.core.scene import from_spec, load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "inertial_conveyor_loaded.xml"
 # the load on MuJoCo's contacts at 0.4 ms, as in the tables of docs/validation.md (the scene runs

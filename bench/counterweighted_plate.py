@@ -30,7 +30,8 @@ sys.path.insert(0, str(ROOT))
 
 from vibro.references import point_theory  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "counterweighted_plate.xml"
 CASES = {

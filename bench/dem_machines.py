@@ -34,7 +34,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import bulk_load, simulate, versions  # noqa: E402
+from vibro.core.machine import bulk_load  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 # the scenes run on the native engine; MuJoCo's contacts at the settings of their own tables
 # (the scenes' comments): 0.2 ms on the feeder, 0.4 ms on the conveyor

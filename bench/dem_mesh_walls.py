@@ -102,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_mesh_walls.json"))
     args = parser.parse_args(argv)
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     runs = []
     for case, gamma in CASES.items():

@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_peer.json"))
     args = parser.parse_args(argv)
     import liggghts_peer
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     step = timestep()
     variants = [("48 % t_R", {"timestep": step}), ("24 % t_R", {"timestep": step / 2}),

@@ -171,7 +171,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_repose.json"))
     args = parser.parse_args(argv)
     import liggghts_peer
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     count = args.batches * BATCH[0] * BATCH[1]
     dt = liggghts_peer.choose_timestep(RADIUS * (1 - SPREAD), YOUNGS, 50.0, POISSON, DENSITY, 0.48)[0]

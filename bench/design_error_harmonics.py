@@ -41,7 +41,8 @@ sys.path.insert(0, str(ROOT))
 from bench.design_error_transport import load_figures  # noqa: E402
 from vibro.analysis.parasitic_harmonics import parasitic_harmonics  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 SECONDS = 1.5

@@ -29,7 +29,9 @@ sys.path.insert(0, str(ROOT))
 
 from vibro.analysis.load_trajectory import load_trajectory  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import bulk_load, simulate, versions  # noqa: E402
+from vibro.core.machine import bulk_load  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 SECONDS = 1.5

@@ -45,7 +45,10 @@ import numpy as np  # noqa: E402
 from bench.design_error_transport import load_figures  # noqa: E402
 from vibro.analysis.parasitic_harmonics import parasitic_harmonics  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import bulk_load, simulate, summarize_load, versions  # noqa: E402
+from vibro.core.machine import bulk_load  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.analysis.summary import summarize_load  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SECONDS = 1.5
 K_Y, K_RX = "mjcf.joint.spring_transverse.stiffness", "mjcf.joint.spring_rx.stiffness"

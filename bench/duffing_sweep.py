@@ -2,7 +2,7 @@
 continuation against harmonic balance (seed 000 Part II section 14, eq. II.104, Fig. II.29-II.30).
 
 scenes/duffing_oscillator.xml (1 kg, f0 = 10 Hz, zeta 0.02, k3 = 1.1e6 N/m^3, 10 N) is swept
-over 8-16 Hz in 0.1 Hz steps in both directions (vibro.analysis.sweep, each point from the
+over 8-16 Hz in 0.1 Hz steps in both directions (vibro.experiments.sweep, each point from the
 previous one's state). The reference is the first-order harmonic balance of
 
     m x'' + c x' + k x + k3 x^3 = F cos(w t):
@@ -33,8 +33,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import vibro  # noqa: E402
-from vibro.analysis import sweep  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
+from vibro.experiments import sweep  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 
 SCENE = ROOT / "scenes" / "duffing_oscillator.xml"

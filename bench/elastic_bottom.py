@@ -29,8 +29,9 @@ sys.path.insert(0, str(ROOT))
 
 from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
-from vibro.analysis.periodic import harmonic  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
+from vibro.core.harmonics import harmonic  # noqa: E402
 
 SCENE = ROOT / "scenes" / "elastic_bottom.xml"
 

@@ -2,10 +2,10 @@
 current (seed 000 Part II section 14, Part III section 8).
 
 scenes/em_feeder_50hz.xml (half-wave, 230 V) swept over the supply frequency 44-60 Hz in
-0.5 Hz steps, both directions with continuation (vibro.analysis.sweep, as
+0.5 Hz steps, both directions with continuation (vibro.experiments.sweep, as
 bench/magnetic_circuit.py sweeps it up only: 0.4 s chunks, at most 2 s a point, steady within
 2 %), at magnet.bias_ampere_turns = 0 and 1000. The reference is linear: the working mode along
-the exciter axis (frequency and damping ratio by vibro.analysis.modes, `vibro modes`) as one
+the exciter axis (frequency and damping ratio by vibro.core.modes, `vibro modes`) as one
 degree of freedom, whose displacement lags the force by atan2(2 zeta r, 1 - r^2), r = f / f0;
 with the bias the natural frequency of bench/magnetic_circuit.json (free decay and
 f0 sqrt(1 + k_m / k0)) takes f0's place in the figure.
@@ -28,9 +28,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import vibro  # noqa: E402
-from vibro.analysis.modes import natural_modes  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
-from vibro.analysis.sweep import curves, sweep  # noqa: E402
+from vibro.core.modes import natural_modes  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
+from vibro.experiments.sweep import curves, sweep  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 from vibro.validation import AXIS  # noqa: E402
 

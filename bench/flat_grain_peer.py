@@ -81,7 +81,7 @@ def ours(members: list, gamma: float, e: float, rotation: str, cap: str, limit: 
 def main(argv: list[str] | None = None) -> int:
     import liggghts_peer
     from test_dem_clumps import flat_drop, point_on_trough
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
     from vibro.plugins.load import dem
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

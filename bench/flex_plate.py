@@ -3,7 +3,7 @@
 A steel plate 400 x 200 x 2 mm, simply supported on all edges (boundary vertices pinned), as a
 flexcomp grid with shell elasticity (elastic2d="both": stretching and the discrete-hinge bending
 with D = E t^3 / (12 (1 - nu^2)), the book's eq. I.48), lumped mass rho t dx dy per vertex. Its
-natural frequencies (vibro.analysis.modes.linearize, the same that `vibro modes` uses) beside the plate
+natural frequencies (vibro.core.modes.linearize, the same that `vibro modes` uses) beside the plate
 formula p_ij = pi^2 ((i/a)^2 + (j/b)^2) sqrt(D / (rho t)) (the book's p_ij; f = p / (2 pi)) for
 three grid refinements, to decide how vibro models an elastic bottom.
 
@@ -29,8 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz  # noqa: E402
-from vibro.analysis.modes import linearize  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
+from vibro.core.modes import linearize  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 A, B, T, E, NU, RHO = 0.4, 0.2, 0.002, 2.1e11, 0.3, 7850.0
 

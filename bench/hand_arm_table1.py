@@ -31,7 +31,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vibro.core.scene import from_spec, read_spec  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "impact_drill_hand_arm.xml"
 #: seed 002 Table 1 (Z direction): point -> (RMS acceleration [m/s^2], velocity [m/s], displacement [m])

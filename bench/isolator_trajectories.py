@@ -33,7 +33,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import vibro  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 from vibro.analysis.vibrators import fastening_points, point_positions  # noqa: E402
 from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
 from vibro.core.scene import from_spec, load  # noqa: E402

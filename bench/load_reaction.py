@@ -131,7 +131,7 @@ def apparent_mass(v1: np.ndarray, s1: complex, direction: np.ndarray) -> dict:
 def run_vibro(case: Bed, seconds: float, seed: int, engine: str) -> dict:
     from vibro.core.scene import load
     from vibro.core.simulation import Simulation
-    from vibro.analysis.summary import bulk_load
+    from vibro.core.machine import bulk_load
 
     step = case.dem_step if engine.startswith("vibro.dem") else case.mujoco_step
     extra = list(case.vibro) + [f"drive.angle_deg={case.beta_deg}", f"load.seed={seed}"] + ENGINES[engine]
@@ -198,7 +198,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "load_reaction.json"))
     args = parser.parse_args(argv)
     import liggghts_peer
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     out = {"versions": versions(), "seconds": args.seconds, "seeds": args.seeds, "cases": {}}
     codes = list(ENGINES) + ([] if args.no_peer or not liggghts_peer.available() else ["LIGGGHTS"])

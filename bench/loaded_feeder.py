@@ -26,9 +26,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.analysis.modes import natural_modes  # noqa: E402
+from vibro.core.modes import natural_modes  # noqa: E402
 from vibro.core.scene import from_spec, load, read_spec  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 LOADED = ROOT / "scenes" / "em_feeder_50hz_loaded.xml"
 BARE = ROOT / "scenes" / "em_feeder_50hz.xml"

@@ -31,8 +31,9 @@ sys.path.insert(0, str(ROOT))
 from vibro.plugins.exciters import iron as core  # noqa: E402
 from vibro.plugins.exciters.electromagnet import constant_mmf_pull, constant_mmf_stiffness, reluctance  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
-from vibro.analysis.sweep import curves, sweep  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
+from vibro.experiments.sweep import curves, sweep  # noqa: E402
 
 S25 = ROOT / "scenes" / "em_feeder_25_50.xml"
 S50 = ROOT / "scenes" / "em_feeder_50hz.xml"

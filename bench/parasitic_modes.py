@@ -24,10 +24,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.analysis.modes import natural_modes  # noqa: E402
+from vibro.core.modes import natural_modes  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
-from vibro.analysis.sweep import curves, sweep  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
+from vibro.experiments.sweep import curves, sweep  # noqa: E402
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial.xml"
 STIFF = ["mjcf.joint.spring_transverse.stiffness=1600000"]

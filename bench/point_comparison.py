@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vibro.references import point_theory  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 from vibro.validation import single_particle  # noqa: E402
 
 GAMMAS = (0.5, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0)

@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import vibro  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 from vibro.references import point_theory  # noqa: E402
 
 OUT = ROOT / "bench" / "results" / "point_theory_curve.json"

@@ -2,9 +2,9 @@
 section 14, eq. II.103, Fig. II.31), with the Duffing reference of eq. II.104 (Fig. II.29).
 
 scenes/rectified_oscillator.xml is swept over 7-61 Hz in both directions with continuation
-(vibro.analysis.sweep, the up and down curves in two processes). Read off the curves: the main
+(vibro.experiments.sweep, the up and down curves in two processes). Read off the curves: the main
 resonance with its jump and hysteresis band (the hardening spring), and the low-frequency
-resonances where n times the supply frequency meets f0 (f0 from vibro.analysis.modes), with the
+resonances where n times the supply frequency meets f0 (f0 from vibro.core.modes), with the
 frequency ratio dominant / supply of each.
 
 Independent references, from linear mechanics and the force's shape only:
@@ -36,10 +36,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.analysis import periodic, sweep  # noqa: E402
-from vibro.analysis.modes import natural_modes  # noqa: E402
+from vibro.analysis import periodic  # noqa: E402
+from vibro.experiments import sweep  # noqa: E402
+from vibro.core.modes import natural_modes  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "rectified_oscillator.xml"
 OUT = ROOT / "bench" / "results" / "rectified_resonances"

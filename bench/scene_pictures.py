@@ -21,7 +21,7 @@ from vibro.ui.headless import prefer_egl
 prefer_egl()   # before MuJoCo's import
 
 from vibro import Simulation, load  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 from vibro.ui.cli import version_line  # noqa: E402
 from vibro.ui.render import View, parse_size, save_png  # noqa: E402
 

@@ -30,7 +30,7 @@ sys.path.insert(0, str(ROOT))
 
 from vibro.core.scene import load  # noqa: E402
 from vibro.core.simulation import Simulation  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENES = ["scenes/em_feeder_50hz.xml", "scenes/em_feeder_25_50.xml", "scenes/inertial_conveyor.xml"]
 

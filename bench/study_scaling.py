@@ -27,10 +27,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vibro.analysis.summary import simulate, versions  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 from vibro.core.simulation import Simulation  # noqa: E402
-from vibro.study import runner, spec  # noqa: E402
+from vibro.experiments.study import runner, spec  # noqa: E402
 
 OUT = ROOT / "bench" / "results" / "study_scaling.json"
 STUDY = """scene = "{scene}"

@@ -3,7 +3,7 @@ section 3, Table 2) against Blekhman's first approximation.
 
 1. The lab bench (scenes/inertial_conveyor.xml, eta10 = 0.132 m): M_sync(alpha) = (T_1 - T_2)/2
    time-stepped at 8 phase differences with both rotors on a prescribed motion at 24.9 Hz
-   (vibro.analysis.sync_torque.synchronizing_torque), and the first approximation's curve every
+   (vibro.experiments.sync_torque.synchronizing_torque), and the first approximation's curve every
    5 deg (vibro.references.blekhman.vibrational_torque: linear steady response of the body on
    its isolators, no time stepping). Seed 001 gives only the maximum, 1.2 N m.
 2. Table 2 (resultant through the centre of mass, the principal axes turned by nu): M_sync,max
@@ -30,8 +30,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import vibro  # noqa: E402
-from vibro.analysis.summary import versions  # noqa: E402
-from vibro.analysis.sync_torque import synchronizing_torque  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
+from vibro.experiments.sync_torque import synchronizing_torque  # noqa: E402
 from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
 from vibro.references.blekhman import vibrational_torque  # noqa: E402
 from vibro.validation import TABLE2  # noqa: E402

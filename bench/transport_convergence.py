@@ -32,7 +32,9 @@ from transport_speed import SCENE, bed  # noqa: E402
 from vibro.references import point_theory  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 from vibro.core.simulation import Simulation  # noqa: E402
-from vibro.analysis.summary import bulk_load, summarize_load, versions  # noqa: E402
+from vibro.core.machine import bulk_load  # noqa: E402
+from vibro.analysis.summary import summarize_load  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 CASES = {"hopping": 2.0, "sliding": 0.8}
 

@@ -38,7 +38,9 @@ sys.path.insert(0, str(ROOT / "bench" / "peers"))
 
 from vibro.core.scene import load  # noqa: E402
 from vibro.core.simulation import Simulation  # noqa: E402
-from vibro.analysis.summary import bulk_load, summarize_load, versions  # noqa: E402
+from vibro.core.machine import bulk_load  # noqa: E402
+from vibro.analysis.summary import summarize_load  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "trough_kinematic.xml"
 GAMMA = 2.0

@@ -1,7 +1,7 @@
 """The two-gap exciter (seed 000 Part III section 4) in its three readings of eq. III.8, against
 the seed's statements (Fig. III.4, III.5):
 
-- amplitude-frequency curves, run up and run down with continuation (vibro.analysis.sweep), of
+- amplitude-frequency curves, run up and run down with continuation (vibro.experiments.sweep), of
   the `relay`, `parallel` and `switching` readings on scenes/two_gap_25hz.xml at the scene's
   120 V and the seed's 212.1 V (U0 = 300 V), and of the relay reading on two_gap_27p5hz.xml;
 - switch-on from rest: the response at 41-47 Hz for eight supply phases at the scene's step and
@@ -29,8 +29,8 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 import report  # noqa: E402
 
-from vibro.analysis import sweep  # noqa: E402
-from vibro.analysis.summary import simulate  # noqa: E402
+from vibro.experiments import sweep  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 
 SCENE_25 = ROOT / "scenes" / "two_gap_25hz.xml"

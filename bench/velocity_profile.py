@@ -45,7 +45,9 @@ from dem_peer import DEM  # noqa: E402
 from dem_speed import timestep as dem_timestep  # noqa: E402
 from transport_convergence import CASES  # noqa: E402
 from transport_speed import SCENE, bed  # noqa: E402
-from vibro.analysis.summary import bulk_load, summarize_load, versions  # noqa: E402
+from vibro.core.machine import bulk_load  # noqa: E402
+from vibro.analysis.summary import summarize_load  # noqa: E402
+from vibro.core.versions import versions  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 from vibro.core.simulation import Simulation  # noqa: E402
 from vibro.references import point_theory  # noqa: E402

@@ -113,7 +113,7 @@
   </worldbody>
 
   <!-- Start at rest on the loaded isolators (static equilibrium with the motors off, from
-       vibro.analysis.modes; the isolators are unstressed at qpos0), unbalances at their lowest point. -->
+       vibro.core.modes; the isolators are unstressed at qpos0), unbalances at their lowest point. -->
   <keyframe>
     <key name="rest" qpos="-0.002685415 0.0002877837 0.3754392 0.998002 -0.0005424149 -0.0631799 7.055149e-06 3.139441 3.139441"/>
   </keyframe>

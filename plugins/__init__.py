@@ -12,38 +12,22 @@ One model per module, registered by name, grouped by what it is:
 - ``human``     -- the operator: hand-arm chains holding a tool;
 - ``control``   -- controllers that drive an exciter from sensors: resonance tracking and
   amplitude regulation.
+
+Each is registered by one line in pyproject.toml (entry points ``vibro.force_models``) and
+loaded when a scene names it, so ``import vibro.plugins.load.dem`` alone (the particle engine's
+entry point, run by ``import mujoco``) stays light. What a model needs from vibro it takes from
+the core: the base class, parameters, the registry (named here for a user's own model, on
+first use: PEP 562).
 """
 
 import importlib
 
-# The built-in models register themselves when their modules are imported; that happens on
-# first use of the registry (PEP 562), so that `import vibro.plugins.load.dem` alone (the
-# particle engine's entry point, run by `import mujoco`) stays light.
-BUILTIN = (
-    "control.feeder_controller",
-    "drives.induction_motor", "drives.kinematic_drive", "drives.prescribed_rotor",
-    "elastic.bushing", "elastic.counterweighted_plates", "elastic.cubic_spring", "elastic.elastic_axis",
-    "elastic.elastic_bottom", "elastic.torsion_frames",
-    "exciters.current_magnet", "exciters.design_errors", "exciters.electromagnet", "exciters.harmonic_force",
-    "exciters.impact_forcing", "exciters.regulating_magnet", "exciters.two_gap_electromagnet",
-    "human.hand_arm",
-    "load.added_mass", "load.bulk_load", "load.open_trough",
-)
-
-__all__ = ["ForceModel", "Param", "REGISTRY", "lookup", "register"]
+_FROM_CORE = {"ForceModel": "vibro.core.force_model", "Param": "vibro.core.params", "lookup": "vibro.core.registry",
+              "register": "vibro.core.registry", "registered": "vibro.core.registry"}
+__all__ = list(_FROM_CORE)
 
 
 def __getattr__(name: str):
-    if name == "ForceModel":
-        from vibro.plugins.base import ForceModel
-        return ForceModel
-    if name == "Param":
-        from vibro.core.params import Param
-        return Param
-    if name in ("REGISTRY", "lookup", "register"):
-        from vibro.plugins import registry
-        if name != "register":
-            for module in BUILTIN:
-                importlib.import_module(f"vibro.plugins.{module}")
-        return getattr(registry, name)
+    if name in _FROM_CORE:
+        return getattr(importlib.import_module(_FROM_CORE[name]), name)
     raise AttributeError(f"module 'vibro.plugins' has no attribute {name!r}")

@@ -14,7 +14,7 @@ from vibro.ui.headless import prefer_egl
 prefer_egl()   # before MuJoCo's import: the render tests draw offscreen (EGL) without a display
 
 from vibro.core.scene import from_spec, load  # noqa: E402
-from vibro.analysis.summary import simulate  # noqa: E402
+from vibro.experiments.run import simulate  # noqa: E402
 
 # the settled beds of the tests go to a cache of this session, never the user's ~/.cache/vibro
 _CACHE = tempfile.mkdtemp(prefix="vibro-test-cache-")

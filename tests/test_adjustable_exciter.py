@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.analysis.modes import linearize, natural_modes
+from vibro.core.modes import linearize, natural_modes
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 from vibro.analysis.summary import summarize
-from vibro.analysis.periodic import harmonic
+from vibro.core.harmonics import harmonic
 from vibro.analysis.trajectory import planar_shape
 
 SCENE = ROOT / "scenes" / "adjustable_exciter.xml"
@@ -48,7 +48,7 @@ def test_the_vibration_takes_the_books_forms(settings, shape):
 
 def test_the_ellipse_is_the_linear_response_to_the_measured_force():
     # Reference: linear vibration theory: the steady first harmonic of the working member's path
-    # is the receptance (K + i w C - w^2 M)^-1 of the linearised machine (vibro.analysis.modes.linearize)
+    # is the receptance (K + i w C - w^2 M)^-1 of the linearised machine (vibro.core.modes.linearize)
     # times the magnet force's first harmonic (measured from the run) on its line. Amplitudes
     # along and across the force within 3 %, the ellipse's minor / major ratio within 0.02.
     scene, record, summary = run()

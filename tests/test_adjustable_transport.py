@@ -10,7 +10,7 @@ import pytest
 from conftest import ROOT
 from vibro.references import point_theory
 from vibro.core.scene import load
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "adjustable_exciter_loaded.xml"
 

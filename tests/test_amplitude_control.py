@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.analysis.modes import natural_modes
+from vibro.core.modes import natural_modes
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 CURRENT = ROOT / "scenes" / "amplitude_control_f2.xml"
 VOLTAGE = ROOT / "scenes" / "amplitude_control_f2_voltage.xml"

@@ -11,7 +11,7 @@ import pytest
 from conftest import ROOT
 from vibro.references.blekhman import linear_machine, vibrational_torque
 from vibro.builders.conveyor_variants import conveyor_variant
-from vibro.analysis.sync_torque import eq44_sync_torque
+from vibro.experiments.sync_torque import eq44_sync_torque
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
 
@@ -105,7 +105,7 @@ def test_rotor_torque_has_no_term_bilinear_in_body_and_rotor_speed():
 
 
 def test_lab_bench_agrees_with_the_simulated_synchronizing_torque():
-    # Reference: vibro.analysis.sync_torque.synchronizing_torque (prescribed rotors at 24.9 Hz, body on the
+    # Reference: vibro.experiments.sync_torque.synchronizing_torque (prescribed rotors at 24.9 Hz, body on the
     # isolators, time-stepped) gave M_sync,max = 0.974 N m for scenes/inertial_conveyor.xml. The
     # first approximation with the isolators' K_q, B_q gives 0.9714 N m (-0.27 %); tolerance 1 %.
     # The free body gives 0.933 N m, and the body's rotation carries 98 % of the torque.

@@ -8,7 +8,7 @@ import pytest
 from vibro.errors import SceneError
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 from conftest import ROOT
 

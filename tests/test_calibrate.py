@@ -182,8 +182,8 @@ def test_spring_rate_from_a_measured_resonance_curve(tmp_path):
     """A sweep-format measurement: the 50 Hz feeder's up-sweep from a machine whose four springs
     are 6 % stiffer (made by vibro's sweep, 1 % noise), fitted from the shipped scene with one
     factor on the springs. Reference: the factor that made the data (1.06); tolerance 1 %."""
-    from vibro.analysis import sweep
-    from vibro.calibration.calibrate import calibrate
+    from vibro.experiments import sweep
+    from vibro.experiments.calibration.calibrate import calibrate
 
     feeder = Path(__file__).resolve().parents[1] / "scenes" / "em_feeder_50hz.xml"
     springs = tuple(f"mjcf.tendon.spring{i}.stiffness={255000.0 * 1.06!r}" for i in range(1, 5))

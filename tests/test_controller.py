@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, run_file
-from vibro.analysis import control
-from vibro.analysis.summary import simulate
+from vibro.experiments import control
+from vibro.experiments.run import simulate
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 from vibro.errors import SceneError
@@ -153,7 +153,7 @@ def test_a_magnet_without_its_diode_is_refused():
 def test_the_controller_streams_its_series_to_rerun(tmp_path):
     from rerun.chunk import RrdReader
 
-    from vibro.ui import rerun_log
+    from vibro.core import rerun_log
 
     scene = load(SCENE, [NO_LOAD_STEP])
     record = Simulation(scene, frame_rate_hz=50).run(0.3)

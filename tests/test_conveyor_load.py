@@ -8,7 +8,7 @@ import pytest
 
 from vibro.builders.conveyor_variants import conveyor_variant
 from vibro.core.scene import from_spec, load
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 from conftest import ROOT
 

@@ -10,9 +10,9 @@ import pytest
 
 from conftest import ROOT
 from vibro.references import point_theory
-from vibro.analysis.modes import linearize, natural_modes
+from vibro.core.modes import linearize, natural_modes
 from vibro.core.scene import load
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "counterweighted_plate.xml"
 A, F, BETA = 0.0002, 50.0, math.radians(30.0)          # the frame (kinematic_drive)

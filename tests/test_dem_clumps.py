@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from vibro.core.scene import load
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 from vibro.plugins.load import dem
 from vibro.references import point_theory
 

@@ -165,7 +165,7 @@ def test_the_bulk_load_runs_on_a_mesh_trough_as_on_its_boxes():
     # trough's whole force, side walls included); the same bed on the same trough of boxes
     # (trough_dem.xml) moves at the same speed (2 %, the seeds' block spread over 0.2 s is 1-2 %)
     from conftest import ROOT
-    from vibro.analysis.summary import simulate
+    from vibro.experiments.run import simulate
     from vibro.core.scene import load
 
     mesh, _ = simulate(load(ROOT / "scenes" / "trough_dem_mesh.xml"), 0.3)

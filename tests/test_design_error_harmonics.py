@@ -12,7 +12,8 @@ from vibro.errors import SceneError
 from vibro.analysis.load_trajectory import load_trajectory
 from vibro.analysis.parasitic_harmonics import parasitic_harmonics
 from vibro.core.scene import load
-from vibro.analysis.summary import bulk_load, simulate
+from vibro.core.machine import bulk_load
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 K_Y, K_RX = "mjcf.joint.spring_transverse.stiffness", "mjcf.joint.spring_rx.stiffness"

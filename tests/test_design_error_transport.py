@@ -11,7 +11,8 @@ from conftest import ROOT
 from vibro.references import point_theory
 from vibro.analysis.load_trajectory import load_trajectory
 from vibro.core.scene import load
-from vibro.analysis.summary import bulk_load, simulate
+from vibro.core.machine import bulk_load
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 TUNED = "mjcf.joint.spring_transverse.stiffness=700000"   # transverse-torsion mode at 49.8 Hz

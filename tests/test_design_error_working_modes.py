@@ -10,7 +10,7 @@ import pytest
 from conftest import ROOT
 from vibro.analysis.parasitic_harmonics import parasitic_harmonics
 from vibro.core.scene import load
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 K_Y, K_RX = "mjcf.joint.spring_transverse.stiffness", "mjcf.joint.spring_rx.stiffness"
 # 100 Hz machine: AC magnet, main springs 4 x 1078 kN/m -> working mode 102.0 Hz (`vibro modes`)

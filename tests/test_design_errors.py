@@ -10,7 +10,7 @@ import pytest
 
 from conftest import ROOT
 from vibro.core.scene import load
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial.xml"
 
@@ -104,8 +104,8 @@ def test_a_parasitic_mode_tuned_to_the_operating_frequency_amplifies_the_error()
     # force: sweeping the torsional stiffness (mjcf.joint.spring_rx.stiffness, continuation) the
     # peak lies at a stiffness whose mode is within 2 Hz of 50 Hz and is over 3 times the
     # amplitude at 27 Hz and 61 Hz tuning.
-    from vibro.analysis.modes import natural_modes
-    from vibro.analysis.sweep import curves, sweep
+    from vibro.core.modes import natural_modes
+    from vibro.experiments.sweep import curves, sweep
 
     stiff = ["mjcf.joint.spring_transverse.stiffness=1600000", "errors.ey_m=0.01"]
     rows = sweep(curves(str(SCENE), stiff, "mjcf.joint.spring_rx.stiffness=2000:13000:1000", "up"), workers=1)

@@ -11,8 +11,8 @@ import pytest
 
 from conftest import ROOT
 from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz
-from vibro.analysis.modes import linearize, natural_modes
-from vibro.analysis.periodic import harmonic
+from vibro.core.modes import linearize, natural_modes
+from vibro.core.harmonics import harmonic
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 
@@ -41,7 +41,7 @@ def test_static_sag_is_navier():
     # Reference: Navier's series for a simply supported plate under its own weight q = rho t g:
     # w(x, y) = 16 q / (pi^6 D) sum_{m, n odd} sin(m pi x/a) sin(n pi y/b) / (m n ((m/a)^2 + (n/b)^2)^2).
     # The tiles' static deflection K^-1 (m_tile g), K the bottom's stiffness as MuJoCo has it
-    # (vibro.analysis.modes.linearize), at the two middle tiles within 3 % (the modes' sampling of the load).
+    # (vibro.core.modes.linearize), at the two middle tiles within 3 % (the modes' sampling of the load).
     s = scene()
     model = s.model
     _, stiffness, _ = linearize(model, model.qpos0.copy())

@@ -13,11 +13,11 @@ from conftest import ROOT
 from vibro.errors import SceneError
 from vibro.references.hand_arm_model import (AXES, ISO10068_FREQUENCIES_HZ, ISO10068_IMPEDANCE_N_S_M, driving_point_impedance,
                             handle_jacobian, natural_frequencies_hz, read_parameters, receptance, scene_matrices)
-from vibro.analysis.modes import linearize
-from vibro.analysis.periodic import harmonic
+from vibro.core.modes import linearize
+from vibro.core.harmonics import harmonic
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "impact_drill_hand_arm.xml"
 PARAMETERS = ROOT / "mjcf" / "hand_arm_parameters.toml"
@@ -68,7 +68,7 @@ def test_the_mujoco_model_equals_the_matrix_model():
     # handle's rigid-body displacement of eq. 2-7) and the same parameter file, numpy. The
     # undamped natural frequencies and the rear handle's receptance to a harmonic force along the
     # spindle over 5-500 Hz agree within 1e-3 relative (seen: 1e-7, the finite differences of
-    # vibro.analysis.modes.linearize).
+    # vibro.core.modes.linearize).
     s = scene()
     mass, damping, stiffness, force, rear = reference(s)
     m_mj, c_mj, k_mj = mujoco_linear(s)

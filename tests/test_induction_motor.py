@@ -16,7 +16,7 @@ import pytest
 
 # Importing the module registers "induction_motor".
 from vibro.plugins.drives.induction_motor import InductionMotor, kloss_torque, operating_slip
-from vibro.plugins.registry import REGISTRY
+from vibro.core.registry import REGISTRY
 from vibro.errors import SceneError
 from vibro.core.scene import from_spec
 from vibro.core.simulation import Simulation

@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from vibro.analysis.summary import bulk_load
+from vibro.core.machine import bulk_load
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 

@@ -1,4 +1,4 @@
-"""Tests of vibro.analysis.modes against closed-form natural frequencies of small spring-mass models."""
+"""Tests of vibro.core.modes against closed-form natural frequencies of small spring-mass models."""
 
 import json
 
@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from vibro.analysis.modes import Mode, linearize, modes_table, natural_modes, static_equilibrium
+from vibro.core.modes import Mode, linearize, modes_table, natural_modes, static_equilibrium
 
 G = 9.81  # gravity used by the fixtures [m/s^2]
 

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.analysis.modes import natural_modes
+from vibro.core.modes import natural_modes
 from vibro.core.scene import load
-from vibro.analysis.sweep import Curve, sweep
+from vibro.experiments.sweep import Curve, sweep
 
 sys.path.insert(0, str(ROOT))
 from bench.rectified_resonances import (SCENE, halfwave_coefficients, harmonic_balance_band,  # noqa: E402

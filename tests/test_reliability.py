@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 
 from vibro.analysis import sanity
-from vibro.analysis.summary import exciter_axis, summarize
+from vibro.core.machine import exciter_axis
+from vibro.analysis.summary import summarize
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 from vibro.ui.cli import main
@@ -208,7 +209,7 @@ def test_resume_refuses_what_it_cannot_continue(tmp_path):
 
 
 def test_a_long_runs_particle_snapshots_keep_their_last_part(monkeypatch):
-    from vibro.analysis.summary import bulk_load
+    from vibro.core.machine import bulk_load
     from vibro.plugins.load import bulk_load as module
 
     monkeypatch.setattr(module, "SNAPSHOT_BUDGET_BYTES", 1.0)   # the floor: 100 snapshots, 0.5 s at 200 Hz

@@ -1,4 +1,4 @@
-"""Tests of vibro.ui.rerun_log: a short feeder run saved to .rrd and read back with rerun's reader."""
+"""Tests of vibro.core.rerun_log: a short feeder run saved to .rrd and read back with rerun's reader."""
 
 import math
 from pathlib import Path
@@ -10,7 +10,7 @@ import pytest
 rr = pytest.importorskip("rerun")
 from rerun.chunk import RrdReader  # noqa: E402
 
-from vibro.ui import rerun_log  # noqa: E402
+from vibro.core import rerun_log  # noqa: E402
 from vibro.core.scene import load  # noqa: E402
 from vibro.core.simulation import Record, Simulation  # noqa: E402
 

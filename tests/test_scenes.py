@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, SCENES, run_file
-from vibro.analysis.modes import natural_modes
+from vibro.core.modes import natural_modes
 from vibro.core.scene import load
 
 assert SCENES, "no scenes shipped"

@@ -72,7 +72,7 @@ def test_a_six_point_study_on_a_scheduler_and_two_workers(cluster, tmp_path, cap
     assert {r["worker"] for r in table} == {"w1", "w2"}           # both workers ran points
     assert all(r["host"] for r in table) and all(not r["error"] for r in table)
     # the same point run by hand gives the same number (runs are deterministic)
-    from vibro.analysis.summary import simulate
+    from vibro.experiments.run import simulate
     from vibro.core.scene import load
 
     by_hand, _ = simulate(load(FEEDER, ["magnet.voltage_v=200.0", "magnet.frequency_hz=50.0"]), 1.0)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.analysis.sweep import Curve, parse_range, run_curve
+from vibro.experiments.sweep import Curve, parse_range, run_curve
 
 M, F0, ZETA, F, K3 = 1.0, 10.0, 0.02, 10.0, 1.1e6       # kg, Hz, -, N, N/m^3
 K = M * (2 * math.pi * F0) ** 2

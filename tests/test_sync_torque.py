@@ -7,8 +7,8 @@ import math
 import pytest
 
 from conftest import ROOT
-from vibro.analysis.periodic import fit_harmonic
-from vibro.analysis.sync_torque import holds_synchronism, servo_torques
+from vibro.core.harmonics import fit_harmonic
+from vibro.experiments.sync_torque import holds_synchronism, servo_torques
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
 

@@ -11,9 +11,9 @@ import pytest
 
 from conftest import ROOT
 from vibro.references import torsion_frame_design as tf
-from vibro.analysis.modes import natural_modes
+from vibro.core.modes import natural_modes
 from vibro.core.scene import load
-from vibro.analysis.sweep import curves, sweep
+from vibro.experiments.sweep import curves, sweep
 
 SCENE = ROOT / "scenes" / "torsional_vibrator.xml"
 

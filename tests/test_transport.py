@@ -16,7 +16,7 @@ import pytest
 
 from vibro.references import point_theory
 from vibro.core.scene import load
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 from vibro.validation import single_particle
 
 from conftest import ROOT

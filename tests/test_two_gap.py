@@ -18,10 +18,11 @@ import math
 import pytest
 
 from conftest import ROOT, run_file
-from vibro.analysis.sweep import Curve, run_curve
+from vibro.experiments.sweep import Curve, run_curve
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
-from vibro.analysis.summary import exciter_axis, summarize
+from vibro.core.machine import exciter_axis
+from vibro.analysis.summary import summarize
 from vibro.errors import SceneError
 
 SCENE = ROOT / "scenes" / "two_gap_25hz.xml"

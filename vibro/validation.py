@@ -16,10 +16,10 @@ import numpy as np
 from vibro.plugins.exciters.electromagnet import reluctance
 from vibro.analysis import periodic
 from vibro.builders.two_mass import TwoMassDesign, stiffness_for, two_mass
-from vibro.analysis.modes import natural_modes
+from vibro.core.modes import natural_modes
 from vibro.core.scene import Scene, from_spec, load
 from vibro.core.simulation import Simulation
-from vibro.analysis.summary import simulate
+from vibro.experiments.run import simulate
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 BETA = math.radians(20.0)
@@ -244,7 +244,7 @@ def isolator_calibration() -> list[dict]:
     """vibro calibrate on the conveyor's isolators against seed 001's measured 3.59 Hz and
     decrement 0.286, checked by the one-mode linear theory: f ~ sqrt(K); B = beta K gives
     zeta = beta w0 / 2 and delta = 2 pi zeta / sqrt(1 - zeta^2)."""
-    from vibro.calibration.calibrate import calibrate
+    from vibro.experiments.calibration.calibrate import calibrate
 
     c = SEED001_DECAY
     fit, _ = calibrate(SCENES / "inertial_conveyor.xml", c["data"], c["fits"], c["signals"], c["fixed"],
@@ -271,7 +271,7 @@ def table2_sync_torque() -> list[dict]:
     working plane (resultant through the centre of mass). About a minute."""
     from vibro.references.blekhman import vibrational_torque
     from vibro.builders.conveyor_variants import conveyor_variant
-    from vibro.analysis.sync_torque import synchronizing_torque
+    from vibro.experiments.sync_torque import synchronizing_torque
 
     ours, theory = [], []
     for gamma, nu, xi10, eta10, _ in TABLE2:
@@ -335,7 +335,7 @@ def hand_arm() -> list[dict]:
     from vibro.references import iso5349
     from vibro.references.hand_arm_model import (ISO10068_FREQUENCIES_HZ, ISO10068_IMPEDANCE_N_S_M, driving_point_impedance,
                                 natural_frequencies_hz, read_parameters, scene_matrices)
-    from vibro.analysis.modes import linearize
+    from vibro.core.modes import linearize
 
     scene = load(SCENES / "impact_drill_hand_arm.xml")
     m = scene.model

@@ -148,7 +148,7 @@ def feeder_50hz_sweep(ctx: Context):
     mode = data["working_mode"]
     f0, zeta = mode.num("frequency_hz"), mode.num("damping_ratio")
     fig, (top, bottom) = axes(nrows=2, sharex=True, figsize=(6.5, 5.6))
-    top.axvline(f0, color="black", lw=1.3, zorder=2, label=f"working mode {f0:.1f} Hz (vibro.analysis.modes)")
+    top.axvline(f0, color="black", lw=1.3, zorder=2, label=f"working mode {f0:.1f} Hz (vibro.core.modes)")
     shift = [r for r in ctx.json("magnetic_circuit.json")["free_decay_50hz"] if r.num("bias_ampere_turns") == 1000]
     if shift:
         top.axvline(shift[0].num("predicted_hz"), color="black", lw=1.0, ls=":", zorder=2,
@@ -243,7 +243,7 @@ def controller_plant_step(ctx: Context):
     tt = np.linspace(0.0, t[-1], 300)
     reference_line(ax, tt, sdof * (1 - np.exp(-tt / tau)),
                    f"one dof, zeta {zeta_modes:.3f}, f0 {f_modes:.1f} Hz: 180/(pi zeta f0) (1 - e^(-zeta w0 t)) "
-                   "(vibro.analysis.modes)")
+                   "(vibro.core.modes)")
     vibro_line(ax, t, response, f"vibro, period by period (settles at {slope:.1f} deg/Hz)", ms=3)
     labels(ax, "time after the step [s]", "phase change per Hz of step [deg/Hz]",
            "Controller plant: phase response to a supply-frequency step")

@@ -16,7 +16,7 @@ and then sets the next period's supply:
   a period, until the phase has been within ``lock_tolerance_deg`` for three periods;
 - **phase-locked loop**: f <- f - K_f (phase - phase_setpoint), K_f = ``frequency_gain_hz_deg``
   (an integrating loop; its gain margin is 1 / (K_f S), S = dphase/df of the plant,
-  vibro.analysis.control);
+  vibro.experiments.control);
 - **amplitude loop**: a PI controller on the relative error e = (D_set - D) / D_set,
   U = U_i + K_p e, U_i <- U_i + K_i e T, within 0..``voltage_max_v``, the integral held while
   the voltage is limited;
@@ -37,15 +37,13 @@ import numpy as np
 
 from vibro.core.params import Param
 from vibro.errors import SceneError
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 
 LOCK_PERIODS = 3          # periods within the lock tolerance that end the search
 SETTLE_BAND = 0.02        # amplitude within +-2 % of the setpoint counts as settled
 AVERAGE_S = 0.5           # the summary's final figures: mean over this last part
 
 
-@register("feeder_controller")
 class FeederController(ForceModel):
     OBSERVES = True
     PARAMS = (
@@ -110,7 +108,7 @@ class FeederController(ForceModel):
             raise SceneError(f"{self.source}: controller {self.name!r}: the magnet {magnet.name!r} has "
                              f"supply={magnet.p['supply']!r}; the controller drives a magnet fed through a diode "
                              "(supply=halfwave), whose pull and motion are at the supply frequency")
-        from vibro.analysis.summary import exciter_axis
+        from vibro.core.machine import exciter_axis
 
         self.magnet = magnet
         rest = mujoco.MjData(self._model)
@@ -269,7 +267,7 @@ class FeederController(ForceModel):
 
     def resonance_hz(self) -> float | None:
         """The working mode along the exciter axis of the machine as loaded now (vibro modes)."""
-        from vibro.analysis.modes import natural_modes
+        from vibro.core.modes import natural_modes
 
         modes, _ = natural_modes(self._model, axis_names={"exciter axis": self.axis}, passive=tuple(self._passive))
         working = [m.frequency_hz for m in modes if m.motion == "along exciter axis" and m.frequency_hz > 10.0]

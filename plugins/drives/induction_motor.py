@@ -34,8 +34,7 @@ import math
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
@@ -60,7 +59,6 @@ def operating_slip(load_torque_nm: float, breakdown_torque_nm: float, breakdown_
     return breakdown_slip * load_torque_nm / (breakdown_torque_nm + root)
 
 
-@register("induction_motor")
 class InductionMotor(ForceModel):
     """Kloss torque minus a resistance torque on the hinge of an unbalanced rotor."""
 

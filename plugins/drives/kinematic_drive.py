@@ -20,13 +20,11 @@ import math
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
 
-@register("kinematic_drive")
 class KinematicDrive(ForceModel):
     PARAMS = (
         Param("amplitude_m", "m", "amplitude A of the trough's harmonic motion", 0.0004, minimum=0.0),

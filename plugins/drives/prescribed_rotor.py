@@ -14,13 +14,11 @@ import math
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
 
-@register("prescribed_rotor")
 class PrescribedRotor(ForceModel):
     PARAMS = (
         Param("actuator", "-", "the <motor> on the rotor's hinge", text=True),

@@ -35,8 +35,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
@@ -91,7 +90,6 @@ def parse_pairs(text: str, where: str) -> list[tuple[str, str]]:
     return pairs
 
 
-@register("bushing")
 class Bushing(ForceModel):
     """Linear 6-dof isolators sharing one K and B (seed 001 eq. 21, 33)."""
 

@@ -32,12 +32,11 @@ import math
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
+from vibro.core.force_model import ForceModel
 from vibro.plugins.elastic.elastic_bottom import bottom_part, take_over_bottom
-from vibro.plugins.registry import register
 from vibro.errors import SceneError
 from vibro.core.params import Param
-from vibro.analysis.periodic import harmonic
+from vibro.core.harmonics import harmonic
 
 SPHERE = mujoco.mjtGeom.mjGEOM_SPHERE
 
@@ -54,7 +53,6 @@ def plate_hinge_inertia(length: float, width: float, thickness: float, density: 
     return mass, inertia, (plate * x_plate + counterweight_kg * arm) / mass, -counterweight_kg * drop / mass
 
 
-@register("counterweighted_plates")
 class CounterweightedPlates(ForceModel):
     PARAMS = (
         Param("body", "-", "body of the trough (frame) that carries the plates", "trough", text=True),

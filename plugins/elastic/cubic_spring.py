@@ -8,12 +8,10 @@ from __future__ import annotations
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.core.params import Param
 
 
-@register("cubic_spring")
 class CubicSpring(ForceModel):
     PARAMS = (
         Param("actuator", "-", "actuator along which the spring acts", text=True),

@@ -21,13 +21,11 @@ import mujoco
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
 
-@register("elastic_axis")
 class ElasticAxis(ForceModel):
     PARAMS = (
         Param("longitudinal_joint", "-", "slide joint along the springs' axis", "spring_longitudinal", text=True),

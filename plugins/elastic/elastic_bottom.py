@@ -25,8 +25,7 @@ import math
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
@@ -66,7 +65,6 @@ def bottom_part(spec: mujoco.MjSpec, trough, old, name: str, pos) -> tuple:
     return part, geom
 
 
-@register("elastic_bottom")
 class ElasticBottom(ForceModel):
     PARAMS = (
         Param("body", "-", "body of the trough (frame) that carries the bottom", "trough", text=True),

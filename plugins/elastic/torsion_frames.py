@@ -23,14 +23,12 @@ from __future__ import annotations
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.references import torsion_frame_design
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
 
-@register("torsion_frames")
 class TorsionFrames(ForceModel):
     PARAMS = (
         Param("joint", "-", "slide joint of the active mass relative to the reactive mass", "frames", text=True),

@@ -23,14 +23,12 @@ import math
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
+from vibro.core.force_model import ForceModel
 from vibro.plugins.exciters.electromagnet import MU0, inductance_force
-from vibro.plugins.registry import register
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
 
-@register("current_magnet")
 class CurrentMagnet(ForceModel):
     PARAMS = (
         Param("supply", "-", "current waveform: halfwave (diode) | fullwave | ac", "halfwave",

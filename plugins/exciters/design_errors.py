@@ -27,8 +27,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
@@ -41,7 +40,6 @@ def _errors(prefix: str, what: str) -> tuple[Param, ...]:
     return shifts + turns
 
 
-@register("design_errors")
 class DesignErrors(ForceModel):
     PARAMS = (
         Param("actuator", "-", "actuator whose force line is in error (site = on the working member)", "magnet",

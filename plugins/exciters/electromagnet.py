@@ -41,8 +41,7 @@ import mujoco
 import numpy as np
 
 from vibro.plugins.exciters import iron as core
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
@@ -95,7 +94,6 @@ def count_impact(magnet, gap: float) -> None:
         magnet._armed = True
 
 
-@register("electromagnet")
 class Electromagnet(ForceModel):
     """Single-gap electromagnetic exciter fed by AC, through a diode, a bridge, or DC."""
 

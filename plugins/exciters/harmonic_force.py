@@ -11,12 +11,10 @@ import math
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.core.params import Param
 
 
-@register("harmonic_force")
 class HarmonicForce(ForceModel):
     PARAMS = (
         Param("amplitude_n", "N", "force amplitude", minimum=0.0),

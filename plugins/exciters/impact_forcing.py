@@ -16,13 +16,11 @@ import math
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
 
-@register("impact_forcing")
 class ImpactForcing(ForceModel):
     PARAMS = (
         Param("amplitude_n", "N", "amplitude of the harmonic force", 90.0, minimum=0.0),

@@ -20,14 +20,12 @@ import math
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
+from vibro.core.force_model import ForceModel
 from vibro.plugins.exciters.electromagnet import inductance_force
-from vibro.plugins.registry import register
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
 
-@register("regulating_magnet")
 class RegulatingMagnet(ForceModel):
     PARAMS = (
         Param("mode", "-", "force: F2 = force_n constant | circuit: the winding W2 through the rheostat (III.25)",

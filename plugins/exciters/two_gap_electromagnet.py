@@ -32,14 +32,12 @@ import math
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
+from vibro.core.force_model import ForceModel
 from vibro.plugins.exciters.electromagnet import MU0, count_impact
-from vibro.plugins.registry import register
 from vibro.core.params import Param
 from vibro.errors import SceneError
 
 
-@register("two_gap_electromagnet")
 class TwoGapElectromagnet(ForceModel):
     PARAMS = (
         Param("model", "-", "switching (eq. III.8 as printed) | parallel (flux split) | relay (the smaller gap, "

@@ -28,8 +28,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.references.hand_arm_model import AXES, handle_jacobian, read_parameters
 from vibro.core.params import Param
@@ -39,7 +38,6 @@ POINTS = ("handle", "m2", "m1", "m0")       # reference points, handle -> should
 DEFAULT_PARAMETERS = "../mjcf/hand_arm_parameters.toml"
 
 
-@register("hand_arm")
 class HandArm(ForceModel):
     PARAMS = (
         Param("tool", "-", "body of the hand-held tool", "tool", text=True),

@@ -12,11 +12,9 @@ import mujoco
 
 from vibro.core.params import Param
 from vibro.errors import SceneError
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 
 
-@register("added_mass")
 class AddedMass(ForceModel):
     PARAMS = (
         Param("body", "-", "the body that takes the load", "trough", text=True),

@@ -48,8 +48,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.plugins.load import contact_law
 from vibro.errors import SceneError
 from vibro.core.params import Param
@@ -70,7 +69,6 @@ FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of 
 SETTLE_VERSION = 4        # part of the settled-bed cache key: raise it when the settling changes
 
 
-@register("bulk_load")
 class BulkLoad(ForceModel):
     PARAMS = (
         Param("count", "-", "number of particles", 500.0, minimum=1.0, integer=True),

@@ -12,8 +12,7 @@ import math
 
 import mujoco
 
-from vibro.plugins.base import ForceModel
-from vibro.plugins.registry import register
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
@@ -21,7 +20,6 @@ BOX, PLANE = mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_PLANE
 PARTS = ("trough_bottom", "trough_wall_left", "trough_wall_right", "trough_back_wall")
 
 
-@register("open_trough")
 class OpenTrough(ForceModel):
     """Geometry only: writes the trough's geoms into the scene, applies no force."""
 

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vibro.core.harmonics import fit_harmonic, harmonic  # noqa: F401  (periodic.harmonic, periodic.fit_harmonic)
+
 #: The steady figures are taken over the steady part's last whole windows within this span [s]:
 #: a run's figures then do not depend on its length (the first windows the detector admits may
 #: still hold up to its tolerance of the start-up), and a long run's summary is bounded.
@@ -149,16 +151,3 @@ def free_decay(x: np.ndarray, dt: float, cycles: int = 10, floor: float = 0.05) 
             "cycles": n}
 
 
-def fit_harmonic(alphas_deg, values) -> np.ndarray:
-    """(a, b, c) of values ~ a + b cos(alpha) + c sin(alpha) by least squares."""
-    alpha = np.radians(np.asarray(alphas_deg, dtype=float))
-    basis = np.column_stack([np.ones_like(alpha), np.cos(alpha), np.sin(alpha)])
-    return np.linalg.lstsq(basis, np.asarray(values, dtype=float), rcond=None)[0]
-
-
-def harmonic(signal: np.ndarray, dt: float, frequency_hz: float, t0: float = 0.0) -> complex:
-    """Complex amplitude X of the component X e^{i w t} (real part) at ``frequency_hz`` of a
-    signal sampled every dt from t0 (least squares with a constant, by :func:`fit_harmonic`)."""
-    t = t0 + np.arange(len(signal)) * dt
-    _, b, c = fit_harmonic(360.0 * frequency_hz * t, signal)
-    return complex(b, -c)

@@ -31,7 +31,7 @@ def largest_timestep(scene: Scene) -> tuple[float, str]:
         limits.append((1.0 / (STEPS_PER_SUPPLY_PERIOD * frequency),
                        f"{STEPS_PER_SUPPLY_PERIOD} steps per period of the supply at {frequency:g} Hz"))
     try:
-        from vibro.analysis.modes import natural_modes
+        from vibro.core.modes import natural_modes
 
         passive = tuple(f for f in scene.forces if getattr(f, "PASSIVE", False))
         modes, _ = natural_modes(spec=scene.spec, passive=passive)

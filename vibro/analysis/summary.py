@@ -8,7 +8,6 @@ detected steady segment, a whole number of windows of two supply periods (so a
 from __future__ import annotations
 
 import math
-import platform
 
 import mujoco
 import numpy as np
@@ -16,41 +15,12 @@ import numpy as np
 from vibro.analysis import periodic, transport
 from vibro.analysis.operator_exposure import summarize_exposure
 from vibro.core.scene import Scene
-from vibro.core.simulation import Record, Simulation
+from vibro.core.machine import axis_and_normal, bulk_load
+from vibro.core.simulation import Record
 from vibro.analysis.trajectory import planar_shape
 from vibro.analysis.vibrators import rotation_about, summarize_vibrators
 
 G = 9.81  # standard gravity used in the throw number [m/s^2]
-
-
-def exciter_axis(scene: Scene, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray | None:
-    """World direction of the exciter axis: the stator site's z axis (refsite of the actuator)."""
-    exciter = scene.force(scene.machine["exciter"])
-    aid = getattr(exciter, "aid", None)
-    if aid is None or model.actuator_trntype[aid] != mujoco.mjtTrn.mjTRN_SITE:
-        return None
-    site = int(model.actuator_trnid[aid, 1])
-    if site < 0:
-        site = int(model.actuator_trnid[aid, 0])
-    return np.array(data.site_xmat[site].reshape(3, 3)[:, 2])
-
-
-def axis_and_normal(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Unit exciter axis and the unit normal to it in the vertical plane through it."""
-    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    normal = np.array([0.0, 0.0, 1.0]) - axis[2] * axis
-    if np.linalg.norm(normal) < 1e-9:  # vertical axis: across = world x
-        normal = np.array([1.0, 0.0, 0.0]) - axis[0] * axis
-    return axis, normal / np.linalg.norm(normal)
-
-
-def simulate(scene: Scene, duration_s: float, watch=None) -> tuple[dict, Record]:
-    """Run a loaded scene from its initial state and return (summary, record). ``watch``:
-    (steps, function), the function called with the MjData every that many steps."""
-    sim = Simulation(scene)
-    axis = exciter_axis(scene, sim.model, sim.data)
-    record = sim.run(duration_s, watch=watch)
-    return summarize(scene, record, axis), record
 
 
 def summarize(scene: Scene, rec: Record, axis: np.ndarray | None) -> dict:
@@ -97,11 +67,6 @@ def summarize_parts(scene: Scene, rec: Record, out: dict) -> dict:
     normal = rec[channel] if rec.has(channel) else None
     dt = float(scene.model.opt.timestep)
     return {f.name: f.report(rec, seg, dt, frequency, normal) for f in parts}
-
-
-def bulk_load(scene: Scene):
-    """The scene's bulk load model, or None."""
-    return next((f for f in scene.forces if getattr(type(f), "TYPE", "") == "bulk_load"), None)
 
 
 def summarize_load(scene: Scene, load, rec: Record, frequency_hz: float | None = None) -> dict:
@@ -294,8 +259,3 @@ def value_at(summary: dict, path: str):
     return value
 
 
-def versions() -> dict:
-    from vibro import __version__
-
-    return {"vibro": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__, "python": platform.python_version(),
-            "machine": platform.machine(), "system": platform.system()}

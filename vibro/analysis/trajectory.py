@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from vibro.analysis.periodic import harmonic
+from vibro.core.harmonics import harmonic
 
 LINE_RATIO = 0.05        # minor / major below which the path counts as a line [-]
 SECOND_HARMONIC = 0.3    # second-harmonic share above which the path counts as biharmonic [-]

@@ -39,7 +39,7 @@ def summarize_vibrators(scene: Scene, rec: Record) -> dict:
     pos = np.column_stack([rec[f"{scene.machine['trough']}.pos_{c}_m"] for c in "xyz"])
     swing = np.ptp(pos[len(pos) // 2:], axis=0)
     moving = [axis for axis in range(3) if swing[axis] >= MOVING_AXIS * swing.max()]
-    from vibro.analysis.summary import bulk_load   # summary imports this module
+    from vibro.core.machine import bulk_load   # summary imports this module
 
     loaded = bulk_load(scene) is not None
     steady = periodic.steady_all([pos[:, axis] for axis in moving], window,

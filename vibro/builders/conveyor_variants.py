@@ -20,7 +20,7 @@ def conveyor_variant(path, gamma_deg: float, nu_deg: float, xi10_m: float, eta10
     vibrators' working direction at nu from them and their mounting point at (xi10, eta10) in the
     principal frame (seed 001 Table 2); isolators, trough and floor stay where they are.
     Starts from the new static equilibrium (keyframe ``rest``)."""
-    from vibro.analysis.modes import static_equilibrium
+    from vibro.core.modes import static_equilibrium
     from vibro.core.scene import from_spec, read_spec
 
     spec = read_spec(path)

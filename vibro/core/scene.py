@@ -4,17 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import mujoco
 
-from vibro.core import mjcf_values, params
+from vibro.core import mjcf_values, params, registry
 from vibro.core.damping import apply_psi
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
-if TYPE_CHECKING:
-    from vibro.plugins.base import ForceModel
+from vibro.core.force_model import ForceModel
 
 #: Parameters of the run itself (``--set sim.timestep_s=5e-5``).
 SIM_PARAMS = (
@@ -112,14 +110,12 @@ def _explain_xml(message: str) -> str:
 
 def declared(spec: mujoco.MjSpec, path: Path) -> dict[str, type[ForceModel]]:
     """Force-model classes of the instances the scene declares."""
-    import vibro.plugins as plugins  # the force models; imported here so `import plugins` alone works too
-
     classes = {}
     for name, kind in params.instances(spec).items():
         where = f"{path}: <text name=\"vibro.{name}.plugin\" data=\"{kind}\">"
         if name in BUILTIN:
             raise SceneError(f"{where}: {name!r} is reserved for vibro's own parameters")
-        classes[name] = plugins.lookup(kind, path.parent, where)
+        classes[name] = registry.lookup(kind, path.parent, where)
     return classes
 
 

@@ -1,6 +1,6 @@
 """Synchronizing torque of unbalanced rotors by Blekhman's first approximation (no time stepping).
 
-An independent check of ``vibro.analysis.sync_torque`` (which measures the torque by simulation): the
+An independent check of ``vibro.experiments.sync_torque`` (which measures the torque by simulation): the
 method of direct separation of motions / vibrational moments (I. I. Blekhman, *Synchronization
 in Science and Technology*, ASME Press 1988, ch. 8-10; *Vibrational Mechanics*, 2000). To first
 order in the body's small vibration the rotors turn uniformly, q_i(t) = s_i (w t + p_i) with

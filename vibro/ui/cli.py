@@ -179,15 +179,15 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _sweep_quantities():
-    from vibro.analysis.sweep import PLOTTED
+    from vibro.experiments.sweep import PLOTTED
 
     return PLOTTED
 
 
 def cmd_calibrate(args) -> int:
-    from vibro.calibration import output
-    from vibro.calibration.calibrate import calibrate
-    from vibro.calibration.experiment import ALIGNMENT
+    from vibro.experiments.calibration import output
+    from vibro.experiments.calibration.calibrate import calibrate
+    from vibro.experiments.calibration.experiment import ALIGNMENT
 
     output_file(args.json, "--json")
     output_file(args.write, "--write", (".xml",))
@@ -198,7 +198,7 @@ def cmd_calibrate(args) -> int:
     data = run.measurement
     print(format_calibration(result))
     if args.json:
-        from vibro.analysis.summary import versions
+        from vibro.core.versions import versions
 
         report = result.as_dict()
         report.update(scene=str(args.scene), data=str(args.data), kind=data.kind, set=args.assignments,
@@ -232,7 +232,7 @@ def format_calibration(result) -> str:
 
 
 def cmd_study(args) -> int:
-    from vibro.study import runner, spec
+    from vibro.experiments.study import runner, spec
 
     study = spec.read(args.study_file)
     tasks = study.tasks()
@@ -295,7 +295,9 @@ def cmd_run(args) -> int:
     from vibro.core import checkpoint
     from vibro.core.simulation import Simulation, checkpoint_interval
     from vibro.analysis import sanity
-    from vibro.analysis.summary import exciter_axis, summarize, versions
+    from vibro.core.machine import exciter_axis
+    from vibro.analysis.summary import summarize
+    from vibro.core.versions import versions
 
     output_file(args.save, "--save", (".rrd",))
     output_file(args.json, "--json")
@@ -378,7 +380,7 @@ def cmd_run(args) -> int:
 
 
 def version_line() -> str:
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     v = versions()
     return f"vibro {__version__} (mujoco {v['mujoco']}, numpy {v['numpy']}, python {v['python']})"
@@ -425,7 +427,7 @@ def cmd_picture(args) -> int:
 def _measure(args, summary: dict) -> dict:
     """The --measure figures, at the rotor speed the run reached."""
     from vibro.references import blekhman
-    from vibro.analysis import sync_torque
+    from vibro.experiments import sync_torque
     from vibro.core.scene import load
 
     if "rotor_speed_hz" not in summary or len(summary["rotor_speed_hz"]) < 2:
@@ -442,8 +444,8 @@ def _measure(args, summary: dict) -> dict:
 
 def _record(args, scene: Scene, record, axis) -> None:
     """Write the rerun recording; a viewer that cannot be reached is a clear error, not a traceback."""
-    from vibro.ui import rerun_log
-    from vibro.analysis.summary import bulk_load
+    from vibro.core import rerun_log
+    from vibro.core.machine import bulk_load
     from vibro.analysis.vibrators import fastening_points, phase_difference, point_positions
 
     phase = phase_difference(scene, record)
@@ -472,7 +474,7 @@ def _drive_shift(scene: Scene, record):
     drive = scene.force(scene.machine["exciter"])
     if drive is None or not record.has(f"{drive.name}.displacement_normal_m"):
         return None
-    from vibro.analysis.summary import bulk_load
+    from vibro.core.machine import bulk_load
 
     axes = bulk_load(scene).initial_frame[1]
     along, normal = record[f"{drive.name}.displacement_along_m"], record[f"{drive.name}.displacement_normal_m"]
@@ -480,7 +482,7 @@ def _drive_shift(scene: Scene, record):
 
 
 def cmd_modes(args) -> int:
-    from vibro.analysis.modes import modes_table, natural_modes
+    from vibro.core.modes import modes_table, natural_modes
 
     output_file(args.json, "--json")
     scene = load(args.scene, args.assignments)
@@ -500,7 +502,7 @@ def cmd_modes(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from vibro.analysis import sweep
+    from vibro.experiments import sweep
 
     output_file(args.out, "--out", (".csv",))
     output_file(args.plot, "--plot", (".png", ".svg", ".pdf"))
@@ -557,7 +559,7 @@ def cmd_validate(args) -> int:
 
 
 def _versions() -> dict:
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     return versions()
 
@@ -574,7 +576,7 @@ def cmd_info(args) -> int:
 
 
 def _axis_at_rest(scene: Scene) -> np.ndarray | None:
-    from vibro.analysis.summary import exciter_axis
+    from vibro.core.machine import exciter_axis
 
     data = mujoco.MjData(scene.model)
     mujoco.mj_forward(scene.model, data)

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 from vibro.errors import VibroError
-from vibro.ui.rerun_log import is_particle, scaled_rotation
+from vibro.core.rerun_log import is_particle, scaled_rotation
 
 MAX_SIZE = 4096   # pixels, either side
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vibro.calibration.fit import Fit
+from vibro.experiments.calibration.fit import Fit
 from vibro.core.scene import apply_overrides, declared, load, read_spec
 from vibro.errors import VibroError
 
@@ -40,7 +40,7 @@ def plot(path: str, fit: Fit, experiment, title: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from vibro.analysis.sweep import figure_metadata
+    from vibro.experiments.sweep import figure_metadata
 
     signals = experiment.signals
     m = experiment.measurement

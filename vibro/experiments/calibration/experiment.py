@@ -29,8 +29,9 @@ import mujoco
 import numpy as np
 
 from vibro.analysis import periodic
-from vibro.analysis.summary import exciter_axis, summarize, value_at
-from vibro.calibration.measured import Measurement, check_signal
+from vibro.core.machine import exciter_axis
+from vibro.analysis.summary import summarize, value_at
+from vibro.experiments.calibration.measured import Measurement, check_signal
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 from vibro.errors import VibroError
@@ -97,7 +98,7 @@ class Experiment:
         """The channels exist in the scene (a short load, before any fit)."""
         scene = load(self.scene, self.fixed)
         if self.measurement.kind == "sweep":
-            from vibro.analysis.sweep import COLUMNS
+            from vibro.experiments.sweep import COLUMNS
 
             for s in self.signals:
                 if s.channel not in COLUMNS:
@@ -152,7 +153,7 @@ class Experiment:
         return out
 
     def _sweep(self, assignments: list[str]) -> dict[str, np.ndarray]:
-        from vibro.analysis.sweep import Curve, run_curve
+        from vibro.experiments.sweep import Curve, run_curve
 
         m = self.measurement
         instance, _, field = m.swept.partition(".")

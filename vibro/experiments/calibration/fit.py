@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import optimize, stats
 
-from vibro.calibration.experiment import Experiment
-from vibro.calibration.parameters import FitParameter
+from vibro.experiments.calibration.experiment import Experiment
+from vibro.experiments.calibration.parameters import FitParameter
 
 CORRELATED = 0.95     # |correlation| above which two parameters are reported as strongly correlated
 INSEPARABLE = 0.999   # ... and above which the data cannot tell them apart

@@ -20,7 +20,8 @@ from vibro.core import mjcf_values, params
 from vibro.errors import VibroError
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
-from vibro.analysis.summary import exciter_axis, summarize
+from vibro.core.machine import exciter_axis
+from vibro.analysis.summary import summarize
 
 COLUMNS = ("direction", "value", "double_amplitude_mm", "dominant_frequency_hz", "frequency_ratio", "phase_deg",
            "current_rms_a", "force_peak_n", "force_min_n", "impacts", "steady_state", "point_time_s",
@@ -147,7 +148,7 @@ def sweep(curve_list: list[Curve], workers: int | None = None, progress: bool = 
     import json
     import tempfile
 
-    from vibro.study import engine
+    from vibro.experiments.study import engine
 
     workers = min(len(curve_list), workers or os.cpu_count() or 1)
     with tempfile.TemporaryDirectory(prefix="vibro-sweep-") as folder:
@@ -223,7 +224,7 @@ def plot(path: str, rows: list[dict], param_name: str, quantity: str = "double_a
 
 def figure_metadata(path: str) -> dict:
     """The versions that made a figure, in the key its format keeps them under."""
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     v = versions()
     made = f"vibro {v['vibro']}, mujoco {v['mujoco']}"

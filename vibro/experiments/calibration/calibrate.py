@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from vibro.calibration import experiment, fit, measured, parameters
+from vibro.experiments.calibration import experiment, fit, measured, parameters
 from vibro.errors import VibroError
 
 

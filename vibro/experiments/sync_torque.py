@@ -22,7 +22,7 @@ import mujoco
 import numpy as np
 
 from vibro.core import params
-from vibro.analysis.periodic import fit_harmonic
+from vibro.core.harmonics import fit_harmonic
 from vibro.errors import VibroError
 from vibro.core.scene import from_spec, read_spec
 from vibro.core.simulation import Simulation

@@ -8,10 +8,10 @@ import time
 from pathlib import Path
 
 from vibro.errors import VibroError
-from vibro.study import engine, plots
-from vibro.study.spec import Study
-from vibro.study.store import JOURNAL, Store
-from vibro.study.task import run_point
+from vibro.experiments.study import engine, plots
+from vibro.experiments.study.spec import Study
+from vibro.experiments.study.store import JOURNAL, Store
+from vibro.experiments.study.task import run_point
 
 
 class StudyInterrupted(Exception):

@@ -1,15 +1,24 @@
-"""Force models by name: built-ins, ``module:Class`` or ``file.py:Class``."""
+"""Force models by name: registered ones, ``module:Class`` or ``file.py:Class``.
+
+A force model is registered by one line in its package's ``pyproject.toml``, under the entry-point
+group ``vibro.force_models`` (``name = "package.module:Class"``); vibro's own are registered so.
+They are loaded on first use, so the core never imports a force model by name, and a package of
+the user's registers its models the same way. :func:`register` adds one at run time.
+"""
 
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
 import importlib.util
 from pathlib import Path
 
-from vibro.plugins.base import ForceModel
+from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 
+GROUP = "vibro.force_models"
 REGISTRY: dict[str, type[ForceModel]] = {}
+_entry_points_loaded = False
 
 
 def register(name: str):
@@ -23,13 +32,27 @@ def register(name: str):
     return decorate
 
 
+def registered() -> dict[str, type[ForceModel]]:
+    """Every registered force model by name (the entry points loaded once)."""
+    global _entry_points_loaded
+    if _entry_points_loaded:
+        return REGISTRY
+    _entry_points_loaded = True
+    for entry in importlib.metadata.entry_points(group=GROUP):
+        if entry.name not in REGISTRY:
+            cls = entry.load()
+            cls.TYPE = entry.name
+            REGISTRY[entry.name] = cls
+    return REGISTRY
+
+
 def lookup(kind: str, scene_dir: Path, where: str) -> type[ForceModel]:
     """The class for a scene's ``vibro.<instance>.plugin`` value.
 
     kind: a registered name (``electromagnet``), ``package.module:Class``, or
     ``path/to/file.py:Class`` relative to the scene's folder.
     """
-    if kind in REGISTRY:
+    if kind in registered():
         return REGISTRY[kind]
     module_name, colon, attr = kind.partition(":")
     if not colon:

@@ -27,7 +27,7 @@ def draw(folder: Path, study, store) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from vibro.analysis.sweep import figure_metadata
+    from vibro.experiments.sweep import figure_metadata
 
     dims = [d for d, values in study.grid.items() if len(values) > 1]
     rows = list(store.rows.values())

@@ -13,7 +13,7 @@ from pathlib import Path
 def run_point(study_text: str, study_path: str, params: dict, seed: int | None, out_dir: str) -> dict:
     """The row of one run: the parameters, the collected summary keys, steady_state, the wall time,
     the host and worker, and ``error`` (None, or what stopped the run: a bad value, a divergence)."""
-    from vibro.study.spec import parse
+    from vibro.experiments.study.spec import parse
 
     study = parse(study_text, Path(study_path))
     row = {"key": study.key(params, seed), **params, "seed": seed, "steady_state": None, "error": None}
@@ -35,7 +35,8 @@ def run_point(study_text: str, study_path: str, params: dict, seed: int | None, 
 
 def _simulate(study, params: dict, seed: int | None, out_dir: Path, key: str) -> dict:
     from vibro.analysis import sanity
-    from vibro.analysis.summary import simulate, versions
+    from vibro.experiments.run import simulate
+    from vibro.core.versions import versions
     from vibro.core.scene import load
 
     scene = load(study.scene, study.assignments(params, seed))
@@ -50,7 +51,7 @@ def _simulate(study, params: dict, seed: int | None, out_dir: Path, key: str) ->
         folder.mkdir(parents=True, exist_ok=True)
         (folder / f"{key}.json").write_text(json.dumps(summary, indent=1, default=_plain) + "\n")
     if study.save_rrd:
-        from vibro.ui import rerun_log
+        from vibro.core import rerun_log
 
         folder = out_dir / "points"
         folder.mkdir(parents=True, exist_ok=True)

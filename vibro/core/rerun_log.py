@@ -22,7 +22,7 @@ import rerun.blueprint as rrb
 import trimesh
 
 from vibro.core.simulation import Record
-from vibro.analysis.summary import axis_and_normal
+from vibro.core.machine import axis_and_normal
 
 TIMELINE = "sim_time"
 WORLD = "/world"
@@ -97,7 +97,7 @@ def open_stream(application: str = "vibro", save: str | None = None, spawn: bool
         rec.save(str(save), default_blueprint=layout)
     elif spawn:
         rec.spawn(default_blueprint=layout)
-    from vibro.analysis.summary import versions
+    from vibro.core.versions import versions
 
     rec.send_property("versions", rr.AnyValues(**versions()))   # vibro, mujoco, numpy, python
     return rec

@@ -135,61 +135,34 @@ class Simulation:
         number of 3D-frame intervals, see checkpoint_interval). history: the record of the run
         before this call (a resumed run), joined in front of this one's. watch: (steps, callable):
         called with the MjData every ``steps`` steps, its positions current (a video's frames)."""
-        m, d = self.model, self.data
         n = int(round(duration_s / self.dt))
-        names, units = self.channels()
-        forces = self.scene.forces
-        nsignal = sum(len(f.SIGNALS) for f in forces)
-        ids = [m.body(b).id for b in self.bodies]
-        lo, hi = (min(ids), max(ids) + 1) if ids else (0, 0)
-        every = self.frame_every
-        nwrap = int(d.ten_wrapnum.sum()) if m.ntendon else 0
-        nbody = self.frame_bodies
-        step_bytes = 8 * (1 + nsignal + 7 * (hi - lo)) + (8 * (7 * nbody + 3 * nwrap) / every if every else 0)
-        total = n + (history.total_steps if history is not None else 0)   # steps of the whole run
-        keep_all = total if total * step_bytes <= budget_bytes else (
-            max(1, int(budget_bytes / step_bytes) // CHECK_EVERY) * CHECK_EVERY)
-        keep = min(keep_all, n)   # this call's ring
-        signals = np.empty((keep, nsignal))   # a ring of the last `keep` steps when keep < n
-        positions = np.empty((keep, hi - lo, 3))  # xpos of the bodies lo..hi-1, every step
-        orientations = np.empty((keep, hi - lo, 4))  # their xquat
-        times = np.empty(keep)
-        nframes = (keep + every - 1) // every if every else 0   # this call's ring of 3D frames
-        frames_all = (keep_all + every - 1) // every if every else 0
-        lowest, highest = np.full(nsignal, np.inf), np.full(nsignal, -np.inf)   # over the whole run
-        body_pos = np.empty((nframes, nbody, 3))
-        frame_times = np.empty(nframes)
-        body_quat = np.empty((nframes, nbody, 4))
-        wrap_pos = np.empty((nframes, nwrap, 3))
-        xpos, xquat, wrap = d.xpos, d.xquat, d.wrap_xpos.reshape(-1, 3)[:nwrap]
-        sample = _sampler(forces)
+        buffers = _RecordBuffers(self, n, budget_bytes, history)
         bar = _progress_bar(n, self.dt) if progress else None
+        start = wallclock.perf_counter()
+        done = self._steps(n, buffers, bar, start, checkpoint, checkpoint_steps, history, watch)
+        if bar is not None:
+            bar.close()
+        record = buffers.record(done, wallclock.perf_counter() - start)
+        record.meta["interrupted"] = done < n
+        return buffers.joined(history, record)
+
+    def _steps(self, n: int, buffers: "_RecordBuffers", bar, start: float, checkpoint, checkpoint_steps: int,
+               history: Record | None, watch) -> int:
+        """The step loop: ``n`` steps into ``buffers``; the steps done (fewer when interrupted)."""
+        m, d = self.model, self.data
+        forces = self.scene.forces
+        signals, positions, orientations, times = buffers.signals, buffers.positions, buffers.orientations, buffers.times
+        body_pos, body_quat, wrap_pos, frame_times = buffers.body_pos, buffers.body_quat, buffers.wrap_pos, \
+            buffers.frame_times
+        lowest, highest = buffers.lowest, buffers.highest
+        keep, nframes, every, nbody, lo, hi = buffers.keep, buffers.nframes, buffers.every, buffers.nbody, \
+            buffers.lo, buffers.hi
+        xpos, xquat, wrap = d.xpos, d.xquat, d.wrap_xpos.reshape(-1, 3)[:buffers.nwrap]
+        sample = _sampler(forces)
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         clear = any(f.ADDS_APPLIED_FORCES for f in forces)
         observers = [f for f in forces if f.OBSERVES]
-        rows = [b - lo for b in ids]
         watch_every, watcher = watch if watch is not None else (0, None)
-
-        def assemble(done: int, wall: float) -> Record:
-            """The record of the first ``done`` steps of this call (the kept ones, oldest first)."""
-            order = _chronological(done, keep)
-            tail = signals[order[len(order) - (done % CHECK_EVERY or CHECK_EVERY):]] if done else signals[:0]
-            low, high = lowest.copy(), highest.copy()
-            if len(tail):   # the last, unchecked block's extremes
-                np.minimum(low, tail.min(axis=0), out=low)
-                np.maximum(high, tail.max(axis=0), out=high)
-            bodies = positions[order][:, rows].reshape(len(order), -1)
-            quats = orientations[order][:, rows].reshape(len(order), -1)
-            values = np.hstack([signals[order], bodies, quats])
-            taken = (done + every - 1) // every if every else 0
-            frames = _chronological(taken, nframes) if every else np.empty(0, int)
-            meta = {"interrupted": False, "steps": done,
-                    "record_from_s": float(times[order[0]]) if done else 0.0, "record_truncated": done > keep,
-                    "signal_min": dict(zip(names, low.tolist())), "signal_max": dict(zip(names, high.tolist()))}
-            return Record(times[order], names, units, values, frame_times[frames], body_pos[frames],
-                          body_quat[frames], wrap_pos[frames], wall, meta)
-
-        start = wallclock.perf_counter()
         frame, done, i = 0, n, 0
         try:
             for i in range(n):
@@ -224,15 +197,11 @@ class Simulation:
                     if bar is not None:
                         bar.update(CHECK_EVERY)
                 if checkpoint is not None and (i + 1) % checkpoint_steps == 0 and i + 1 < n:
-                    part = assemble(i + 1, wallclock.perf_counter() - start)
-                    checkpoint(_joined(history, part, keep_all, frames_all) if history is not None else part)
+                    part = buffers.record(i + 1, wallclock.perf_counter() - start)
+                    checkpoint(buffers.joined(history, part))
         except KeyboardInterrupt:  # keep what was simulated
             done = i
-        if bar is not None:
-            bar.close()
-        record = assemble(done, wallclock.perf_counter() - start)
-        record.meta["interrupted"] = done < n
-        return _joined(history, record, keep_all, frames_all) if history is not None else record
+        return done
 
     def _check(self, block_times: np.ndarray, row: np.ndarray) -> None:
         """Stop a diverging run, naming the simulated time and what blew up.
@@ -261,6 +230,64 @@ class Simulation:
         warning = mujoco.mjtWarning(bad[0]).name if bad else "non-finite velocity"
         raise DivergenceError(f"{where}: simulation diverged near t = {t:.6f} s: body {body!r} "
                               f"(dof {dof}, MuJoCo {warning})", t, body)
+
+
+class _RecordBuffers:
+    """The record of one ``Simulation.run`` call while it runs: rings of the last ``keep`` steps
+    and ``nframes`` 3D frames (all of them when the whole run fits the memory budget), and each
+    signal's extremes over the checked blocks."""
+
+    def __init__(self, sim: Simulation, n: int, budget_bytes: float, history: Record | None):
+        m, d = sim.model, sim.data
+        self.names, self.units = sim.channels()
+        nsignal = sum(len(f.SIGNALS) for f in sim.scene.forces)
+        ids = [m.body(b).id for b in sim.bodies]
+        self.lo, self.hi = lo, hi = (min(ids), max(ids) + 1) if ids else (0, 0)
+        self.rows = [b - lo for b in ids]
+        self.every = every = sim.frame_every
+        self.nwrap = nwrap = int(d.ten_wrapnum.sum()) if m.ntendon else 0
+        self.nbody = nbody = sim.frame_bodies
+        step_bytes = 8 * (1 + nsignal + 7 * (hi - lo)) + (8 * (7 * nbody + 3 * nwrap) / every if every else 0)
+        total = n + (history.total_steps if history is not None else 0)   # steps of the whole run
+        self.keep_all = keep_all = total if total * step_bytes <= budget_bytes else (
+            max(1, int(budget_bytes / step_bytes) // CHECK_EVERY) * CHECK_EVERY)
+        self.keep = keep = min(keep_all, n)   # this call's ring
+        self.signals = np.empty((keep, nsignal))   # a ring of the last `keep` steps when keep < n
+        self.positions = np.empty((keep, hi - lo, 3))  # xpos of the bodies lo..hi-1, every step
+        self.orientations = np.empty((keep, hi - lo, 4))  # their xquat
+        self.times = np.empty(keep)
+        self.nframes = nframes = (keep + every - 1) // every if every else 0   # this call's ring of 3D frames
+        self.frames_all = (keep_all + every - 1) // every if every else 0
+        self.lowest, self.highest = np.full(nsignal, np.inf), np.full(nsignal, -np.inf)   # over the whole run
+        self.body_pos = np.empty((nframes, nbody, 3))
+        self.frame_times = np.empty(nframes)
+        self.body_quat = np.empty((nframes, nbody, 4))
+        self.wrap_pos = np.empty((nframes, nwrap, 3))
+
+    def record(self, done: int, wall: float) -> Record:
+        """The record of the first ``done`` steps of this call (the kept ones, oldest first)."""
+        keep, every, signals, rows = self.keep, self.every, self.signals, self.rows
+        order = _chronological(done, keep)
+        tail = signals[order[len(order) - (done % CHECK_EVERY or CHECK_EVERY):]] if done else signals[:0]
+        low, high = self.lowest.copy(), self.highest.copy()
+        if len(tail):   # the last, unchecked block's extremes
+            np.minimum(low, tail.min(axis=0), out=low)
+            np.maximum(high, tail.max(axis=0), out=high)
+        bodies = self.positions[order][:, rows].reshape(len(order), -1)
+        quats = self.orientations[order][:, rows].reshape(len(order), -1)
+        values = np.hstack([signals[order], bodies, quats])
+        taken = (done + every - 1) // every if every else 0
+        frames = _chronological(taken, self.nframes) if every else np.empty(0, int)
+        meta = {"interrupted": False, "steps": done,
+                "record_from_s": float(self.times[order[0]]) if done else 0.0, "record_truncated": done > keep,
+                "signal_min": dict(zip(self.names, low.tolist())), "signal_max": dict(zip(self.names, high.tolist()))}
+        return Record(self.times[order], self.names, self.units, values, self.frame_times[frames],
+                      self.body_pos[frames], self.body_quat[frames], self.wrap_pos[frames], wall, meta)
+
+    def joined(self, history: Record | None, record: Record) -> Record:
+        """``record`` behind the run's earlier part ``history`` (a resumed run), kept to this
+        run's budget; ``record`` itself without one."""
+        return _joined(history, record, self.keep_all, self.frames_all) if history is not None else record
 
 
 def initial_motion(scene: Scene, data: mujoco.MjData) -> bool:

@@ -27,6 +27,8 @@
         <config key="poisson" value="0.3"/>
         <config key="restitution" value="0.5"/>
         <config key="friction" value="0.5"/>
+        <config key="wall_restitution" value="0.5"/>
+        <config key="wall_friction" value="0.5"/>
         <config key="fill" value="0.002 -0.023 0.002 0.1 0.023 0.04"/>
       </instance>
     </plugin>
@@ -40,19 +42,11 @@
     <numeric name="vibro.drive.angle_deg" data="30"/>
     <numeric name="vibro.drive.tilt_deg" data="0"/>
 
+    <!-- the bed (count, radii, materials) is the engine instance's config above, read by vibro
+         and by MuJoCo's own tools alike; here what only vibro does with it: pour, feed, measure -->
     <text name="vibro.load.plugin" data="bulk_load"/>
-    <numeric name="vibro.load.count" data="1000"/>
-    <numeric name="vibro.load.radius_m" data="0.002"/>
-    <numeric name="vibro.load.radius_spread" data="0.1"/>
-    <numeric name="vibro.load.density_kg_m3" data="2500"/>
-    <numeric name="vibro.load.friction" data="0.5"/>
-    <numeric name="vibro.load.wall_friction" data="0.5"/>
-    <numeric name="vibro.load.restitution" data="0.5"/>
-    <numeric name="vibro.load.wall_restitution" data="0.5"/>
     <numeric name="vibro.load.fill_length_m" data="0.1"/>
     <text name="vibro.load.engine" data="dem"/>
-    <numeric name="vibro.load.youngs_modulus_pa" data="1e7"/>
-    <numeric name="vibro.load.poisson_ratio" data="0.3"/>
     <text name="vibro.load.feed" data="recirculate"/>
 
     <text name="vibro.machine.exciter" data="drive"/>

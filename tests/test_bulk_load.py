@@ -46,7 +46,7 @@ def test_recirculated_particles_land_on_the_bed_not_in_it():
     sim.run(0.5)
     load_model = scene.force("load")
     assert load_model.reentered > 0
-    x, _, _ = load_model._relative(sim.data)
+    x, _, _ = load_model.relative(sim.data)
     gaps = np.linalg.norm(x[:, None] - x[None], axis=-1) - (load_model.top[:, None] + load_model.top[None])
     np.fill_diagonal(gaps, np.inf)
     assert gaps.min() > -0.05 * load_model.top.min()  # no deep overlap anywhere (soft contacts: a little)

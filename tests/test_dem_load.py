@@ -67,7 +67,7 @@ def test_batch_feed_parks_what_leaves_out_of_the_engine():
     assert np.all(model.dem.flag[parked] == 0)                # out of the engine: no contacts, no motion
     # mass balance: the net mass through the section is the mass downstream of it (past it,
     # or gone) at the end less that at the start, within one particle (one on the section)
-    x, _, _ = model._relative(model.data)
+    x, _, _ = model.relative(model.data)
     after = parked | (x[:, 0] > model.section)
     before = np.asarray(model.snap_local[0]) > model.section
     assert record["load.passed_mass_kg"][-1] == pytest.approx(model.mass[after].sum() - model.mass[before].sum(),

@@ -49,6 +49,9 @@ class ForceModel:
     OBSERVES = False
     #: (name, unit) of each value returned by :meth:`sample`.
     SIGNALS: tuple[tuple[str, str], ...] = ()
+    #: Names of the parameters the command line set (``--set name.param=...``), as opposed to the
+    #: scene file or the defaults; the scene loader fills it before ``configure``.
+    assigned: frozenset[str] = frozenset()
 
     def __init__(self, name: str, params: dict, source: str = "<scene>"):
         self.name = name

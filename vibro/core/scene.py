@@ -184,6 +184,8 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
     exposure = params.resolve(spec, "exposure", EXPOSURE_PARAMS, str(path))
     forces = [cls(name, params.resolve(spec, name, cls.PARAMS, str(path)), str(path))
               for name, cls in classes.items()]
+    for force in forces:
+        force.assigned = frozenset(key.split(".", 1)[1] for key in applied if key.startswith(f"{force.name}."))
     if sim["timestep_s"] > 0:   # before the force models compile copies (the particle engine checks it)
         spec.option.timestep = sim["timestep_s"]
     for force in sorted(forces, key=lambda f: f.SETS_INITIAL_STATE):  # a bulk load sees the finished machine

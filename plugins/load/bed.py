@@ -1,0 +1,61 @@
+"""The protocol of a bulk load's bed: what the bulk load (parameters, pour, feeds, snapshots,
+summary) asks of the engine that moves its particles, and the settings both engines share.
+
+Two beds follow it: :class:`~vibro.plugins.load.mujoco_bed.MujocoBed` (MuJoCo's contacts) and
+:class:`~vibro.plugins.load.dem_bed.DemBed` (the native engine ``vibro.dem``). A bed is made with
+the bulk load it serves and reads the load's parameters and shared state from it.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import mujoco
+import numpy as np
+
+SETTLED_SPEED = 0.01      # [m/s] settling ends when no particle moves faster
+SETTLE_VERSION = 4        # part of the settled-bed cache key: raise it when the settling changes
+TOUCH_STEPS = 10          # a flight: a gap in contact longer than this many steps ...
+FLIGHT_RISE = 0.01        # ... in which the particle rose more than this many radii (a soft contact chatters)
+FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
+
+
+class Bed(Protocol):
+    """The particles of a bulk load in one contact engine."""
+
+    engine: str                 # "mujoco" or "dem", the summary's load_engine
+    positions: np.ndarray       # (n, 3) [m] world, a view into the engine's state
+    velocities: np.ndarray      # (n, 3) [m/s] world
+    mass: np.ndarray            # (n,) [kg]
+
+    def configure(self, spec: mujoco.MjSpec, bottom, timestep: float) -> str:
+        """Put the bed into the scene (the load's radii, length and width set); the settled
+        bed's cache key."""
+
+    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Views on the compiled model's state."""
+
+    def settle(self, data: mujoco.MjData) -> None:
+        """The poured bed dropped onto the still machine until it rests (cached), at rest."""
+
+    def start(self, x: np.ndarray) -> None:
+        """The probes start from the positions ``x`` (trough frame)."""
+
+    def apply(self, data: mujoco.MjData) -> None:
+        """One step's probes and feeds (between ``mj_step1`` and ``mj_step2``)."""
+
+    def observe(self, data: mujoco.MjData) -> tuple[float, ...]:
+        """The load's signals after the step: velocity, flight particle-steps, force on the
+        bottom, mass passed, re-entries."""
+
+    def park(self, i: int) -> None:
+        """Particle i out of the simulation."""
+
+    def enter(self, i: int, along: float) -> None:
+        """Particle i placed anew at ``along`` [m] along the trough: its contacts are new ones."""
+
+    def stop(self, i: int) -> None:
+        """Particle i at rest, turning included."""
+
+    def wraps(self) -> int:
+        """Re-entries the engine made itself (a periodic boundary)."""

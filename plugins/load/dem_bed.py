@@ -1,0 +1,254 @@
+"""A bulk load's bed on the native engine ``vibro.dem`` (:mod:`vibro.plugins.load.dem`,
+Hertz-Mindlin as LIGGGHTS, with Young's modulus and Poisson's ratio): one engine instance
+attached to the trough body, whose boxes, planes and meshes are its walls. The engine measures
+the probes itself every step; Python acts only when a particle is fed back, and at snapshots."""
+
+from __future__ import annotations
+
+import hashlib
+
+import mujoco
+import numpy as np
+
+from vibro.errors import SceneError
+from vibro.plugins.load import dem, grain_shapes
+from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS
+from vibro.plugins.load.trough_frame import bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
+
+PROBES = ("probe_velocity", "probe_outside", "probe_passed", "probe_flight", "probe_wraps")
+
+
+class DemBed:
+    """The particles in the native engine, for the bulk load ``load`` (its parameters, pour and feeds)."""
+
+    engine = "dem"
+
+    def __init__(self, load):
+        self.load = load
+
+    # -- scene -------------------------------------------------------------------------------
+    def configure(self, spec: mujoco.MjSpec, bottom, timestep: float) -> str:
+        """One vibro.dem instance on the trough body, configured from the physical values; the
+        poured positions and the radii go into its state at reset. Returns the cache key."""
+        load, p = self.load, self.load.p
+        where = f"{load.source}: {load.name!r}"
+        if p["shape"] not in ("sphere", "clump"):
+            raise SceneError(f"{where}: engine=dem takes shape=sphere or clump, not {p['shape']!r} "
+                             "(load.engine=mujoco for boxes and grains)")
+        dem.require_engine(where)
+        self._check_values(where)
+        body = trough_body_of(spec, bottom)
+        moving_parts = moving_wall_geoms(body)
+        if moving_parts:
+            raise SceneError(f"{where}: engine=dem sees the walls of one body only; {moving_parts[0]!r} moves on its "
+                             "own joint (an elastic or hinged bottom): use load.engine=mujoco")
+        load.radii = load.draw_radii()
+        shape, smallest = self._grain()
+        self._check_timestep(where, timestep, smallest)
+        origin, frame, load.length, load.width = bottom_frame(spec, bottom)
+        self.poured = np.vstack([origin + load.pour() @ frame.T, load.parking(load.n_fill, load.n)])
+        # the periodic feed on a trough that does not move: the engine's own periodic boundary
+        # along the trough (contacts across the seam, as LIGGGHTS's), no re-feeding in Python
+        self.periodic = p["feed"] == "periodic" and body.name != "world" and is_static(spec, body)
+        instance = self._instance(spec, body)
+        instance.config = {**instance.config, **self._config(bottom.name, shape)}
+        if self.periodic:
+            instance.config = dict(instance.config, periodic=" ".join(
+                repr(float(v)) for v in [*origin, *frame[:, 0], load.length]))
+        return hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/"
+                            f"{self.poured.tobytes().hex()}{load.radii.tobytes().hex()}".encode()).hexdigest()
+
+    def _check_values(self, where: str) -> None:
+        p = self.load.p
+        for key in ("restitution", "wall_restitution"):
+            if p[key] > 1.0:
+                raise SceneError(f"{where}: {key}={p[key]:g} must be <= 1")
+        for key in ("poisson_ratio", "wall_poisson_ratio"):
+            if p[key] >= 0.5:
+                raise SceneError(f"{where}: {key}={p[key]:g} must be below 0.5")
+        if p["radius_spread"] >= 1.0:
+            raise SceneError(f"{where}: radius_spread={p['radius_spread']:g} must be below 1")
+
+    def _grain(self) -> tuple[dict, float]:
+        """The engine's shape config (empty for spheres) and its smallest sphere per unit radius."""
+        p = self.load.p
+        if p["shape"] != "clump":
+            return {}, 1.0
+        # two spheres along x of the union's volume of a sphere of radius r
+        sphere, offset = grain_shapes.clump(1.0, p["aspect"])
+        rng = np.random.default_rng(int(p["seed"]) + 104729)       # as the MuJoCo clumps' orientations
+        self.initial_quats = np.array([grain_shapes.random_quat(rng) for _ in range(self.load.n)])
+        return dem.clump_config([[-offset, 0, 0, sphere], [offset, 0, 0, sphere]]), sphere
+
+    def _materials(self) -> tuple[float, float, float, float]:
+        """Young's modulus and Poisson's ratio of the particles and of the walls (0: the particles')."""
+        p = self.load.p
+        youngs, poisson = p["youngs_modulus_pa"], p["poisson_ratio"]
+        return youngs, poisson, p["wall_youngs_modulus_pa"] or youngs, p["wall_poisson_ratio"] or poisson
+
+    def _check_timestep(self, where: str, timestep: float, smallest: float) -> None:
+        p = self.load.p
+        youngs, poisson, wall_youngs, wall_poisson = self._materials()
+        r_min = p["radius_m"] * (1.0 - p["radius_spread"]) * smallest   # the smallest sphere the seed can give
+        longest = min(dem.longest_timestep(r_min, p["density_kg_m3"], youngs, poisson, p["impact_speed_m_s"]),
+                      dem.longest_timestep(r_min, p["density_kg_m3"], wall_youngs, wall_poisson, p["impact_speed_m_s"]))
+        if timestep > longest:
+            raise SceneError(
+                f"{where}: engine=dem with youngs_modulus_pa={youngs:g}, radius_m={p['radius_m']:g} (smallest "
+                f"{r_min:.4g} m) needs a time step <= {longest:.4g} s, not {timestep:g} s (half the Rayleigh time, "
+                f"and {dem.STEPS_PER_IMPACT} steps in an impact at impact_speed_m_s={p['impact_speed_m_s']:g}): "
+                "set sim.timestep_s")
+
+    def _instance(self, spec: mujoco.MjSpec, body):
+        """The engine instance on the trough body: the scene's own (``<plugin instance=.../>``), or a new one."""
+        spec.activate_plugin(dem.PLUGIN)
+        instance = declared_engine(spec, body)     # a scene may declare it the MuJoCo way
+        if instance is None:
+            instance = spec.add_plugin(name=f"{self.load.name}/engine", plugin_name=dem.PLUGIN, active=True)
+            body.plugin.name = instance.name
+            body.plugin.active = True
+        return instance
+
+    def _config(self, bottom: str, shape: dict) -> dict[str, str]:
+        """The engine's config from the load's physical values, and its probes."""
+        load, p = self.load, self.load.p
+        youngs, poisson, wall_youngs, wall_poisson = self._materials()
+        return {
+            "count": str(load.n), "radius": repr(p["radius_m"]), "radius_spread": repr(p["radius_spread"]),
+            "density": repr(p["density_kg_m3"]), "youngs_modulus": repr(youngs), "poisson": repr(poisson),
+            "restitution": repr(p["restitution"]), "friction": repr(p["friction"]),
+            "rolling_friction": repr(p["rolling_friction"]), "wall_youngs_modulus": repr(wall_youngs),
+            "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
+            "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
+            "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"],
+            "limit_force": p["limit_force"], "threads": str(int(p["threads"])),
+            # the probes, computed by the engine: the bottom, the section, a flight
+            "probe_geom": bottom,
+            "probe": f"{load.length - p['section_m']!r} {FELL_OFF!r} {TOUCH_STEPS} {FLIGHT_RISE!r} "
+                     f"{1 if p['feed'] == 'periodic' else 0}",
+            **shape,
+        }
+
+    # -- run ---------------------------------------------------------------------------------
+    def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        load = self.load
+        self.model = model
+        self.dem = dem.engine(model, data, dem.instance_of(model, int(model.geom_bodyid[load.bottom])))
+        self.positions, self.velocities = self.dem.pos, self.dem.vel
+        self.mass = self.dem.mass_factor * load.radii**3 * load.p["density_kg_m3"]
+        self.bottom_walls = np.flatnonzero(self.dem.walls == load.bottom)
+
+    def settle(self, data: mujoco.MjData) -> None:
+        """The poured positions and radii written into the engine's state, dropped with the machine
+        held at its initial pose and no frame acceleration until it rests (cached on disk, as the
+        MuJoCo bed); the run then starts from the settled bed at rest."""
+        model, bed, load = self.model, self.dem, self.load
+        path = cache_dir() / f"settled-dem-{load.cache_key}-{model.opt.timestep:.3e}-{load.p['settle_s']:g}.npz"
+        drive = bed.header[0:8].copy()                # the frame acceleration another model set
+        full = mujoco.mjtState.mjSTATE_INTEGRATION
+        keep = np.empty(mujoco.mj_stateSize(model, full))
+        mujoco.mj_getState(model, data, keep, full)
+        saved = None
+        if path.is_file():
+            saved = np.load(path)
+            if saved["pos"].shape != bed.pos.shape:
+                saved = None
+        if saved is None:
+            saved = self._settled(data)
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                np.savez(path, **saved)
+            except OSError:
+                pass  # no cache is no error
+        mujoco.mj_resetData(model, data)
+        mujoco.mj_setState(model, data, keep, full)
+        bed.radius[:] = load.radii
+        bed.pos[:], bed.quat[:] = saved["pos"], saved["quat"]
+        bed.vel[:] = bed.omega[:] = 0.0
+        bed.flag[:] = self._start_flags()             # active, no contact history; the inflow parked
+        bed.header[0:8] = drive
+        mujoco.mj_forward(model, data)
+
+    def _settled(self, data: mujoco.MjData) -> dict[str, np.ndarray]:
+        """Step the poured bed with the machine held at rest every step (a jolt would throw it)."""
+        model, bed = self.model, self.dem
+        bed.radius[:] = self.load.radii
+        bed.pos[:] = self.poured
+        bed.quat[:] = getattr(self, "initial_quats", [1.0, 0.0, 0.0, 0.0])
+        bed.vel[:] = bed.omega[:] = 0.0
+        bed.flag[:] = self._start_flags()
+        bed.header[0:8] = 0.0
+        machine = data.qpos.copy()
+        data.qvel[:] = 0.0
+        steps = int(self.load.p["settle_s"] / model.opt.timestep)
+        check = max(1, int(0.01 / model.opt.timestep))
+        for i in range(steps):
+            mujoco.mj_step(model, data)
+            data.qpos[:] = machine
+            data.qvel[:] = 0.0
+            if (i + 1) % check == 0 and (i + 1) * model.opt.timestep > 0.1 and np.abs(bed.vel).max() < SETTLED_SPEED:
+                break
+        return {"pos": bed.pos.copy(), "quat": bed.quat.copy()}
+
+    def _start_flags(self) -> np.ndarray:
+        """The engine's flags at the start: the bed active (no contact history), the inflow parked."""
+        return np.where(np.arange(self.load.n) < self.load.n_fill, 3.0, 0.0)
+
+    def start(self, x: np.ndarray) -> None:
+        """The engine's probes start from the positions ``x`` (trough frame)."""
+        bed = self.dem
+        bed.along[:], bed.touch_height[:] = x[:, 0], x[:, 2]
+        bed.travel[:] = bed.last_touch[:] = bed.rise[:] = 0.0
+        for field in PROBES:
+            bed.header[dem.HEADER_FIELDS[field]] = 0.0
+
+    def apply(self, data: mujoco.MjData) -> None:
+        """Feed back what the engine found outside, bring in the inflow, take a snapshot when due."""
+        load, bed = self.load, self.dem
+        if bed.value("probe_outside") > 0:
+            x, _, frame = load.relative(data)
+            out = ~load.parked & load.outside(x)
+            if out.any():
+                load.reenter(np.flatnonzero(out), x, frame, data)
+        if load.released < load.n - load.n_fill:
+            load.inflow(data)
+        load.velocity = float(bed.value("probe_velocity"))
+        if load.steps % load.snapshot_every == 0:
+            x, v, _ = load.relative(data)
+            load.snapshot(data, x, v, x[:, 0] + load.offset + bed.travel)
+        load.steps += 1
+
+    def observe(self, data: mujoco.MjData) -> tuple[float, ...]:
+        bed, load = self.dem, self.load
+        if len(self.bottom_walls):
+            normal = float(bed.wall_normal[self.bottom_walls].sum())
+        else:  # a frame-only bottom box (a mesh trough): the load's force along the bottom's normal
+            normal = -float(bed.value("wall_force") @ data.geom_xmat[load.bottom].reshape(3, 3)[:, 2])
+        return (load.velocity, float(bed.value("probe_flight")), normal, float(bed.value("probe_passed")),
+                float(load.reentered + bed.value("probe_wraps")))
+
+    # -- what the feeds do to a particle ------------------------------------------------------
+    def park(self, i: int) -> None:
+        self.dem.flag[i] = 0.0                  # out of the engine
+
+    def enter(self, i: int, along: float) -> None:
+        self.dem.flag[i] = 3.0                  # its contacts are new ones
+        self.dem.along[i] = along               # no crossing of the section for the engine
+
+    def stop(self, i: int) -> None:
+        self.dem.vel[i] = self.dem.omega[i] = 0.0
+
+    def wraps(self) -> int:
+        return int(self.dem.value("probe_wraps"))
+
+
+def declared_engine(spec: mujoco.MjSpec, body):
+    """The vibro.dem instance the scene attached to ``body`` (``<plugin instance=.../>``), or None.
+    Its config keys the bulk load does not set (skin, max_contacts, color, fill) stay."""
+    name = body.plugin.name
+    if not name:
+        return None
+    for instance in spec.plugins:
+        if instance.name == name and instance.plugin_name == dem.PLUGIN:
+            return instance
+    return None

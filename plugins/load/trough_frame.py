@@ -1,0 +1,53 @@
+"""The trough a bulk load lies in, read from the scene: the body that carries the bottom, its
+frame (x along the bottom from the inlet end, z normal to its top face), its moving parts."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from vibro.errors import SceneError
+
+
+def moving_wall_geoms(body) -> list[str]:
+    """Names of the colliding geoms of the bodies that move on ``body`` (tiles, hinged plates)."""
+    return [g.name for child in body.bodies for g in child.find_all(mujoco.mjtObj.mjOBJ_GEOM)
+            if g.contype or g.conaffinity]
+
+
+def is_static(spec: mujoco.MjSpec, body) -> bool:
+    """True when no joint moves ``body`` (nor a body it hangs from)."""
+    while body is not None and body.name != "world" and body != spec.worldbody:
+        if body.joints:
+            return False
+        body = body.parent
+    return True
+
+
+def trough_body_of(spec: mujoco.MjSpec, geom) -> mujoco.MjsBody:
+    for body in [spec.worldbody, *spec.bodies]:
+        if any(g.name == geom.name for g in body.geoms):
+            return body
+    raise SceneError(f"no body holds geom {geom.name!r}")
+
+
+def bottom_frame(spec: mujoco.MjSpec, bottom) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """World origin (inlet end of the top face) and axes of the trough frame at the initial pose,
+    and the bottom's length and width, from a compiled copy of the scene."""
+    model = spec.copy().compile()
+    data = mujoco.MjData(model)
+    if model.nkey:
+        mujoco.mj_resetDataKeyframe(model, data, 0)
+    mujoco.mj_kinematics(model, data)
+    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, bottom.name)
+    axes = data.geom_xmat[gid].reshape(3, 3).copy()
+    sx, sy, sz = model.geom_size[gid]
+    origin = data.geom_xpos[gid] + axes @ np.array([-sx, 0.0, sz])
+    return origin, axes, 2.0 * float(sx), 2.0 * float(sy)
+
+
+def cache_dir() -> Path:
+    return Path(os.environ.get("VIBRO_CACHE", Path.home() / ".cache" / "vibro"))

@@ -46,7 +46,7 @@ def test_random_set_assignments():
         assignment = f"{rng.choice(names)}={rng.choice(VALUES + [repr(rng.uniform(-1e3, 1e3))])}"
         if rng.random() < 0.1:
             assignment = assignment.replace("=", rng.choice(["", "==", " = "]), 1)
-        outcomes[_ends_well(lambda: load(FEEDER, [assignment]))] += 1
+        outcomes[_ends_well(lambda a=assignment: load(FEEDER, [a]))] += 1
     assert outcomes["scene"] > 50 and outcomes["error"] > 300, outcomes   # both paths were taken
 
 
@@ -77,10 +77,10 @@ def test_random_mutations_of_a_scene(tmp_path):
     outcomes = {"scene": 0, "error": 0}
     (tmp_path / "mjcf").symlink_to(ROOT / "mjcf")   # the scene's includes, ../mjcf/*.xml
     (tmp_path / "scenes").mkdir()
-    for k in range(800):
+    for _ in range(800):
         scene = tmp_path / "scenes" / "scene.xml"
         scene.write_text(_mutate(text, rng))
-        outcomes[_ends_well(lambda: load(scene))] += 1
+        outcomes[_ends_well(lambda path=scene: load(path))] += 1
     assert outcomes["scene"] > 20 and outcomes["error"] > 300, outcomes
 
 

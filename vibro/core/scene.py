@@ -120,7 +120,7 @@ def declared(spec: mujoco.MjSpec, path: Path) -> dict[str, type[ForceModel]]:
 
 
 def _check_namespaces(spec: mujoco.MjSpec, path: Path, classes: dict) -> None:
-    for full, (kind, value) in params.scene_entries(spec).items():
+    for full, (kind, _value) in params.scene_entries(spec).items():
         owner = full[len(params.PREFIX):].split(".")[0]
         if owner not in classes and owner not in BUILTIN:
             raise SceneError(

@@ -29,7 +29,7 @@ DOCS = ROOT / "docs"
 UNIT = re.compile(r"\[[^\[\]]+\]")
 #: a legend names where its reference comes from: a seed document, a bench file or peer, or vibro's own module
 SOURCE = re.compile(r"seed 00\d|bench/|vibro\.(references|analysis)")
-IMAGE = re.compile(r"!\[[^\]]*\]\(figures/([^)\s]+\.png)\)")
+IMAGE = re.compile(r"!\[[^\]]*\]\((?:\.\./)?figures/([^)\s]+\.png)\)")   # docs/x.md or docs/validation/x.md
 
 
 @pytest.fixture(scope="module")
@@ -109,21 +109,23 @@ def test_every_legend_names_a_reference_with_its_source_and_vibro(drawn):
 
 
 def test_the_report_embeds_every_figure_and_docs_figures_holds_only_those():
-    report = (DOCS / "validation.md").read_text()
+    pages = sorted((DOCS / "validation").glob("*.md"))
+    report = "\n".join(p.read_text() for p in pages)
     referenced = set()
-    for md in DOCS.glob("*.md"):
+    for md in DOCS.rglob("*.md"):
         referenced |= set(IMAGE.findall(md.read_text()))
     on_disk = {p.name for p in (DOCS / "figures").glob("*.png")}        # docs/figures/scenes/ is not ours
-    assert {f"{name}.png" for name in figures.FIGURES} <= set(IMAGE.findall(report))
+    assert {f"{name}.png" for name in figures.FIGURES} <= set(IMAGE.findall(report))   # every figure on a page
     assert referenced - on_disk == set(), "referenced but not in docs/figures"
     assert on_disk - referenced == set(), "in docs/figures but referenced from no page of docs/"
-    for md in DOCS.glob("*.md"):
+    for md in DOCS.rglob("*.md"):
         lines = md.read_text().splitlines()
         for i, line in enumerate(lines):   # every embedded figure has its italic caption on the next line
             if IMAGE.search(line):
                 caption = lines[i + 1].strip()
                 assert caption.startswith("*") and caption.endswith("*") and len(caption) > 40, f"{md.name}: {line}"
-    assert "python bench/figures.py" in "\n".join(report.splitlines()[:30])
+    index = (DOCS / "validation" / "README.md").read_text()
+    assert "python bench/figlib/figures.py" in "\n".join(index.splitlines()[:30])
 
 
 def _run(*args: str) -> subprocess.CompletedProcess:

@@ -3,7 +3,7 @@
   seed 000 Part III §7 (plugin electromagnet: U1 = 380 V amplitude through the diode, r1 = 0.45 ohm,
   r_dr = 0.1 ohm, 218 turns on 2 x 120 cm^2, delta = 4 mm: L01 = 0.0896 H). The printed voltage
   gives a peak F1 of 7.8 kN; --set magnet.voltage_v=146 gives the section's 2290 N. The flux then
-  follows the voltage and hardly the gap: no parametric drive (docs/validation.md).
+  follows the voltage and hardly the gap: no parametric drive (docs/validation/half_kilowatt_machine.md).
 -->
 <mujoco model="amplitude_control_f2_voltage">
   <include file="../mjcf/feeder_25_50_machine.xml"/>

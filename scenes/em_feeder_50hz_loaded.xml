@@ -3,7 +3,7 @@
   400 spheres r = 5 mm +-10 % (2500 kg/m^3, 0.53 kg in all), mu = 0.5, e = 0.3, poured
   over the first 200 mm of the 800 x 200 mm trough and recirculated (what leaves the
   discharge end re-enters at the inlet). The load acts back on the trough through its
-  contacts, so its mass detunes the machine (docs/validation.md, "Loaded feeder").
+  contacts, so its mass detunes the machine (docs/validation/loaded_machines.md).
   Engine: the native one (Hertz-Mindlin, E = 1e7 Pa, nu = 0.3) at 0.1 ms steps, under half
   the Rayleigh time; MuJoCo's contacts with --set load.engine=mujoco --set sim.timestep_s=0.0002
   (the settings of the "Loaded feeder" tables).

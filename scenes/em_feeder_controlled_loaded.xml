@@ -11,7 +11,7 @@
     vibro run scenes/em_feeder_controlled_loaded.xml --set controller.enabled=0  # fixed mains
 
   The scene's 2 s show the controller lock on the bed. This sparse bed's transport does not
-  settle (docs/validation.md); bench/controller.py compares the two on a deeper one (2500 + 1000
+  settle (docs/validation/feeder_controller.md); bench/checks/controller.py compares the two on a deeper one (2500 + 1000
   spheres, 14 s: transport velocity and mass flow before and after the load grows).
 -->
 <mujoco model="em_feeder_controlled_loaded">

@@ -9,8 +9,8 @@
   The rotors start at 24.9 Hz (the unloaded machine's steady speed) so that the run skips
   the 13 s run-up; the suspension's transient has died out after about 2 s, and the settled
   bed reaches its transport velocity (about 260 mm/s) after about 5 s. The load acts
-  back on the body through its contacts. Study: docs/validation.md, "Material on the
-  inertial conveyor" (bench/conveyor_transport.py).
+  back on the body through its contacts. Study: docs/validation/conveyor_material.md
+  (bench/seeds/conveyor_transport.py).
 -->
 <mujoco model="inertial_conveyor_loaded">
   <include file="../mjcf/inertial_conveyor.xml"/>

@@ -7,7 +7,7 @@
 
   Time step 1/13500 s: 270 steps a 50 Hz period, 48 % of the Rayleigh time of the smallest
   sphere, where the bed's transport velocity is converged and agrees with LIGGGHTS
-  (docs/validation.md, "The native particle engine").
+  (docs/validation/liggghts.md).
 
   vibro pours and settles the bed and measures it (bulk_load); opened in any MuJoCo tool
   (`python -m mujoco.viewer`), the engine starts from a lattice in the fill box and the bed

@@ -11,7 +11,7 @@
   Engine: MuJoCo's own contacts (load.engine=mujoco), the reference of the MuJoCo-contact bed;
   scenes/trough_dem.xml is the same study on the native engine.
 
-  Run settings (docs/validation.md, "A bed on the kinematic trough: convergence" and "Speed"):
+  Run settings (docs/validation/mujoco_contacts.md, "A bed on the kinematic trough: convergence", and docs/validation/speed.md):
   binary collisions of 1 ms (load.contact_time_s) resolved in 4 steps of 0.25 ms, where the
   transport velocity is converged in the step for sliding and hopping beds; Euler integration
   (nothing in the scene needs implicit damping); midphase off (the trough is one body with

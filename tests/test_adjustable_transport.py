@@ -49,7 +49,7 @@ def test_rectilinear_sliding_transport_against_the_material_point_theory():
     # Reference: the material-point theory (vibro.references.point_theory, mu = 0.5, e = 0.1) on the bottom's
     # measured motion under the block, alpha = 0 at 120 V (throw number 0.48, sliding): within
     # 20 % (ours +18 %; +6 % at 100 V: in sliding MuJoCo's soft contact lets the block creep
-    # while it should stick, docs/validation.md "The bed against LIGGGHTS").
+    # while it should stick, docs/validation/mujoco_contacts.md).
     summary = run("axis.angle_deg=0", "magnet.voltage_v=120")["load"]
     amplitude, angle = summary["bed_point_amplitude_mm"] * 1e-3, math.radians(summary["bed_point_vibration_angle_deg"])
     theory = point_theory.simulate_point(amplitude, 50.0, angle, 0.0, 0.5, e=0.1)

@@ -35,7 +35,7 @@ def controlled():
 def test_controller_tracks_the_working_mode_before_and_after_the_load_step(controlled):
     # Reference: vibro modes of the machine as loaded (the issue: the tracked frequency within
     # 1 % of the loaded working mode), and the unloaded working mode 52.0 Hz of the scene's
-    # design (docs/validation.md, vibro validate's feeder_tuning row). Tolerance 1 %.
+    # design (docs/validation/validate.md, vibro validate's feeder_tuning row). Tolerance 1 %.
     summary, _, _ = controlled
     c = summary["controller"]
     assert c["mode"] == "locked" and c["phase_held"]

@@ -96,7 +96,7 @@ def test_oblique_impact_in_gross_sliding(e):
     # w' = 5/2 mu J/(m r); rigid-body theory gives J/m = (1 + e) vn. Tolerance 1 %.
     # With e < 1 the normal force of LIGGGHTS's law turns slightly tensile at the end of the
     # contact (no cut-off, its default) and the Coulomb limit takes |Fn|: there J/m is the
-    # measured integral of |Fn| (7 % above (1 + e) vn at e = 0.5, docs/validation.md).
+    # measured integral of |Fn| (7 % above (1 + e) vn at e = 0.5, docs/validation/dem_engine.md).
     mu, vn, vt = 0.3, 0.2, 0.5
     normal, tangential, spin, impulse = oblique(mu, e, vn, vt)
     assert normal == pytest.approx(e * vn, rel=0.01)

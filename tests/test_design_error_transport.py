@@ -48,7 +48,7 @@ def test_the_block_slides_as_the_material_point_theory_says():
     # e = 0.1) on the bottom's measured motion under the block (amplitude and angle of its first
     # harmonic). At 170 V the throw number is 0.59 (sliding, no flight): within 15 % (the diode's
     # second force harmonic in the trough's motion and MuJoCo's soft contact; at Gamma 0.8 the
-    # block is 32 % faster, at 1.8 70 %, docs/validation.md).
+    # block is 32 % faster, at 1.8 70 %, docs/validation/design_errors.md).
     summary = run("magnet.voltage_v=170")["load"]
     amplitude, angle = summary["bed_point_amplitude_mm"] * 1e-3, math.radians(summary["bed_point_vibration_angle_deg"])
     theory = point_theory.simulate_point(amplitude, 50.0, angle, 0.0, 0.5, e=0.1)

@@ -69,7 +69,7 @@ def test_bottom_on_the_moving_frame_follows_modal_theory(frequency_hz):
     # mode 50.6 Hz, zeta 0.02) from time stepping (the kinematic drive's inertial force on the
     # tiles) at dt = 0.05 ms within 3 % (seen +0.8 %; +3.3 % at the scene's 0.2 ms, first order
     # in dt). In resonance (50 Hz) the lightly damped mode magnifies that error: +16 % at 0.2 ms,
-    # +8.7 % at 0.05 ms, +4.5 % at 0.025 ms (docs/validation.md); not asserted here.
+    # +8.7 % at 0.05 ms, +4.5 % at 0.025 ms (docs/validation/elastic_bottoms.md); not asserted here.
     s = scene(f"drive.frequency_hz={frequency_hz}", "sim.timestep_s=0.00005")
     model = s.model
     sim = Simulation(s, frame_rate_hz=0)

@@ -49,7 +49,7 @@ def test_feeder_50hz_is_tuned_near_50hz(feeder_path):
 
 
 def test_feeder_50hz_nominal_run(feeder_path):
-    # Regression of the shipped design (rtol 2 %, values of docs/validation.md) and the
+    # Regression of the shipped design (rtol 2 %, values of docs/validation/feeder_50hz.md) and the
     # physical expectations: response at the supply frequency, steady, no impacts,
     # displacement lagging the force by less than 90 deg (tuned above 50 Hz).
     summary, _ = run_file(feeder_path, 2.0)

@@ -47,7 +47,7 @@ def test_no_flight_below_and_flight_above_lift_off():
 
 def test_a_free_sphere_is_not_a_material_point():
     # A free sphere on a plate vibrating in the sliding regime rolls: friction spins it
-    # instead of only dragging it, and the point theory does not describe it (docs/validation.md
+    # instead of only dragging it, and the point theory does not describe it (docs/validation/point_theory.md
     # gives the numbers). Reference: the block, which follows the theory; the difference
     # must be well outside that test's 10 %.
     block = single_particle(0.8)["transport_velocity_mm_s"]

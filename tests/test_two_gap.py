@@ -63,7 +63,7 @@ def test_switched_on_at_47_hz_it_falls_into_one_sided_forced_motion(phase_deg):
 
 def test_switched_on_at_45_hz_the_mode_still_forms():
     # Reference S1: the mode is reached from rest up to about 46 Hz. Ours: up to 45-46.5 Hz
-    # depending on the switch-on phase and the voltage (docs/validation.md); at 45 Hz, phase 0,
+    # depending on the switch-on phase and the voltage (docs/validation/two_gap_exciter.md); at 45 Hz, phase 0,
     # it forms. Tolerance: ratio within 0.01 of 1/2.
     summary, _ = run_file(SCENE, 6.0, ["magnet.frequency_hz=45"])
     assert summary["frequency_ratio"] == pytest.approx(HALF, abs=0.01)
@@ -169,7 +169,7 @@ def test_parallel_reading_vibrates_at_half_the_pulse_frequency_inside_its_band(s
 def test_parallel_reading_without_the_diode_forms_no_half_frequency_mode():
     # Reference: seed 000 Fig. III.4b reports the half-frequency regime without the diode; the
     # `parallel` reading stays at a few micrometres at 46 Hz, where with the diode it gives the
-    # 7.7 mm mode (docs/validation.md). Tolerance: below 0.01 mm.
+    # 7.7 mm mode (docs/validation/two_gap_exciter.md). Tolerance: below 0.01 mm.
     summary, _ = run_file(SCENE, 6.0, [SEED_VOLTAGE, "magnet.model=parallel", "magnet.frequency_hz=46",
                                        "magnet.supply=ac"])
     assert summary["double_amplitude_mm"] < 0.01

@@ -1,4 +1,4 @@
-"""Every validation case of docs/validation.md within its tolerance (references in vibro/validation.py)."""
+"""Every validation case of docs/validation/validate.md within its tolerance (references in vibro/validation.py)."""
 
 from __future__ import annotations
 

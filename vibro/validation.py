@@ -1,7 +1,7 @@
 """Validation cases: vibro's numbers beside a reference nobody here wrote.
 
 Each case returns rows ``{check, quantity, ours, reference, tolerance, source, ok}``;
-``vibro validate`` prints them as the table of docs/validation.md and the tests assert
+``vibro validate`` prints them as the table of docs/validation/validate.md and the tests assert
 ``ok`` on every row. A tolerance is relative unless its text says otherwise.
 """
 

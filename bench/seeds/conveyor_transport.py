@@ -37,7 +37,7 @@ from vibro.experiments.run import simulate  # noqa: E402
 from vibro.core.versions import versions  # noqa: E402
 
 SCENE = ROOT / "scenes" / "inertial_conveyor_loaded.xml"
-# the load on MuJoCo's contacts at 0.4 ms, as in the tables of docs/validation.md (the scene runs
+# the load on MuJoCo's contacts at 0.4 ms, as in the tables of docs/validation/conveyor_material.md (the scene runs
 # the native engine; bench/dem_machines.py compares the two)
 MUJOCO_CONTACTS = ["load.engine=mujoco", "sim.timestep_s=0.0004"]
 CONFIGS = {"lab": None, "through_com": (30.0, 0.0, 0.151, 0.0)}   # (gamma, nu, xi10, eta10)

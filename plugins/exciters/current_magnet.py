@@ -3,7 +3,7 @@
 Part III writes the pull as F1 = L01 delta i1^2 / (2 (delta - x)^2) with L1 = L01 / (1 - x / delta)
 and gives the machine's "maximum tractive force" F1 rather than a consistent winding (the printed
 U1 = 380 V, r1 = 0.45 ohm, L01 = 0.09 H drive the flux, not the current, and give 3.4 times that
-force: docs/validation.md). This reading takes the current as given, a rectified sine whose peak
+force: docs/validation/half_kilowatt_machine.md). This reading takes the current as given, a rectified sine whose peak
 makes the pull at rest (x = 0) equal ``peak_force_n``:
 
     i1(t) = I max(sin w t, 0) (halfwave), I |sin w t| (fullwave), I sin w t (ac);

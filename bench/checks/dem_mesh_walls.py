@@ -8,8 +8,8 @@ three box geoms or one open shell mesh of six triangles with the same inner face
 than the period. The lattice of the fill is stirred by random velocities and settles for 0.4 s;
 three seeds of those; the transport velocity is the mean velocity of all
 spheres along the trough over the last 0.5 s of 1 s of drive, in whole periods. The box trough is
-the reference: it agrees with LIGGGHTS on this case (docs/validation.md, "The bed against
-LIGGGHTS"); the mesh trough should agree with it within the seeds' spread.
+the reference: it agrees with LIGGGHTS on this case (docs/validation/liggghts.md,
+"vibro.dem against LIGGGHTS"); the mesh trough should agree with it within the seeds' spread.
 
     python bench/dem_mesh_walls.py [--seeds 1 2 3] [--seconds 1.0]
 

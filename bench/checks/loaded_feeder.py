@@ -6,7 +6,7 @@ amplitude along the exciter axis, the response frequency and the transport figur
 Beside each: the natural frequency of the working mode with the load's mass lumped rigidly
 onto the trough (``vibro modes`` of the machine with that mass added), and the amplitude of
 the machine carrying that rigid mass instead of particles (the lumped load of seed 000). The load is on MuJoCo's contacts (load.engine=mujoco at 0.2 ms),
-as in the tables of docs/validation.md; bench/dem_machines.py compares the native engine.
+as in the tables of docs/validation/loaded_machines.md; bench/dem_machines.py compares the native engine.
 
     python bench/loaded_feeder.py [--seconds 1.5] [--counts 0 200 400 800]
 
@@ -34,7 +34,7 @@ from vibro.core.versions import versions  # noqa: E402
 LOADED = ROOT / "scenes" / "em_feeder_50hz_loaded.xml"
 BARE = ROOT / "scenes" / "em_feeder_50hz.xml"
 SETTINGS = ["sim.timestep_s=0.0002"]  # the step of MuJoCo's contacts, for the bare machine too
-MUJOCO_CONTACTS = ["load.engine=mujoco"] + SETTINGS  # the tables of docs/validation.md
+MUJOCO_CONTACTS = ["load.engine=mujoco"] + SETTINGS  # the tables of docs/validation/loaded_machines.md
 AXIS = np.array([np.cos(np.radians(20.0)), 0.0, np.sin(np.radians(20.0))])
 
 

@@ -2,7 +2,7 @@
 
 mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz. Columns: the theory (vibro.references.point_theory,
 plastic impact), MuJoCo's cube (cannot roll; e = 0.1), a sphere with rolling resistance
-(mu_r = 1: cannot roll) and a free sphere. The table of docs/validation.md, "Material point".
+(mu_r = 1: cannot roll) and a free sphere. The table of docs/validation/point_theory.md.
 
     python bench/point_comparison.py   # writes bench/results/point_comparison.json
 """

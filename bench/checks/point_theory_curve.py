@@ -1,5 +1,5 @@
 """The material-point theory's transport velocity against the throw number, on a fine grid:
-the reference curve under the particles and beds of docs/validation.md ("Bulk material").
+the reference curve under the particles and beds of docs/validation/ (point_theory.md, liggghts.md).
 
 vibro.references.point_theory.simulate_point (Blekhman; Goncharevich, seed 000 ref. [1]:
 event-driven, piecewise exact, no MuJoCo) at mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz,

@@ -8,7 +8,7 @@ doubled step would leave the contact's time constant under two steps, which vibr
 3 and 6 steps per collision (a step of 1/3000 s and its half);
 the collision time halved and doubled at 4 steps per collision; the last half and the last
 quarter of the run; two more pour seeds. These are the vibro numbers of
-docs/validation.md, "Bulk transport".
+docs/validation/mujoco_contacts.md, "A bed on the kinematic trough: convergence".
 
     python bench/transport_convergence.py [--seconds 1.0] [--cases hopping sliding]
                                           [--out bench/results/transport_convergence.json]

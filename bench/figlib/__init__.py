@@ -1,4 +1,4 @@
-"""The figures of docs/validation.md, drawn from the benchmarks' results in bench/results
+"""The figures of docs/validation/, drawn from the benchmarks' results in bench/results
 (nothing is simulated here). ``python bench/figures.py`` is the command; FIGURES maps each
 figure's name (its PNG's file name) to the function that draws it."""
 

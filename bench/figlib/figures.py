@@ -1,4 +1,4 @@
-"""Every figure of docs/validation.md from the benchmarks' results in bench/results, without
+"""Every figure of docs/validation/ from the benchmarks' results in bench/results, without
 simulating anything.
 
     python bench/figures.py [--out docs/figures] [--only NAME ...] [--results bench/results] [--list]

@@ -15,7 +15,7 @@ with the transverse motion) tuned by the transverse and torsional joint stiffnes
   pull has no 25 Hz harmonic: a 25 Hz parasitic vibration could only arise parametrically.
   (Seed 000's own 25/50 machine, scenes/em_feeder_25_50.xml, does not enter its subharmonic
   mode in this model: it settles after 7 s at the forced 50 Hz, 0.46 mm, throw number 0.79,
-  docs/validation.md; so the subharmonic study is made on this 50 Hz machine.)
+  docs/validation/design_errors.md; so the subharmonic study is made on this 50 Hz machine.)
 
 Errors phi0 (the force turned about the vertical) 0 to 0.15 rad and e_y (sideways eccentricity)
 0 to 15 mm, tuned and detuned. Each row gives the trough's parasitic motion at 25, 50 and

@@ -10,7 +10,7 @@ previous one's state). The reference is the first-order harmonic balance of
 
 a cubic in A^2 solved at every 0.01 Hz: one real amplitude outside the band, three inside it
 (the middle one unstable). The mass, stiffness, damping, k3 and F are read from the compiled
-scene, not restated here. The figures of docs/validation.md ("Nonlinear frequency responses")
+scene, not restated here. The figures of docs/validation/nonlinear_responses.md
 come from bench/results/duffing_sweep.json (bench/figures.py draws them).
 
     python bench/duffing_sweep.py [--step 0.1]

@@ -5,7 +5,7 @@ mu = 0.5, e = 0.5, a trough 50 mm wide and 0.1 m long per 1000 particles (the sa
 every N; closed by end walls here, periodic in LIGGGHTS), moved at 50 Hz, beta = 30 deg,
 throw number 2 (hopping), in the trough's frame (the drive as an inertial field, as the peer's
 deck does). Both codes run at 48 % of the Rayleigh time of the smallest sphere, LIGGGHTS's
-largest converged step (docs/validation.md, "The bed against LIGGGHTS").
+largest converged step (docs/validation/liggghts.md).
 
 Each N runs in its own process (its peak memory is its own): pour on a lattice, settle 0.2 s
 undriven (not timed), then `seconds` of driven bed in one mj_step(nstep) call, timed. LIGGGHTS

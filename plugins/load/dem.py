@@ -254,7 +254,7 @@ def hertz_time(radius: float, density: float, youngs: float, poisson: float, spe
 
 
 #: The largest step as a share of the Rayleigh time (LIGGGHTS converges at 48 % on the
-#: vibrating bed: docs/validation.md) and the fewest steps per Hertz wall impact at the largest
+#: vibrating bed: docs/validation/liggghts.md) and the fewest steps per Hertz wall impact at the largest
 #: speed (a binary impact resolved in 10 steps gives e 1.5 % high, in 20 steps 0.3 %).
 RAYLEIGH_SHARE = 0.5
 STEPS_PER_IMPACT = 5

@@ -11,14 +11,13 @@ import numpy as np
 import pytest
 
 from vibro.core.scene import load
+from vibro.experiments.flat_grain import engine_scene, flat_drop, grain_on_trough, point_on_trough
 from vibro.experiments.run import simulate
 from vibro.plugins.load import dem
-from vibro.references import point_theory
 
 from conftest import ROOT
 
 SPHERE = 4.0 / 3.0 * math.pi
-BETA, MU, F = math.radians(30.0), 0.5, 50.0
 #: a flat grain: four overlapping spheres in a square (it cannot roll, and lies on four points)
 TABLET = np.array([[sx * 0.5, sy * 0.5, 0.0, 0.6] for sx in (-1, 1) for sy in (-1, 1)])
 #: a flat grain of 7 spheres: one at the centre, six on a ring of radius r
@@ -35,20 +34,6 @@ def test_union_of_spheres_has_the_closed_form_mass_and_inertia():
     volume, _, inertia = dem.union_properties(np.array([[-2.0, 0.0, 0.0, 1.0], [2.0, 0.0, 0.0, 1.0]]))
     assert volume == pytest.approx(2 * SPHERE, rel=0.005)
     assert np.diag(inertia) == pytest.approx([0.8 * SPHERE, 2 * (0.4 + 4) * SPHERE, 2 * (0.4 + 4) * SPHERE], rel=0.005)
-
-
-def engine_scene(members: np.ndarray, count: int = 1, timestep: float = 2e-5, gravity: str = "0 0 -9.81",
-                 walls: str = '<geom type="plane" size="1 1 1"/>', **config):
-    shape = dem.clump_config(members)
-    values = {"count": count, "radius": 0.005, "density": 2500, "youngs_modulus": 1e7, "poisson": 0.3,
-              "restitution": 0.1, "wall_restitution": 0.1, "friction": MU, "wall_friction": MU, **shape, **config}
-    entries = "".join(f'<config key="{k}" value="{v}"/>' for k, v in values.items())
-    model = mujoco.MjModel.from_xml_string(f"""<mujoco><option timestep="{timestep}" integrator="Euler"
-        gravity="{gravity}"/><extension><plugin plugin="vibro.dem"><instance name="grains">{entries}</instance>
-        </plugin></extension><worldbody><body name="trough"><plugin instance="grains"/>{walls}</body></worldbody>
-        </mujoco>""")
-    data = mujoco.MjData(model)
-    return model, data, dem.engine(model, data), np.array([float(v) for v in shape["clump"].split()]).reshape(-1, 4)
 
 
 def test_a_tumbling_dumbbell_keeps_its_angular_momentum_and_energy():
@@ -75,52 +60,6 @@ def test_a_tumbling_dumbbell_keeps_its_angular_momentum_and_energy():
     assert np.abs(bed.quat[0] - start).max() > 0.5                     # it turned a lot
     assert np.linalg.norm(later_momentum - momentum) < 1e-3 * np.linalg.norm(momentum)
     assert later_energy == pytest.approx(energy, rel=1e-3)
-
-
-def grain_on_trough(members: np.ndarray, gamma: float, e: float = 0.1, youngs: float = 1e9,
-                    timestep: float = 3e-6, **config) -> tuple[float, list[float]]:
-    """One grain on the kinematic trough (mu 0.5, beta 30 deg, 50 Hz, throw number gamma, contact
-    restitution e), settled 0.3 s, 10 periods of run-in, 30 timed: its mean velocity along the
-    trough [m/s] and its tilt (the angle of its axis from the vertical) once a period [deg].
-    ``config``: more engine config (rotation, tangential_cap)."""
-    model, data, bed, spheres = engine_scene(members, timestep=timestep, youngs_modulus=youngs, restitution=e,
-                                             wall_restitution=e, **config)
-    bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min())]
-    bed.flag[:] = 3.0
-    mujoco.mj_step(model, data, nstep=round(0.3 / timestep))         # settle 0.3 s
-    amplitude = point_theory.amplitude_for_throw_number(gamma, F, BETA)
-    omega = 2 * math.pi * F
-    bed.frame_acceleration(amplitude=amplitude * omega**2 * np.array([math.cos(BETA), 0, math.sin(BETA)]),
-                           omega=omega, phase=-omega * data.time)
-    per_period = round(1 / F / model.opt.timestep)
-    mujoco.mj_step(model, data, nstep=10 * per_period)
-    x0, t0, tilts = bed.pos[0, 0], data.time, []
-    for _ in range(30):
-        mujoco.mj_step(model, data, nstep=per_period)
-        q = bed.quat[0]
-        tilts.append(math.degrees(2 * math.asin(min(1.0, math.hypot(q[1], q[2])))))
-    return (bed.pos[0, 0] - x0) / (data.time - t0), tilts
-
-
-def point_on_trough(gamma: float, e: float) -> float:
-    """The material-point theory's velocity on the same trough, with restitution e and the Coulomb
-    impulse at landing (vibro.references.point_theory.simulate_point) [m/s]."""
-    amplitude = point_theory.amplitude_for_throw_number(gamma, F, BETA)
-    return point_theory.simulate_point(amplitude, F, BETA, 0.0, MU, e=e).mean_velocity
-
-
-def flat_drop(members: np.ndarray, e: float, youngs: float = 1e9, timestep: float = 3e-7,
-              speed: float = 0.3, duration: float = 2e-3, **config) -> float:
-    """The restitution of a grain that meets a plane flat at ``speed`` (no gravity, from 10 um
-    above it): its speed after ``duration`` (past the impact, which lasts about 0.3 ms here)
-    over its impact speed. ``config``: more engine config (limit_force)."""
-    model, data, bed, spheres = engine_scene(members, timestep=timestep, gravity="0 0 0", youngs_modulus=youngs,
-                                             restitution=e, wall_restitution=e, **config)
-    bed.pos[0] = [0.0, 0.0, -0.005 * float((spheres[:, 2] - spheres[:, 3]).min()) + 1e-5]
-    bed.vel[0] = [0.0, 0.0, -speed]
-    mujoco.mj_step(model, data, nstep=round(duration / timestep))
-    assert bed.value("contacts") == 0 or abs(bed.vel[0, 2]) < 1e-3 * speed, "the grain is still in its impact"
-    return float(bed.vel[0, 2]) / speed
 
 
 @pytest.mark.parametrize("members, e", [(TABLET, 0.5), (TABLET, 0.3), (HEXAGON, 0.5)])

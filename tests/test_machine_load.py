@@ -1,22 +1,20 @@
-"""What the bed does to the machine (bench/dem_machines.py): the load's force on the trough on
-both engines, and the bed's apparent mass from that force and the trough's motion."""
+"""What the bed does to the machine (vibro.analysis.apparent_mass, bench/checks/dem_machines.py): the
+load's force on the trough on both engines, and the bed's apparent mass from that force and the
+trough's motion."""
 
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import pytest
 
+from vibro.analysis import apparent_mass
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 
 from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "bench"))
-import dem_machines  # noqa: E402
 
 KINEMATIC = ROOT / "scenes" / "trough_kinematic.xml"
 STILL = ["drive.amplitude_m=0", "load.count=60", "load.fill_length_m=0.05", "trough.length_m=0.08",
@@ -37,7 +35,7 @@ def test_a_bed_at_rest_presses_on_the_trough_with_its_weight(engine):
     sim = Simulation(scene, frame_rate_hz=0)
     model_load = bulk_load(scene)
     forces = []
-    sim.run(0.05, watch=(1, lambda d: forces.append(dem_machines.force_on_trough(model_load, d))))
+    sim.run(0.05, watch=(1, lambda d: forces.append(apparent_mass.force_on_trough(model_load, d))))
     force = np.mean(forces[-100:], axis=0)
     weight = model_load.total_mass * 9.81
     assert force[2] == pytest.approx(-weight, rel=0.01)
@@ -56,7 +54,7 @@ def test_a_glued_bed_has_an_apparent_mass_of_one(lag):
     accel = -w**2 * amplitude * np.sin(w * (t - lag))[:, None] * drive
     force = -mass * (accel - np.array([0.0, 0.0, -9.81]))
     samples = np.column_stack([t, point, force])
-    out = dem_machines.apparent_mass(samples, lag, frequency, mass)
+    out = apparent_mass.apparent_mass(samples, lag, frequency, mass)
     assert out["drive"][0] == pytest.approx(1.0, abs=1e-9)
     assert out["drive"][1] == pytest.approx(0.0, abs=1e-9)
     assert np.allclose(out["drive_direction"], drive, atol=1e-9)
@@ -73,8 +71,8 @@ def test_the_feeder_model_gives_the_shift_of_an_added_mass():
                "apparent_mass": {"load_mass_kg": 1.0, "frequency_hz": 50.0, "exciter_force_harmonic_n": 10.0}}
         return {"mujoco": [dict(run, apparent_mass_drive_re=0.0)], "dem": [run]}
 
-    out = dem_machines.machine_model("feeder", rows(0.5))
-    m1, m2, f0 = dem_machines.FEEDER_TROUGH_KG, dem_machines.FEEDER_REACTIVE_KG, dem_machines.FEEDER_MODE_HZ
+    out = apparent_mass.machine_model("feeder", rows(0.5))
+    m1, m2, f0 = apparent_mass.FEEDER_TROUGH_KG, apparent_mass.FEEDER_REACTIVE_KG, apparent_mass.FEEDER_MODE_HZ
     expected = f0 * (math.sqrt((1 / (m1 + 0.5) + 1 / m2) / (1 / m1 + 1 / m2)) - 1)
     assert out["resonance_shift_hz"]["dem"] == pytest.approx(expected, rel=1e-12)
     assert out["resonance_shift_hz"]["mujoco"] == 0.0
@@ -120,12 +118,11 @@ def free_flight(engine: str, dt: float, field) -> tuple[np.ndarray, np.ndarray]:
 def test_a_bed_in_free_flight_has_no_apparent_mass_on_the_kinematic_trough(engine, dt):
     # reference: a bed that touches nothing takes no force from the trough: apparent mass 0 + 0i
     # (closed form). Both engines step the velocity first (v_n+1 = v_n + a(t_n) dt), so the
-    # velocity after a step is the step's middle's: taken so (bench/load_reaction.py), the
+    # velocity after a step is the step's middle's: taken so (bench/peers/load_reaction.py), the
     # apparent mass is 0 to (w dt)^2 (1e-3); stamped at the step's end, its damping part comes
     # out w dt/2 too small (5 %)
-    import load_reaction
-
-    w, amplitude = 2 * math.pi * load_reaction.FREQUENCY, 4e-4
+    frequency = 50.0
+    w, amplitude = 2 * math.pi * frequency, 4e-4
     drive = np.array([math.cos(0.5), 0.0, math.sin(0.5)])
 
     def field(t):   # the trough moves s = A sin(w t) d: the inertial field -s'' = A w^2 sin(w t) d
@@ -135,7 +132,7 @@ def test_a_bed_in_free_flight_has_no_apparent_mass_on_the_kinematic_trough(engin
 
     t, v = free_flight(engine, dt, field)
     s = amplitude * np.sin(w * t)
-    stepped = load_reaction.reduce(t, v, s, dt, drive, velocity_lag=dt / 2)
+    stepped = apparent_mass.bed_reaction(t, v, s, dt, drive, frequency, velocity_lag=dt / 2)
     assert stepped["drive"] == pytest.approx([0.0, 0.0], abs=1e-3)
-    stamped = load_reaction.reduce(t, v, s, dt, drive)
+    stamped = apparent_mass.bed_reaction(t, v, s, dt, drive, frequency)
     assert stamped["drive"][1] == pytest.approx(w * dt / 2, rel=0.05)   # less damping than there is

@@ -5,19 +5,15 @@ resonance's jump and hysteresis from the hardening spring, swept with continuati
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
 from vibro.core.modes import natural_modes
 from vibro.core.scene import load
+from vibro.experiments.rectified_resonances import SCENE, oscillator
 from vibro.experiments.sweep import Curve, sweep
-
-sys.path.insert(0, str(ROOT))
-from bench.rectified_resonances import (SCENE, halfwave_coefficients, harmonic_balance_band,  # noqa: E402
-                                        linear_p2p, oscillator)
+from vibro.references.rectified_drive import halfwave_coefficients, harmonic_balance_band, linear_p2p
 
 STEP = 0.5                                   # Hz, as the bench and the docs
 LINEAR = ("hardening.stiffness_n_m3=0",)     # the same oscillator with a linear spring
@@ -66,7 +62,7 @@ def test_scene_f0_and_resistive_pull(f0_hz):
 
 def test_halfwave_fourier_coefficients():
     # Reference: numpy FFT of F0 sin^2 on the positive half period, 0 elsewhere (the analytic
-    # series of bench/rectified_resonances.py: 1/4, 4/(3 pi), 1/4, 4/(15 pi), 0, 4/(105 pi)).
+    # series of vibro.references.rectified_drive: 1/4, 4/(3 pi), 1/4, 4/(15 pi), 0, 4/(105 pi)).
     # Tolerance: 1e-9 (4096 samples of a smooth pulse).
     theta = np.linspace(0.0, 2 * math.pi, 4096, endpoint=False)
     fft = np.fft.rfft(np.where(theta < math.pi, np.sin(theta) ** 2, 0.0)) / 4096 * 2
@@ -100,7 +96,7 @@ def test_no_resonance_at_f0_over_4(curves):
 
 def test_peak_heights_against_fourier_times_receptance(curves, f0_hz):
     # Reference: linear superposition of the analytic Fourier series of the pull times the
-    # linear receptance, peak to peak (bench/rectified_resonances.linear_p2p): the n = 2 and
+    # linear receptance, peak to peak (vibro.references.rectified_drive.linear_p2p): the n = 2 and
     # n = 3 peaks relative to the n = 1 peak. Tolerance: 20 % (the pull's shape departs from
     # sin^2 by omega L0 / r and by the gap's change, (delta / (delta - x))^2, eq. III.28).
     osc = oscillator()
@@ -112,7 +108,7 @@ def test_peak_heights_against_fourier_times_receptance(curves, f0_hz):
 
 def test_main_resonance_jumps_and_hysteresis(curves):
     # Reference: harmonic balance of eq. II.104 with the pull's fundamental F1 = 4/(3 pi) F0 =
-    # 11.6 N (bench/rectified_resonances.harmonic_balance_band: 54.55-56.74 Hz). The up sweep
+    # 11.6 N (vibro.references.rectified_drive.harmonic_balance_band: 54.55-56.74 Hz). The up sweep
     # follows the upper branch and drops near the upper edge, the down sweep jumps up near the
     # lower edge (seed 000 Fig. II.29, II.31). Tolerance: one sweep step (0.5 Hz) for each jump;
     # between the two jumps (at least two points) the up curve is more than twice the down curve.

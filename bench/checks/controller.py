@@ -15,7 +15,7 @@
    (5-8 s) and after (11-14 s), controlled, on fixed mains, and on fixed mains at a constant load
    (how much the bed's transport drifts by itself).
 
-    python bench/controller.py [--skip-bed]
+    python -m bench run controller [--skip-bed]
 
 Writes bench/results/controller.json (about 5 minutes; --skip-bed: 15 s).
 """
@@ -23,21 +23,12 @@ Writes bench/results/controller.json (about 5 minutes; --skip-bed: 15 s).
 from __future__ import annotations
 
 import argparse
-import sys
-import time
 from pathlib import Path
 
-import numpy as np
-
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
-
-import report  # noqa: E402
-
-from vibro.experiments import control  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.experiments import control
+from vibro.experiments.run import simulate
 
 LUMPED = ROOT / "scenes" / "em_feeder_controlled.xml"
 BED = ROOT / "scenes" / "em_feeder_controlled_loaded.xml"
@@ -150,18 +141,14 @@ def bed() -> dict:
     return out
 
 
+@case(results=("controller.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 5 minutes)")
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "controller.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/controller.json)")
     args = parser.parse_args(argv)
-    start = time.perf_counter()
     figures = {"load_step": load_step(), "gap_limit": gap_limit(), "stability": stability()}
     if not args.skip_bed:
         figures["bed"] = bed()
-    report.write(args.out, figures, start)
+    write_results("controller", figures, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -5,16 +5,16 @@ and the inertial conveyor of seed 001 carrying 1000 (scenes/inertial_conveyor_lo
 r = 7 mm, 10 s), each with ``load.engine=mujoco`` (the scene's settings) and ``load.engine=dem``
 (E = 1e7 Pa, nu = 0.3, the same e and mu; a step under half the Rayleigh time), the latter with
 its own Coulomb cap and with LIGGGHTS's (``load.tangential_cap=spring``, the law of the peer's
-runs: bench/load_reaction.py measures what the feeder's bed does on the kinematic trough on all
+runs: bench/peers/load_reaction.py measures what the feeder's bed does on the kinematic trough on all
 of them and on LIGGGHTS), three pour seeds each. Figures: the machine's response (trough double amplitude and response frequency, coil
 current; the conveyor's work-direction amplitude and rotor speed) and the load's (transport
 velocity, per section, normal force on the bottom against the load's weight), and what the load
 does to the machine: the bed's apparent mass along the drive (from the load's force on the
-trough and the trough's motion) and, on a linear model of each machine, the resonance shift and
+trough and the trough's motion, vibro.analysis.apparent_mass) and, on a linear model of each machine, the resonance shift and
 the amplitude that it gives. The engines agree where the difference of their seed means is
 within the seeds' spread.
 
-    python bench/dem_machines.py [--machines feeder conveyor] [--seeds 1 2 3]
+    python -m bench run dem_machines [--machines feeder conveyor] [--seeds 1 2 3]
 
 Writes bench/results/dem_machines.json (about 11 minutes; the runs one after another).
 """
@@ -23,20 +23,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.core.scene import load  # noqa: E402
-from vibro.core.machine import bulk_load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.analysis.apparent_mass import apparent_mass, first_harmonic, force_on_trough, machine_model
+from vibro.core.machine import bulk_load
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
 
 # the scenes run on the native engine; MuJoCo's contacts at the settings of their own tables
 # (the scenes' comments): 0.2 ms on the feeder, 0.4 ms on the conveyor
@@ -52,47 +49,6 @@ DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"
 # the engines compared: MuJoCo's contacts, vibro.dem, and vibro.dem with LIGGGHTS's Coulomb cap
 # (its tangential spring within mu |Fn|, the dashpot on top), the law of the peer's runs
 ENGINES = {"mujoco": [], "dem": DEM, "dem_liggghts_cap": DEM + ["load.tangential_cap=spring"]}
-
-
-# the machines without their load (the validation table, scenes' comments): the feeder's working
-# mode (`vibro modes scenes/em_feeder_50hz.xml`) and masses; the conveyor's moving mass (trough
-# and both vibrators, `vibro info scenes/inertial_conveyor_loaded.xml`)
-FEEDER_MODE_HZ, FEEDER_MODE_ZETA, FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG = 52.0172, 0.034, 15.0, 35.0
-CONVEYOR_MOVING_KG = 50.92 + 2 * 4.0
-
-
-def force_on_trough(load_model, data) -> np.ndarray:
-    """The load's force on the trough now, world axes [N]: the engine's reaction on its walls, or
-    minus the constraint forces on the particles (their contacts with each other cancel)."""
-    if load_model.engine == "dem":
-        return np.array(load_model.dem.value("wall_force"), dtype=float)
-    v0 = int(load_model.vadr[0])
-    return -data.qfrc_constraint[v0:v0 + 6 * load_model.n].reshape(-1, 6)[:, :3].sum(axis=0)
-
-
-def first_harmonic(t: np.ndarray, x: np.ndarray, frequency: float) -> np.ndarray:
-    """Complex amplitudes X of x(t) ~ Re(X e^(i w t)) + const (least squares, per column)."""
-    w = 2 * np.pi * frequency
-    basis = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
-    coef = np.linalg.lstsq(basis, x, rcond=None)[0]
-    return coef[0] - 1j * coef[1]
-
-
-def apparent_mass(samples: np.ndarray, lag: float, frequency: float, mass: float) -> dict:
-    """The bed's apparent mass on the machine (bench/load_reaction.py: 1 for a bed glued to the
-    trough, its real part the mass the machine carries, its imaginary part the damping), from the
-    first harmonics of the load's force on the trough F1 and of the trough's motion X1 at the bed:
-    M_app = F1 . d / (M w^2 X1 . d), along the drive d (the trough's main direction of motion).
-    ``lag``: how much earlier the force samples are than the motion's (MuJoCo's constraint force
-    read after mj_step1 is that of the step before)."""
-    t, point, force = samples[:, 0], samples[:, 1:4], samples[:, 4:7]
-    x1 = first_harmonic(t, point, frequency)
-    f1 = first_harmonic(t - lag, force, frequency)
-    u, _, _ = np.linalg.svd(np.column_stack([x1.real, x1.imag]))
-    drive = u[:, 0] * np.sign(u[:, 0] @ np.ones(3))
-    m_app = complex(f1 @ drive) / (mass * (2 * np.pi * frequency) ** 2 * complex(x1 @ drive))
-    return {"drive": [m_app.real, m_app.imag], "drive_direction": drive.tolist(),
-            "drive_double_amplitude_mm": 2e3 * abs(complex(x1 @ drive))}
 
 
 def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, object, dict]:
@@ -167,65 +123,14 @@ def compare(rows: dict) -> dict:
     return out
 
 
-def machine_model(machine: str, rows: dict) -> dict:
-    """What each engine's bed does to the machine, from its apparent mass M_app along the drive
-    (seed means) on a linear model of the machine without the load:
-    - the feeder, two masses (trough m1, reactive mass m2) on the spring of its working mode:
-      the trough's amplitude X1 = F / (K (m1 + Ma + m2) / m2 - w^2 (m1 + Ma)), Ma = M_app M,
-      K = k + i w c from the mode's 52.0 Hz and zeta 0.034 (`vibro modes`); the resonance
-      shift from Re(Ma): f = f0 sqrt((1/(m1 + Re Ma) + 1/m2) / (1/m1 + 1/m2));
-    - the conveyor, a free body (its isolators' modes are near 3 Hz, the drive near 25 Hz):
-      X = F / (w^2 (m + Ma)).
-    Returns each engine's resonance shift (feeder) and the amplitude of each native engine over
-    MuJoCo's contacts that the model predicts (the feeder's times the ratio of the magnet's pulls, which
-    follow the gap), beside the measured ones (the summary's peak-to-peak, and the drive
-    frequency's harmonic at the bed)."""
-    means = {engine: np.mean([complex(r["apparent_mass_drive_re"], r["apparent_mass_drive_im"])
-                              * r["apparent_mass"]["load_mass_kg"] for r in runs])
-             for engine, runs in rows.items()}
-    w = 2 * np.pi * rows["mujoco"][0]["apparent_mass"]["frequency_hz"]
-    out = {"added_mass_kg": {e: [m.real, m.imag] for e, m in means.items()}}
-    if machine == "feeder":
-        m1, m2 = FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG
-        mu = m1 * m2 / (m1 + m2)
-        k = (2 * np.pi * FEEDER_MODE_HZ) ** 2 * mu
-        stiffness = k + 1j * w * 2 * FEEDER_MODE_ZETA * np.sqrt(k * mu)
-
-        def amplitude(ma):
-            return 1 / abs(stiffness * (m1 + ma + m2) / m2 - w**2 * (m1 + ma))
-
-        out["resonance_shift_hz"] = {e: FEEDER_MODE_HZ * (np.sqrt((1 / (m1 + m.real) + 1 / m2) / (1 / m1 + 1 / m2)) - 1)
-                                     for e, m in means.items()}
-        # the magnet's pull is not a given force: it follows the gap (the bed's own share of the
-        # difference, through the pull's first harmonic in each run)
-        pull = {e: np.mean([r["apparent_mass"]["exciter_force_harmonic_n"] for r in runs]) for e, runs in rows.items()}
-        out["exciter_force_over_mujoco"] = {e: pull[e] / pull["mujoco"] for e in rows if e != "mujoco"}
-        measured = "trough_double_amplitude_mm"
-    else:
-        def amplitude(ma):
-            return 1 / abs(CONVEYOR_MOVING_KG + ma)
-
-        measured = "work_direction_double_amplitude_mm"
-
-    def over_mujoco(key: str, engine: str) -> float:
-        return np.mean([r[key] for r in rows[engine]]) / np.mean([r[key] for r in rows["mujoco"]])
-
-    native = [e for e in rows if e != "mujoco"]
-    out["amplitude_over_mujoco_model"] = {e: amplitude(means[e]) / amplitude(means["mujoco"])
-                                          * out.get("exciter_force_over_mujoco", {}).get(e, 1.0) for e in native}
-    out["amplitude_over_mujoco_measured"] = {e: over_mujoco(measured, e) for e in native}
-    out["harmonic_amplitude_over_mujoco_measured"] = {e: over_mujoco("harmonic_double_amplitude_mm", e)
-                                                      for e in native}
-    return out
-
-
+@case(results=("dem_machines.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--machines", nargs="+", default=list(MACHINES), choices=list(MACHINES))
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_machines.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/dem_machines.json)")
     args = parser.parse_args(argv)
-    out = {"versions": versions(), "machines": {}}
+    out = {"machines": {}}
     for machine in args.machines:
         path, seconds, settings = MACHINES[machine]
         rows = {engine: [] for engine in ENGINES}
@@ -243,10 +148,5 @@ def main(argv: list[str] | None = None) -> int:
                       flush=True)
         out["machines"][machine] = {"scene": str(path.relative_to(ROOT)), "seconds": seconds, "runs": rows,
                                     "comparison": compare(rows), "model": machine_model(machine, rows)}
-    Path(args.out).write_text(json.dumps(out, indent=1))
-    print(f"wrote {args.out}")
+    write_results("dem_machines", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -11,7 +11,7 @@ spheres along the trough over the last 0.5 s of 1 s of drive, in whole periods. 
 the reference: it agrees with LIGGGHTS on this case (docs/validation/liggghts.md,
 "vibro.dem against LIGGGHTS"); the mesh trough should agree with it within the seeds' spread.
 
-    python bench/dem_mesh_walls.py [--seeds 1 2 3] [--seconds 1.0]
+    python -m bench run dem_mesh_walls [--seeds 1 2 3] [--seconds 1.0]
 
 Writes bench/results/dem_mesh_walls.json.
 """
@@ -21,18 +21,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "bench"))
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
-
-from dem_speed import (BETA_DEG, DENSITY, FREQUENCY, FRICTION, POISSON, RADIUS, RESTITUTION,  # noqa: E402
-                       SPREAD, WIDTH, YOUNGS, timestep)
+from bench.peers.bed import (BETA_DEG, DENSITY, FREQUENCY, FRICTION, POISSON, RADIUS, RESTITUTION, SPREAD, WIDTH,
+                             YOUNGS, timestep)
+from bench.suite import case, write_results
 
 LENGTH, DEPTH, MARGIN, WALL = 0.1, 0.06, 0.02, 0.005
 CASES = {"sliding": 0.8, "hopping": 2.0}
@@ -96,13 +91,13 @@ def run(kind: str, gamma: float, seed: int, seconds: float) -> dict:
             "wall_s": wall, "inside": bool(np.all(np.abs(bed.pos[:, 1]) < WIDTH / 2) and np.all(bed.pos[:, 2] > 0))}
 
 
+@case(results=("dem_mesh_walls.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     parser.add_argument("--seconds", type=float, default=1.0)
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_mesh_walls.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/dem_mesh_walls.json)")
     args = parser.parse_args(argv)
-    from vibro.core.versions import versions
 
     runs = []
     for case, gamma in CASES.items():
@@ -121,12 +116,7 @@ def main(argv: list[str] | None = None) -> int:
                          for kind, v in means.items()}
         summary[case]["mesh_over_boxes"] = summary[case]["mesh"]["mean_mm_s"] / summary[case]["boxes"]["mean_mm_s"]
         summary[case]["wall_time_mesh_over_boxes"] = walls["mesh"] / walls["boxes"]
-    out = {"versions": versions(), "seconds": args.seconds, "timestep_s": timestep(), "runs": runs, "summary": summary}
-    Path(args.out).write_text(json.dumps(out, indent=1))
     print(json.dumps(summary, indent=1))
-    print(f"wrote {args.out}")
+    write_results("dem_mesh_walls", {"seconds": args.seconds, "timestep_s": timestep(), "runs": runs,
+                                     "summary": summary}, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

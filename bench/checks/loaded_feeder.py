@@ -6,9 +6,9 @@ amplitude along the exciter axis, the response frequency and the transport figur
 Beside each: the natural frequency of the working mode with the load's mass lumped rigidly
 onto the trough (``vibro modes`` of the machine with that mass added), and the amplitude of
 the machine carrying that rigid mass instead of particles (the lumped load of seed 000). The load is on MuJoCo's contacts (load.engine=mujoco at 0.2 ms),
-as in the tables of docs/validation/loaded_machines.md; bench/dem_machines.py compares the native engine.
+as in the tables of docs/validation/loaded_machines.md; bench/checks/dem_machines.py compares the native engine.
 
-    python bench/loaded_feeder.py [--seconds 1.5] [--counts 0 200 400 800]
+    python -m bench run loaded_feeder [--seconds 1.5] [--counts 0 200 400 800]
 
 Writes bench/results/loaded_feeder.json.
 """
@@ -17,19 +17,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
-from pathlib import Path
 
 import mujoco
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.core.modes import natural_modes  # noqa: E402
-from vibro.core.scene import from_spec, load, read_spec  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.modes import natural_modes
+from vibro.core.scene import from_spec, load, read_spec
+from vibro.experiments.run import simulate
 
 LOADED = ROOT / "scenes" / "em_feeder_50hz_loaded.xml"
 BARE = ROOT / "scenes" / "em_feeder_50hz.xml"
@@ -54,11 +49,12 @@ def working_mode_hz(spec: mujoco.MjSpec) -> float:
     return float(along[0].frequency_hz if along else np.nan)
 
 
+@case(results=("loaded_feeder.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.5)
     parser.add_argument("--counts", type=int, nargs="+", default=[0, 200, 400, 800])
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "loaded_feeder.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/loaded_feeder.json)")
     args = parser.parse_args(argv)
     rows = []
     for count in args.counts:
@@ -81,11 +77,5 @@ def main(argv: list[str] | None = None) -> int:
                                                              "airborne_fraction", "mass_flow_kg_h", "bed_height_mm")})
         rows.append(row)
         print(json.dumps(row), flush=True)
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps({"versions": versions(), "seconds": args.seconds, "rows": rows}, indent=2) + "\n")
-    print(f"wrote {args.out}")
+    write_results("loaded_feeder", {"seconds": args.seconds, "rows": rows}, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

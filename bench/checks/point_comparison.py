@@ -4,28 +4,26 @@ mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz. Columns: the theory (vibro.refere
 plastic impact), MuJoCo's cube (cannot roll; e = 0.1), a sphere with rolling resistance
 (mu_r = 1: cannot roll) and a free sphere. The table of docs/validation/point_theory.md.
 
-    python bench/point_comparison.py   # writes bench/results/point_comparison.json
+    python -m bench run point_comparison   # writes bench/results/point_comparison.json
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
-import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.references import point_theory  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.validation import single_particle  # noqa: E402
+from bench.suite import case, write_results
+from vibro.references import point_theory
+from vibro.validation import single_particle
 
 GAMMAS = (0.5, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0)
 BETA = math.radians(30.0)
 
 
-def main() -> int:
+@case(results=("point_comparison.json",))
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     rows = []
     for gamma in GAMMAS:
         amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, BETA)
@@ -39,11 +37,5 @@ def main() -> int:
                      "held_sphere_mm_s": held["transport_velocity_mm_s"], "free_sphere_mm_s": free["transport_velocity_mm_s"],
                      "free_sphere_airborne": free["airborne_fraction"]})
         print(json.dumps({k: round(v, 3) for k, v in rows[-1].items()}), flush=True)
-    out = ROOT / "bench" / "results" / "point_comparison.json"
-    out.write_text(json.dumps({"versions": versions(), "rows": rows}, indent=2) + "\n")
-    print(f"wrote {out}")
+    write_results("point_comparison", {"rows": rows})
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

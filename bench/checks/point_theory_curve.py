@@ -3,35 +3,30 @@ the reference curve under the particles and beds of docs/validation/ (point_theo
 
 vibro.references.point_theory.simulate_point (Blekhman; Goncharevich, seed 000 ref. [1]:
 event-driven, piecewise exact, no MuJoCo) at mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz,
-plastic impact (the setting of bench/point_comparison.py), Gamma = 0.2 to 3.2 in steps of 0.02.
+plastic impact (the setting of bench/checks/point_comparison.py), Gamma = 0.2 to 3.2 in steps of 0.02.
 
-    python bench/point_theory_curve.py
+    python -m bench run point_theory_curve
 
 Writes bench/results/point_theory_curve.json; about 2 s.
 """
 
 from __future__ import annotations
 
-import json
+import argparse
 import math
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from bench.suite import case, write_results
+from vibro.references import point_theory
 
-import vibro  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.references import point_theory  # noqa: E402
-
-OUT = ROOT / "bench" / "results" / "point_theory_curve.json"
 FREQUENCY_HZ, BETA, MU = 50.0, math.radians(30.0), 0.5
 
 
-def main() -> int:
+@case(results=("point_theory_curve.json",))
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     started = time.perf_counter()
     rows = []
     for gamma in np.round(np.arange(0.2, 3.2 + 1e-9, 0.02), 4):
@@ -39,14 +34,9 @@ def main() -> int:
         theory = point_theory.simulate_point(amplitude, FREQUENCY_HZ, BETA, 0.0, MU)
         rows.append({"gamma": float(gamma), "amplitude_mm": amplitude * 1e3,
                      "velocity_mm_s": theory.mean_velocity * 1e3, "flight_fraction": theory.flight_fraction})
-    result = {"versions": {**versions(), "vibro": vibro.__version__},
-              "settings": {"frequency_hz": FREQUENCY_HZ, "beta_deg": 30.0, "alpha_deg": 0.0, "mu": MU,
+    result = {"settings": {"frequency_hz": FREQUENCY_HZ, "beta_deg": 30.0, "alpha_deg": 0.0, "mu": MU,
                            "restitution": 0.0},
               "rows": rows, "wall_s": time.perf_counter() - started}
-    OUT.write_text(json.dumps(result, indent=1) + "\n")
-    print(f"wrote {OUT} ({len(rows)} points, {result['wall_s']:.1f} s)")
+    print(f"{len(rows)} points, {result['wall_s']:.1f} s")
+    write_results("point_theory_curve", result)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -3,7 +3,10 @@ and the key, the house style and the saving with the provenance in the PNG's met
 
 from __future__ import annotations
 
+import ast
 import csv
+import functools
+import inspect
 import json
 import math
 import textwrap
@@ -181,6 +184,27 @@ class Figure:
     name: str
     draw: Callable[[Context], "matplotlib.figure.Figure"]
     caption: str
+
+    @property
+    def reads(self) -> tuple[str, ...]:
+        """The results files the figure reads: the names its function passes to ``ctx.json`` and
+        ``ctx.csv``, read from its source (nothing is drawn; tests/test_figures.py checks that a
+        drawing opens these and no others)."""
+        return _reads(self.draw)
+
+
+@functools.cache
+def _reads(draw: Callable) -> tuple[str, ...]:
+    tree = ast.parse(textwrap.dedent(inspect.getsource(draw)))
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr in ("json", "csv") \
+                and isinstance(node.func.value, ast.Name) and node.func.value.id == "ctx":
+            if not (node.args and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
+                raise ValueError(f"figure function {draw.__name__}: ctx.{node.func.attr}() of a name that is not "
+                                 "written out (the suite reads the results files a figure reads from its source)")
+            found.append((node.lineno, node.col_offset, node.args[0].value))
+    return tuple(dict.fromkeys(name for *_, name in sorted(found)))
 
 
 FIGURES: dict[str, Figure] = {}

@@ -60,11 +60,7 @@ def duffing_sweep(ctx: Context):
         "reference (the half-wave pull's Fourier series times the receptance) and the harmonic-balance band of the "
         "main resonance (eq. II.104).")
 def rectified_resonances(ctx: Context):
-    import sys
-
-    from .core import ROOT
-    sys.path.insert(0, str(ROOT / "bench"))
-    from rectified_resonances import linear_p2p     # the analytic reference, no simulation
+    from vibro.references.rectified_drive import linear_p2p     # the analytic reference, no simulation
 
     meta = ctx.json("rectified_resonances.json")
     linear_meta = ctx.json("rectified_resonances_linear.json")

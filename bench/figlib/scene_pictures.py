@@ -1,18 +1,16 @@
 """A picture of every shipped scene for the README: an offscreen MuJoCo render of the state a
 run starts from (a bulk load's bed settled, from the settled-bed cache), from the default camera.
 
-    python bench/scene_pictures.py [--size 640x360] [--out docs/figures/scenes] [SCENE ...]
+    python -m bench run scene_pictures [--size 640x360] [--out docs/figures/scenes] [SCENE ...]
 
 About 1 minute with a warm bed cache (~/.cache/vibro); the first time, settling the beds adds a
 few minutes. Writes docs/figures/scenes/NAME.png and bench/results/scene_pictures.json (the
-scenes, the seconds each took, the versions).
+scenes, the seconds each took).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
 from pathlib import Path
 
@@ -20,12 +18,10 @@ from vibro.ui.headless import prefer_egl
 
 prefer_egl()   # before MuJoCo's import
 
+from bench.suite import ROOT, case, write_results  # noqa: E402
 from vibro import Simulation, load  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
 from vibro.ui.cli import version_line  # noqa: E402
 from vibro.ui.render import View, parse_size, save_png  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def picture(path: Path, out: Path, size: tuple[int, int]) -> float:
@@ -39,7 +35,8 @@ def picture(path: Path, out: Path, size: tuple[int, int]) -> float:
     return time.perf_counter() - start
 
 
-def main(argv=None) -> int:
+@case(results=("scene_pictures.json",), pictures=("docs/figures/scenes/*.png",))
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenes", nargs="*", help="scene files (default: every scenes/*.xml)")
     parser.add_argument("--size", default="640x360")
@@ -54,10 +51,5 @@ def main(argv=None) -> int:
         seconds[path.name] = round(picture(path, folder / f"{path.stem}.png", size), 2)
         print(f"{path.name}: {seconds[path.name]:.1f} s", flush=True)
     if not args.scenes:
-        report = {"versions": versions(), "size": list(size), "seconds": seconds}
-        (ROOT / "bench" / "results" / "scene_pictures.json").write_text(json.dumps(report, indent=2) + "\n")
+        write_results("scene_pictures", {"size": list(size), "seconds": seconds})
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -8,13 +8,13 @@ time of the smallest sphere (LIGGGHTS's largest converged one). vibro also at ha
 (its convergence), with both Coulomb caps (tangential_cap total / spring, the latter as
 LIGGGHTS), and with three pour seeds; LIGGGHTS with two seeds. Velocities are the mean along
 the trough of all particles relative to it over the last half of a 1 s run, whole periods,
-as bench/peers/liggghts_peer.py takes them.
+as bench/peers/liggghts_peer.py takes them (the runs of bench/peers/bed.py).
 
 Differences that remain: LIGGGHTS's trough is periodic along x; vibro's re-feeds a particle
 leaving the discharge end at the inlet with its height and velocity (load.feed=periodic, no
 end walls). LIGGGHTS draws radii from 5 bins, vibro uniformly.
 
-    python bench/dem_peer.py [--seconds 1.0] [--no-peer]
+    python -m bench run dem_peer [--seconds 1.0] [--no-peer]
 
 Writes bench/results/dem_peer.json.
 """
@@ -22,34 +22,24 @@ Writes bench/results/dem_peer.json.
 from __future__ import annotations
 
 import argparse
-import json
-import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "bench"))
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
-
-from transport_convergence import CASES, run  # noqa: E402
-from dem_speed import timestep  # noqa: E402
-
-DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
+from bench.peers import liggghts_peer
+from bench.peers.bed import CASES, DEM, run, timestep
+from bench.suite import case, write_results
 
 
+@case(results=("dem_peer.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--no-peer", action="store_true")
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_peer.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/dem_peer.json)")
     args = parser.parse_args(argv)
-    import liggghts_peer
-    from vibro.core.versions import versions
-
     step = timestep()
     variants = [("48 % t_R", {"timestep": step}), ("24 % t_R", {"timestep": step / 2}),
                 ("48 % t_R, LIGGGHTS's cap", {"timestep": step, "assignments": ["load.tangential_cap=spring"]}),
                 ("seed 2", {"timestep": step, "seed": 2}), ("seed 3", {"timestep": step, "seed": 3})]
-    out = {"versions": versions(), "timestep_s": step, "vibro": {}, "liggghts": {}}
+    out = {"timestep_s": step, "vibro": {}, "liggghts": {}}
     for case, gamma in CASES.items():
         for label, kwargs in variants:
             kwargs = dict(kwargs, assignments=DEM + kwargs.get("assignments", []))
@@ -66,10 +56,5 @@ def main(argv: list[str] | None = None) -> int:
                                           "wall_s", "sim_s_per_wall_s", "liggghts_version")}
                 print(f"LIGGGHTS {case:8} seed {seed}: {r['transport_velocity_mm_s']:7.2f} mm/s, "
                       f"dt {r['timestep_s']:.3e}", flush=True)
-    Path(args.out).write_text(json.dumps(out, indent=1))
-    print(f"wrote {args.out}")
+    write_results("dem_peer", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

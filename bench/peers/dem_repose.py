@@ -16,7 +16,7 @@ fitted to it over the rings between 20 % and 90 % of the plate's half-width. The
 the spheres on the plate is written with it (the heap is at rest). Each seed of the lattice's
 jitter runs in both codes, so the seeds' spread shows how far one heap is from another.
 
-    python bench/dem_repose.py [--rolling 0.1 0.2 0.3] [--seeds 1 2 ...] (1 to 16 by default) [--batches 100] [--no-peer]
+    python -m bench run dem_repose [--rolling 0.1 0.2 0.3] [--seeds 1 2 ...] (1 to 16 by default) [--batches 100] [--no-peer]
 
 Writes bench/results/dem_repose.json (about 75 minutes with the peer).
 """
@@ -34,8 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
+from bench.peers import liggghts_peer
+from bench.suite import ROOT, case, write_results
+
 DECK = ROOT / "bench" / "peers" / "liggghts" / "pour.in"
 
 RADIUS, SPREAD, DENSITY, YOUNGS, POISSON, RESTITUTION, FRICTION = 0.002, 0.1, 2500.0, 1e7, 0.3, 0.5, 0.5
@@ -120,8 +121,6 @@ def run_vibro(centres, radii, rolling: float, dt: float, save=None) -> dict:
 
 
 def run_liggghts(centres, radii, rolling: float, dt: float, save=None) -> dict | None:
-    import liggghts_peer
-
     exe = liggghts_peer.executable()
     if exe is None:
         print("LIGGGHTS not installed (apt-get install liggghts): peer skipped", file=sys.stderr)
@@ -161,6 +160,7 @@ def run_liggghts(centres, radii, rolling: float, dt: float, save=None) -> dict |
     return dict(repose_angle(dump[:, 2:5], dump[:, 1], dump[:, 5:8]), wall_s=wall, atoms=int(len(dump)))
 
 
+@case(results=("dem_repose.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batches", type=int, default=100, help="batches of 20 spheres poured")
@@ -168,14 +168,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 17)), help="seeds of the batches' jitter")
     parser.add_argument("--no-peer", action="store_true")
     parser.add_argument("--save", help="a folder for the final states (npz), for a look at them")
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_repose.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/dem_repose.json)")
     args = parser.parse_args(argv)
-    import liggghts_peer
-    from vibro.core.versions import versions
 
     count = args.batches * BATCH[0] * BATCH[1]
     dt = liggghts_peer.choose_timestep(RADIUS * (1 - SPREAD), YOUNGS, 50.0, POISSON, DENSITY, 0.48)[0]
-    out = {"versions": versions(), "count": count, "plate_half_width_m": BASE, "batch": list(BATCH),
+    out = {"count": count, "plate_half_width_m": BASE, "batch": list(BATCH),
            "interval_s": INTERVAL, "drop_height_m": DROP, "rest_s": REST, "timestep_s": dt, "runs": []}
     for seed in args.seeds:
         centres, radii = batches(count, seed)
@@ -186,10 +184,5 @@ def main(argv: list[str] | None = None) -> int:
                 row["liggghts"] = run_liggghts(centres, radii, rolling, dt, save("liggghts"))
             out["runs"].append(row)
             print(json.dumps(row), flush=True)
-    Path(args.out).write_text(json.dumps(out, indent=1))
-    print(f"wrote {args.out}")
+    write_results("dem_repose", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -20,7 +20,7 @@ run-in, 30 timed.
    contact's equation of motion, integrated to where its force would pull), and transport at
    Gamma 2 and 3 with the contacts' e = 0.1, against the theory at that rebound.
 
-    python bench/flat_grain_peer.py [--no-peer]
+    python -m bench run flat_grain_peer [--no-peer]
 
 Writes bench/results/flat_grain_peer.json (about 12 min with the peer).
 """
@@ -28,19 +28,15 @@ Writes bench/results/flat_grain_peer.json (about 12 min with the peer).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
+from bench.peers import liggghts_peer
+from bench.suite import ROOT, case, write_results
 
 RADIUS, YOUNGS, TIMESTEP, DROP_STEP, DROP_SPEED = 0.005, 1e9, 3e-6, 3e-7, 0.3
 SHAPES = {
@@ -53,8 +49,6 @@ DECK = ROOT / "bench" / "peers" / "liggghts" / "grain.in"
 
 def peer(members: list, variables: dict) -> dict:
     """One LIGGGHTS run of the deck on this grain (members in units of RADIUS)."""
-    import liggghts_peer
-
     with tempfile.TemporaryDirectory(prefix="vibro_grain_") as work:
         work = Path(work)
         (work / "grain.ms").write_text("".join(" ".join(f"{RADIUS * v:.12g}" for v in m) + "\n" for m in members))
@@ -71,17 +65,16 @@ def peer(members: list, variables: dict) -> dict:
 
 
 def ours(members: list, gamma: float, e: float, rotation: str, cap: str, limit: str) -> dict:
-    from test_dem_clumps import grain_on_trough
+    from vibro.experiments.flat_grain import grain_on_trough
 
     velocity, tilts = grain_on_trough(np.array(members), gamma, e, YOUNGS, TIMESTEP, rotation=rotation,
                                       tangential_cap=cap, limit_force=limit)
     return {"velocity_mm_s": 1e3 * velocity, "tilt_max_deg": float(np.max(tilts))}
 
 
+@case(results=("flat_grain_peer.json",))
 def main(argv: list[str] | None = None) -> int:
-    import liggghts_peer
-    from test_dem_clumps import flat_drop, point_on_trough
-    from vibro.core.versions import versions
+    from vibro.experiments.flat_grain import flat_drop, point_on_trough
     from vibro.plugins.load import dem
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -91,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     if not with_peer:
         print("LIGGGHTS is not run (--no-peer, or no liggghts binary on PATH)")
     pool = ThreadPoolExecutor(max_workers=1)   # each peer run beside our own of the same case
-    out = {"versions": versions(), "peer": liggghts_peer.version() if with_peer else None,
+    out = {"peer": liggghts_peer.version() if with_peer else None,
            "case": {"radius_m": RADIUS, "youngs_modulus": YOUNGS, "timestep_s": TIMESTEP, "friction": 0.5,
                     "frequency_hz": 50.0, "beta_deg": 30.0}, "drops": [], "runs": []}
 
@@ -137,11 +130,5 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:14} Gamma {gamma} {rotation:6} limit {limit:3} e {e:.3f} (flat {e_flat:.3f}): theory {theory:.2f}; "
               f"{text}",
               flush=True)
-    path = ROOT / "bench" / "results" / "flat_grain_peer.json"
-    path.write_text(json.dumps(out, indent=1))
-    print(f"wrote {path}")
+    write_results("flat_grain_peer", out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

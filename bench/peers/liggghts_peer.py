@@ -4,12 +4,11 @@ Runs bench/peers/liggghts/bed.in with the Debian `liggghts` binary (serial, one
 core) and reports the bed's transport velocity and the cost of the vibrating part,
 for side-by-side comparison with vibro. See bench/peers/README.md for the case.
 
-    python bench/peers/liggghts_peer.py --cases sliding hopping \
-        --out bench/results/liggghts_cases.json [--convergence] [--check-drive]
+    python -m bench run liggghts_peer --cases sliding hopping [--convergence] [--check-drive]
 
-Library use:
+writes bench/results/liggghts_cases.json (``--out`` another file). Library use:
 
-    sys.path.insert(0, "bench/peers"); import liggghts_peer   # bench is not a package
+    from bench.peers import liggghts_peer
     if liggghts_peer.available():
         res = liggghts_peer.run_case(n=1000, case="hopping")
         res["transport_velocity_mm_s"]
@@ -18,10 +17,8 @@ Library use:
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
-import platform
 import re
 import shutil
 import subprocess
@@ -32,6 +29,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
+
+from bench.suite import case, write_results
 
 HERE = Path(__file__).resolve().parent
 DECK = HERE / "liggghts" / "bed.in"
@@ -339,20 +338,6 @@ def check_drive(amplitude: float = 3.976e-4, frequency_hz: float = 50.0, beta_de
 
 
 # --------------------------------------------------------------------------- main
-def machine_info() -> dict:
-    cpu = None
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {"platform": platform.platform(), "processor": platform.machine(), "cpu_model": cpu,
-            "cpu_count": os.cpu_count(), "python": platform.python_version(),
-            "numpy": np.__version__, "cores_used": 1}
-
-
 def _summary(r: dict) -> str:
     return (f"{r['case']:>8} n={r['n']} E={r['params']['youngs_modulus']:.0e} dt={r['timestep_s']:.3e}: "
             f"v = {r['transport_velocity_mm_s']:.2f} +- {r['velocity_block_spread_mm_s']:.2f} mm/s, "
@@ -360,6 +345,7 @@ def _summary(r: dict) -> str:
             f"{r['particle_steps_per_s']:.3g} particle-steps/s")
 
 
+@case(results=("liggghts_cases*.json",))
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--cases", nargs="+", default=["sliding", "hopping"], choices=sorted(CASES))
@@ -374,15 +360,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rayleigh-fractions", type=float, nargs="*", default=[],
                    help="also run every case at these fractions of the Rayleigh time as step (e.g. 0.24 0.48)")
     p.add_argument("--check-drive", action="store_true", help="run the free-flight drive check first")
-    p.add_argument("--out", default=None, help="JSON file to write")
+    p.add_argument("--out", help="the results file (default bench/results/liggghts_cases.json)")
     args = p.parse_args(argv)
     if not available():
         print("liggghts is not available (apt-get install -y liggghts)", file=sys.stderr)
         return 2
 
-    out: dict = {"benchmark": "liggghts_peer",
-                 "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%S%z"),
-                 "machine": machine_info(), "liggghts_version": version(), "cases": []}
+    out: dict = {"date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%S%z"),
+                 "liggghts_version": version(), "cases": []}
     if args.check_drive:
         out["drive_check"] = check_drive()
         print("drive check:", out["drive_check"], flush=True)
@@ -408,12 +393,5 @@ def main(argv: list[str] | None = None) -> int:
         stiff = run_case(case="hopping", youngs_modulus=5e7, **common)
         print("E=5e7:", _summary(stiff), flush=True)
         out["convergence"] = {"hopping_timestep_half": half, "hopping_E_5e7": stiff}
-    if args.out:
-        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out).write_text(json.dumps(out, indent=2) + "\n")
-        print("wrote", args.out)
+    write_results("liggghts_cases", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -8,7 +8,7 @@ first harmonic, per unit bed mass and over the trough's own acceleration amplitu
 
     m_app = (i w V1 - w^2 S1 d) . d / (-w^2 S1)        (V1, S1: first harmonics of v and s)
 
-is the bed's apparent mass: 1 for a bed glued to the trough, 0 for one in free flight; its real
+is the bed's apparent mass (vibro.analysis.apparent_mass): 1 for a bed glued to the trough, 0 for one in free flight; its real
 part is the mass that shifts the machine's resonance, its imaginary part the damping the bed
 adds (negative: the bed takes energy from the trough, 1/2 M w^3 |S1|^2 |Im| a second). The same
 for the normal direction (z) and along the trough (x) where the drive has a part there.
@@ -27,7 +27,7 @@ the damping comes out w dt/2 |1 - m_app| too small, 0.03 for MuJoCo's contacts a
 LIGGGHTS writes means of 10-step blocks, whose harmonic is corrected for the block (sinc) and
 its centre time. Averaged over the last half of a 1 s run (25 periods), pour seeds 1 to 3.
 
-    python bench/load_reaction.py [--seconds 1.0] [--seeds 1 2 3] [--cases ...] [--no-peer]
+    python -m bench run load_reaction [--seconds 1.0] [--seeds 1 2 3] [--cases ...] [--no-peer]
 
 Writes bench/results/load_reaction.json.
 """
@@ -35,7 +35,6 @@ Writes bench/results/load_reaction.json.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import tempfile
@@ -44,17 +43,12 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
-
-from transport_speed import SCENE, bed  # noqa: E402
-from transport_convergence import CASES  # noqa: E402
-from dem_speed import timestep  # noqa: E402
+from bench.peers import liggghts_peer
+from bench.peers.bed import CASES, DEM, SCENE, bed, timestep
+from bench.suite import case, write_results
+from vibro.analysis.apparent_mass import bed_reaction
 
 FREQUENCY = 50.0
-DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
 # vibro.dem caps the whole tangential force at mu |Fn| (the default); LIGGGHTS only its spring
 ENGINES = {"vibro.dem": DEM, "vibro.dem, LIGGGHTS's cap": DEM + ["load.tangential_cap=spring"],
            "MuJoCo contacts": []}
@@ -64,7 +58,7 @@ ENGINES = {"vibro.dem": DEM, "vibro.dem, LIGGGHTS's cap": DEM + ["load.tangentia
 # moved as the loaded feeder moves it at the bed's centre: along the trough (beta = 0; the
 # drive direction measured there is (1, 0, 0.001)) with the amplitude of the 50 Hz harmonic,
 # 0.381 mm (half of 0.7675 and 0.7580 mm, the two engines' double amplitudes in
-# bench/results/dem_machines.json). The steps are the machine runs' (bench/dem_machines.py):
+# bench/results/dem_machines.json). The steps are the machine runs' (bench/checks/dem_machines.py):
 # vibro.dem and LIGGGHTS 0.1 ms (a quarter of the Rayleigh time), MuJoCo's contacts 0.2 ms
 # with their collisions of 10 steps.
 FEEDER_AMPLITUDE_M = 0.381e-3
@@ -107,27 +101,6 @@ def beds() -> dict:
     return out
 
 
-def harmonic(t: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """First harmonic (2/T) int x e^(-i w t) dt over the samples (whole periods, even spacing)."""
-    phase = np.exp(-1j * 2 * math.pi * FREQUENCY * t)
-    return 2.0 * (x * phase[:, None]).mean(axis=0)
-
-
-def apparent_mass(v1: np.ndarray, s1: complex, direction: np.ndarray) -> dict:
-    """The bed's apparent mass along the drive, and along x and z where the drive has a part
-    (module doc)."""
-    w = 2 * math.pi * FREQUENCY
-    glued = -w**2 * s1                                 # a glued bed's (i w V1 - w^2 S1 d) . d
-    total = 1j * w * v1 - w**2 * s1 * direction       # per component x, y, z
-    ratios = {"drive": complex(total @ direction) / glued}
-    for key, axis in (("x", 0), ("z", 2)):
-        if abs(direction[axis]) > 1e-9:
-            ratios[key] = complex(total[axis]) / (glued * direction[axis])
-    out = {key: [value.real, value.imag] for key, value in ratios.items()}
-    out["v1_mm_s"] = [1e3 * abs(v1[0]), 1e3 * abs(v1[2])]
-    return out
-
-
 def run_vibro(case: Bed, seconds: float, seed: int, engine: str) -> dict:
     from vibro.core.scene import load
     from vibro.core.simulation import Simulation
@@ -144,7 +117,7 @@ def run_vibro(case: Bed, seconds: float, seed: int, engine: str) -> dict:
 
     def sample(data) -> None:
         times.append(data.time)
-        velocity.append(mass @ load_model._relative(data)[1])
+        velocity.append(mass @ load_model.relative(data)[1])
 
     sim.run(seconds, watch=(1, sample))
     t = np.array(times)   # the drive (plugins/drive/kinematic_drive.py): s = A sin(w t) along d, trough axes
@@ -152,29 +125,11 @@ def run_vibro(case: Bed, seconds: float, seed: int, engine: str) -> dict:
     # both engines step the velocity first (symplectic Euler: v_n+1 = v_n + a(t_n) dt): the velocity
     # after a step is that of the step's middle to second order, half a step before data.time
     dt = scene.model.opt.timestep
-    return reduce(t, np.array(velocity), amplitude * np.sin(2 * math.pi * FREQUENCY * t), dt, case.direction,
-                  velocity_lag=dt / 2)
-
-
-def reduce(t: np.ndarray, v: np.ndarray, s: np.ndarray, dt: float, direction: np.ndarray, block: int = 1,
-           velocity_lag: float = 0.0) -> dict:
-    """The last half of the run, whole periods: harmonics of v (3 components) and s, apparent mass.
-    velocity_lag: how much earlier than t the velocity samples are."""
-    per = round(1.0 / FREQUENCY / (dt * block))
-    n = len(t) // per * per
-    keep = slice(n - (n // per // 2) * per, n)
-    v1 = harmonic(t[keep] - velocity_lag, v[keep])
-    s1 = complex(harmonic(t[keep], s[keep, None])[0])
-    if block > 1:   # block means: the harmonic shrinks by sinc(pi block / steps a period)
-        v1 = v1 / (np.sinc(block / (per * block)))
-    out = apparent_mass(v1, s1, direction)
-    out["transport_velocity_mm_s"] = 1e3 * float(v[keep, 0].mean())
-    return out
+    return bed_reaction(t, np.array(velocity), amplitude * np.sin(2 * math.pi * FREQUENCY * t), dt, case.direction,
+                        FREQUENCY, velocity_lag=dt / 2)
 
 
 def run_peer(case: Bed, seconds: float, seed: int) -> dict:
-    import liggghts_peer
-
     with tempfile.TemporaryDirectory(prefix="liggghts_reaction_") as wd:
         out = liggghts_peer.run_case(duration_s=seconds, average_s=seconds / 2, seed=seed, workdir=wd,
                                      keep_files=True, beta_deg=case.beta_deg, timestep_s=case.dem_step,
@@ -186,21 +141,19 @@ def run_peer(case: Bed, seconds: float, seed: int) -> dict:
     tau = (data[:, 0] - step0 - (nevery - 1) / 2) * dt      # block centres, from the drive's start
     v = np.column_stack([data[:, 4], np.zeros(len(data)), data[:, 5]])   # the mass-weighted means
     s = out["params"]["amplitude_m"] * np.sin(2 * math.pi * FREQUENCY * tau)
-    return reduce(tau, v, s, dt, case.direction, block=nevery)
+    return bed_reaction(tau, v, s, dt, case.direction, FREQUENCY, block=nevery)
 
 
+@case(results=("load_reaction.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     parser.add_argument("--no-peer", action="store_true")
     parser.add_argument("--cases", nargs="+", default=[*CASES, "feeder"], choices=[*CASES, "feeder"])
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "load_reaction.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/load_reaction.json)")
     args = parser.parse_args(argv)
-    import liggghts_peer
-    from vibro.core.versions import versions
-
-    out = {"versions": versions(), "seconds": args.seconds, "seeds": args.seeds, "cases": {}}
+    out = {"seconds": args.seconds, "seeds": args.seeds, "cases": {}}
     codes = list(ENGINES) + ([] if args.no_peer or not liggghts_peer.available() else ["LIGGGHTS"])
     if "LIGGGHTS" not in codes:
         print("LIGGGHTS not installed or --no-peer: the peer is skipped", file=sys.stderr)
@@ -220,10 +173,5 @@ def main(argv: list[str] | None = None) -> int:
                       flush=True)
             print(f"{case:8} {code:26} transport {np.mean([r['transport_velocity_mm_s'] for r in runs]):.2f} mm/s",
                   flush=True)
-    Path(args.out).write_text(json.dumps(out, indent=1))
-    print(f"wrote {args.out}")
+    write_results("load_reaction", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

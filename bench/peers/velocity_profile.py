@@ -5,9 +5,9 @@ LIGGGHTS 3.8 on the peer's case (bench/peers/README.md).
 length, 50 Hz, beta = 30 deg, sliding (Gamma 0.8) and hopping (Gamma 2), 1 s of drive:
 
 - vibro, MuJoCo contacts at the settings of scenes/trough_kinematic.xml (1 ms collisions in
-  0.25 ms steps), as bench/transport_convergence.py runs it;
+  0.25 ms steps), as bench/checks/transport_convergence.py runs it;
 - vibro, the native engine (load.engine=dem, E = 1e7 Pa, nu = 0.3) at 48 % of the Rayleigh
-  time, as bench/dem_peer.py runs it;
+  time, as bench/peers/dem_peer.py runs it;
 - LIGGGHTS, the peer's deck (bench/peers/liggghts/bed.in) at the same step as vibro.dem, with
   its particle dump on (10 dumps a drive period).
 
@@ -18,7 +18,7 @@ is the same reading of its dump over the last half second: each particle's mean 
 (10 samples a period, evenly spaced in phase) binned by its mean height up to the mean 95th
 percentile of z + r.
 
-    python bench/velocity_profile.py [--seconds 1.0] [--layers 8] [--no-peer]
+    python -m bench run velocity_profile [--seconds 1.0] [--layers 8] [--no-peer]
 
 Writes bench/results/velocity_profile.json; about 80 s on one core.
 """
@@ -26,33 +26,22 @@ Writes bench/results/velocity_profile.json; about 80 s on one core.
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
+from bench.peers import liggghts_peer
+from bench.peers.bed import CASES, DEM, SCENE, bed
+from bench.peers.bed import timestep as dem_timestep
+from bench.suite import case, write_results
+from vibro.analysis.summary import summarize_load
+from vibro.core.machine import bulk_load
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
+from vibro.references import point_theory
 
-import vibro  # noqa: E402
-import liggghts_peer  # noqa: E402
-from dem_peer import DEM  # noqa: E402
-from dem_speed import timestep as dem_timestep  # noqa: E402
-from transport_convergence import CASES  # noqa: E402
-from transport_speed import SCENE, bed  # noqa: E402
-from vibro.core.machine import bulk_load  # noqa: E402
-from vibro.analysis.summary import summarize_load  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.core.simulation import Simulation  # noqa: E402
-from vibro.references import point_theory  # noqa: E402
-
-OUT = ROOT / "bench" / "results" / "velocity_profile.json"
 DUMPS_PER_PERIOD = 10
 
 
@@ -122,16 +111,17 @@ def run_liggghts(case: str, seconds: float, layers: int, dt: float) -> dict:
             "bed_height_mm": top * 1e3, "velocity_profile": profile}
 
 
+@case(results=("velocity_profile.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--layers", type=int, default=8)
     parser.add_argument("--no-peer", action="store_true")
-    parser.add_argument("--out", default=str(OUT))
+    parser.add_argument("--out", help="the results file (default bench/results/velocity_profile.json)")
     args = parser.parse_args(argv)
     started = time.perf_counter()
     dt = dem_timestep()
-    out = {"versions": {**versions(), "vibro": vibro.__version__}, "seconds": args.seconds, "layers": args.layers,
+    out = {"seconds": args.seconds, "layers": args.layers,
            "cases": {}}
     for case, gamma in CASES.items():
         entry = {"gamma": gamma,
@@ -146,10 +136,5 @@ def main(argv: list[str] | None = None) -> int:
                       + ", ".join(f"{p['velocity_mm_s']:.1f}" if p["velocity_mm_s"] is not None else "-"
                                   for p in r["velocity_profile"]), flush=True)
     out["wall_s"] = time.perf_counter() - started
-    Path(args.out).write_text(json.dumps(out, indent=1) + "\n")
-    print(f"wrote {args.out} ({out['wall_s']:.0f} s)")
+    write_results("velocity_profile", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

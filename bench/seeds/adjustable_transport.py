@@ -7,25 +7,20 @@ trough. Per setting: the trough's path (summary `trajectory`: shape, ellipse rat
 the bottom's motion under the block (amplitude, angle to the bottom, ellipse ratio), the block's
 throw number, transport velocity and vertical trajectory (vibro.analysis.load_trajectory).
 
-    python bench/adjustable_transport.py
+    python -m bench run adjustable_transport
 
 Writes bench/results/adjustable_transport.json (about 20 s on one core).
 """
 
 from __future__ import annotations
 
-import json
-import sys
+import argparse
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from bench.design_error_transport import load_figures  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.seeds.block import load_figures
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "adjustable_exciter_loaded.xml"
 SECONDS = 1.5
@@ -43,7 +38,9 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     return out
 
 
-def main() -> int:
+@case(results=("adjustable_transport.json",))
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     start = time.perf_counter()
     rows = []
     for settings in SETTINGS:
@@ -53,12 +50,6 @@ def main() -> int:
               f"{r['load_bed_point_amplitude_mm']:.3f} mm at {r['load_bed_point_vibration_angle_deg']:.1f} deg, "
               f"Gamma {r['load_throw_number']:.2f}, V {r['load_transport_velocity_mm_s']:.1f} mm/s, "
               f"hop {r['load_hop_height_mm']:.3f} mm", flush=True)
-    out = ROOT / "bench" / "results" / "adjustable_transport.json"
-    out.write_text(json.dumps({"versions": versions(), "scene": str(SCENE.relative_to(ROOT)), "seconds": SECONDS,
-                               "rows": rows, "wall_s": time.perf_counter() - start}, indent=1) + "\n")
-    print(f"wrote {out} ({time.perf_counter() - start:.0f} s)")
+    write_results("adjustable_transport", {"scene": str(SCENE.relative_to(ROOT)), "seconds": SECONDS, "rows": rows,
+                                           "wall_s": time.perf_counter() - start})
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

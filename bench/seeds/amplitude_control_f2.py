@@ -7,24 +7,19 @@ each F2 of the table; 8 s a point, the figures over the steady part. For compari
 winding driven by its voltage (scenes/amplitude_control_f2_voltage.xml at 146 V, F1 = 2290 N).
 Every point starts from rest with the knock (no continuation between points).
 
-    python bench/amplitude_control_f2.py
+    python -m bench run amplitude_control_f2
 
 Writes bench/results/amplitude_control_f2.json (about 4 min).
 """
 
 from __future__ import annotations
 
-import json
-import sys
+import argparse
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
 
 SECONDS = 8.0
 #: Table III.2 of seed 000 (omega_1 / 2 pi = 50 Hz, omega_0 / 2 pi = 24.8 Hz, F1 = 2290 N):
@@ -45,7 +40,9 @@ def point(scene: str, settings: list[str]) -> dict:
                                           "gap_min_mm", "impacts", "steady_state")}
 
 
-def main() -> int:
+@case(results=("amplitude_control_f2.json",))
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     start = time.perf_counter()
     rows = []
     for reading in READINGS:
@@ -61,12 +58,5 @@ def main() -> int:
         rows.append({"drive": "voltage", "psi_reading": "absorption", "psi": 0.1, "f2_n": f2, "book_2a_mm": book, **r})
         print(f"voltage absorption psi 0.10 F2 {f2:5d} N: 2A {r['double_amplitude_mm']:6.3f} mm "
               f"(ratio {r['frequency_ratio']:.3f}); book {book} mm", flush=True)
-    out = ROOT / "bench" / "results" / "amplitude_control_f2.json"
-    out.write_text(json.dumps({"bench": "amplitude_control_f2", "seconds": SECONDS, "rows": rows,
-                               "wall_s": time.perf_counter() - start, **versions()}, indent=1) + "\n")
-    print(f"wrote {out} ({time.perf_counter() - start:.0f} s)")
+    write_results("amplitude_control_f2", {"seconds": SECONDS, "rows": rows, "wall_s": time.perf_counter() - start})
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

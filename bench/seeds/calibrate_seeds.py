@@ -11,7 +11,7 @@
   stiffer, 2 % noise added (bench/results/feeder_measured_resonance.csv); the fit starts from the
   shipped scene. Then the working point at 50 Hz: nominal, fitted and the "real" machine.
 
-    python bench/calibrate_seeds.py [--only seed001 seed000]
+    python -m bench run calibrate_seeds [--only seed001 seed000]
 
 Writes bench/results/calibrate_seeds.json (about 2 minutes on 2 cores).
 """
@@ -21,27 +21,22 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from bench.suite import BLOCK, ROOT, case, results_path, write_results
+from vibro.core.scene import load
+from vibro.experiments import sweep, sync_torque
+from vibro.experiments.calibration.calibrate import calibrate
+from vibro.experiments.run import simulate
+from vibro.references import blekhman
+from vibro.validation import SEED001_DECAY
 
-from vibro.experiments import sweep, sync_torque  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.experiments.calibration.calibrate import calibrate  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.references import blekhman  # noqa: E402
-from vibro.validation import SEED001_DECAY  # noqa: E402
-
-OUT = ROOT / "bench" / "results" / "calibrate_seeds.json"
+OUT = results_path("calibrate_seeds")
 CONVEYOR = ROOT / "scenes" / "inertial_conveyor.xml"
 FEEDER = ROOT / "scenes" / "em_feeder_50hz.xml"
-RESONANCE_DATA = ROOT / "bench" / "results" / "feeder_measured_resonance.csv"
+RESONANCE_DATA = results_path("feeder_measured_resonance.csv")
 REAL_SPRINGS = 1.06        # the "real" feeder of seed 000's study: springs 6 % stiffer than the scene's
 SWEEP_HZ = np.arange(46.0, 58.01, 1.0)
 
@@ -111,20 +106,16 @@ def seed000() -> dict:
     return report
 
 
-def main(argv=None) -> int:
+@case(results=("calibrate_seeds.json", "feeder_measured_resonance.csv"))
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", nargs="+", choices=("seed001", "seed000"), default=("seed001", "seed000"))
     args = parser.parse_args(argv)
-    out = json.loads(OUT.read_text()) if OUT.exists() else {}
-    out["versions"] = versions()
+    # the other seed's calibration stays as it was (--only); its block is written anew
+    out = {k: v for k, v in json.loads(OUT.read_text()).items() if k not in BLOCK} if OUT.exists() else {}
     started = time.perf_counter()
     for name in args.only:
         out[name] = {"seed001": seed001, "seed000": seed000}[name]()
     out["wall_s"] = time.perf_counter() - started
-    OUT.write_text(json.dumps(out, indent=1) + "\n")
-    print(f"wrote {OUT}")
+    write_results("calibrate_seeds", out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

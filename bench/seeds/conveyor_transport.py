@@ -14,7 +14,7 @@ the material-point theory (vibro.references.point_theory) at that local motion, 
 particle-wall friction and restitution. Seed 001 section 3 (Fig. 10-13) states that the
 feed and discharge sections move differently when the resultant misses the centre of mass.
 
-    python bench/conveyor_transport.py [--seconds 6] [--configs lab through_com]
+    python -m bench run conveyor_transport [--seconds 6] [--configs lab through_com]
 
 Writes bench/results/conveyor_transport.json (about 2 minutes on 2 cores).
 """
@@ -22,23 +22,17 @@ Writes bench/results/conveyor_transport.json (about 2 minutes on 2 cores).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.references import point_theory  # noqa: E402
-from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
-from vibro.core.scene import from_spec, load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.builders.conveyor_variants import conveyor_variant
+from vibro.core.scene import from_spec, load
+from vibro.experiments.run import simulate
+from vibro.references import point_theory
 
 SCENE = ROOT / "scenes" / "inertial_conveyor_loaded.xml"
 # the load on MuJoCo's contacts at 0.4 ms, as in the tables of docs/validation/conveyor_material.md (the scene runs
-# the native engine; bench/dem_machines.py compares the two)
+# the native engine; bench/checks/dem_machines.py compares the two)
 MUJOCO_CONTACTS = ["load.engine=mujoco", "sim.timestep_s=0.0004"]
 CONFIGS = {"lab": None, "through_com": (30.0, 0.0, 0.151, 0.0)}   # (gamma, nu, xi10, eta10)
 
@@ -76,12 +70,13 @@ def run(config: str, seconds: float, settings: list[str]) -> dict:
             "load": {k: v for k, v in figures.items() if k != "section_profile"}, "sections": sections}
 
 
+@case(results=("conveyor_transport*.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=6.0)
     parser.add_argument("--configs", nargs="+", default=list(CONFIGS), choices=list(CONFIGS))
     parser.add_argument("--set", dest="settings", action="append", default=[], metavar="NAME=VALUE")
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "conveyor_transport.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/conveyor_transport.json)")
     args = parser.parse_args(argv)
     rows = []
     for config in args.configs:
@@ -94,12 +89,5 @@ def main(argv: list[str] | None = None) -> int:
                   f"{s['bed_point_vibration_angle_deg']:.1f} deg, {s['velocity_mm_s']:.1f} mm/s "
                   f"(point theory {s['point_theory_velocity_mm_s']:.1f}), vertical rms "
                   f"{s['vertical_velocity_rms_mm_s']:.0f}, iqr {s['vertical_velocity_iqr_mm_s']:.0f} mm/s", flush=True)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps({"versions": versions(), "settings": args.settings, "runs": rows}, indent=1))
-    print(f"wrote {out}")
+    write_results("conveyor_transport", {"settings": args.settings, "runs": rows}, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -10,7 +10,7 @@ the plate's rotation, the normal amplitude of its free edge (relative and in spa
 phase against the frame, transport velocity and airborne share; for the cube also the
 material-point theory over the plate's local motion (harmonic mean along the plate).
 
-    python bench/counterweighted_plate.py [--seconds 3]
+    python -m bench run counterweighted_plate [--seconds 3]
 
 Writes bench/results/counterweighted_plate.json (about 70 s per case, 5 cases, 6 min).
 """
@@ -18,20 +18,15 @@ Writes bench/results/counterweighted_plate.json (about 70 s per case, 5 cases, 6
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.references import point_theory  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench import suite
+from bench.suite import ROOT, write_results
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
+from vibro.references import point_theory
 
 SCENE = ROOT / "scenes" / "counterweighted_plate.xml"
 CASES = {
@@ -79,10 +74,11 @@ def case(settings: list[str], seconds: float) -> dict:
     return row
 
 
+@suite.case(results=("counterweighted_plate.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0)
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "counterweighted_plate.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/counterweighted_plate.json)")
     args = parser.parse_args(argv)
     rows = {}
     for name, settings in CASES.items():
@@ -93,13 +89,6 @@ def main(argv: list[str] | None = None) -> int:
               f"{p['frame_normal_amplitude_mm']:.3f} mm; bed {r['bed']['transport_velocity_mm_s']:6.1f} mm/s "
               f"(airborne {r['bed']['airborne_fraction']:.2f}), box bed {r['box_bed']['transport_velocity_mm_s']:6.1f} mm/s, cube {r['cube']['transport_velocity_mm_s']:6.1f} mm/s "
               f"(point theory {r['cube']['point_theory_mm_s']:.1f})", flush=True)
-    payload = {"bench": "counterweighted_plate", "scene": str(SCENE.relative_to(ROOT)), "seconds": args.seconds,
-               "cases": rows, **versions()}
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(payload, indent=2) + "\n")
-    print(f"wrote {args.out}")
+    write_results("counterweighted_plate", {"scene": str(SCENE.relative_to(ROOT)), "seconds": args.seconds,
+                                           "cases": rows}, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -22,27 +22,22 @@ Errors phi0 (the force turned about the vertical) 0 to 0.15 rad and e_y (sideway
 100 Hz (vibro.analysis.parasitic_harmonics), the load's transport velocity and its trajectory
 (vibro.analysis.load_trajectory).
 
-    python bench/design_error_harmonics.py [--harmonic 100|25|all]
+    python -m bench run design_error_harmonics [--harmonic 100|25|all]
 
-Writes bench/results/design_error_harmonics.json (about 1.5 min on one core).
+Writes bench/results/design_error_harmonics.json (about 1.5 min on one core; one harmonic:
+design_error_harmonics_100hz.json, _25hz.json).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from bench.design_error_transport import load_figures  # noqa: E402
-from vibro.analysis.parasitic_harmonics import parasitic_harmonics  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.seeds.block import load_figures
+from bench.suite import ROOT, case, write_results
+from vibro.analysis.parasitic_harmonics import parasitic_harmonics
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 SECONDS = 1.5
@@ -69,6 +64,7 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     return figures
 
 
+@case(results=("design_error_harmonics.json", "design_error_harmonics_*hz.json"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--harmonic", choices=("100", "25", "all"), default="all",
@@ -93,12 +89,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"torsion {r[f'torsion_{f:g}hz_amplitude_rad']:.2e} / {r['torsion_50hz_amplitude_rad']:.2e} rad",
                       flush=True)
     suffix = "" if args.harmonic == "all" else f"_{args.harmonic}hz"
-    out = ROOT / "bench" / "results" / f"design_error_harmonics{suffix}.json"
-    out.write_text(json.dumps({"versions": versions(), "scene": str(SCENE.relative_to(ROOT)), "seconds": SECONDS,
-                               "studies": STUDIES, "rows": rows, "wall_s": time.perf_counter() - start}, indent=1) + "\n")
-    print(f"wrote {out} ({time.perf_counter() - start:.0f} s)")
+    write_results(f"design_error_harmonics{suffix}", {"scene": str(SCENE.relative_to(ROOT)), "seconds": SECONDS,
+                                                      "studies": STUDIES, "rows": rows,
+                                                      "wall_s": time.perf_counter() - start})
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -12,26 +12,20 @@ block, each free in six directions; throw number about 1.8 under the block):
   0 to 0.15 rad and 0 to 15 mm, tuned and detuned; and psi0 (the force turned in the vertical
   plane, which changes the vibration angle itself; no mode needs tuning), 0 to 0.15 rad.
 
-    python bench/design_error_transport.py
+    python -m bench run design_error_transport
 
 Writes bench/results/design_error_transport.json (about 1 min on one core).
 """
 
 from __future__ import annotations
 
-import json
-import sys
+import argparse
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.analysis.load_trajectory import load_trajectory  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.core.machine import bulk_load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.seeds.block import load_figures
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial_loaded.xml"
 SECONDS = 1.5
@@ -41,8 +35,6 @@ SERIES = (("phi0_rad", (0.05, 0.10, 0.15), ("tuned", "detuned")),
           ("psi0_rad", (0.05, 0.10, 0.15), ("detuned",)))
 TROUGH = ("trough_double_amplitude_mm", "vibration_angle_deg", "transverse_double_amplitude_mm",
           "vertical_double_amplitude_mm", "rocking_amplitude_rad", "torsion_amplitude_rad", "yaw_amplitude_rad")
-LOAD = ("transport_velocity_mm_s", "transport_velocity_block_spread_mm_s", "throw_number",
-        "bed_point_amplitude_mm", "bed_point_vibration_angle_deg")
 
 
 def measure(settings: list[str], seconds: float = SECONDS) -> dict:
@@ -54,15 +46,9 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     return figures
 
 
-def load_figures(scene, record, loaded: dict, window: list[float], frequency_hz: float) -> dict:
-    """The block's transport figures and its trajectory over ``window``, keys prefixed ``load_``."""
-    figures = {f"load_{k}": loaded[k] for k in LOAD}
-    figures.update({f"load_{k}": v for k, v in load_trajectory(
-        bulk_load(scene), record, scene.machine["trough"], window, frequency_hz).items()})
-    return figures
-
-
-def main() -> int:
+@case(results=("design_error_transport.json",))
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     start = time.perf_counter()
     rows = []
     for error, values, tunings in SERIES:
@@ -79,12 +65,6 @@ def main() -> int:
                       f"z3 {r['load_vertical_double_amplitude_mm']:.3f} mm, y3 {r['load_transverse_double_amplitude_mm']:.3f} mm, "
                       f"trough y {r['transverse_double_amplitude_mm'] * 1e3:.1f} um, torsion {r['torsion_amplitude_rad']:.2e}",
                       flush=True)
-    out = ROOT / "bench" / "results" / "design_error_transport.json"
-    out.write_text(json.dumps({"versions": versions(), "scene": str(SCENE.relative_to(ROOT)), "seconds": SECONDS,
-                               "tunings": TUNED, "rows": rows, "wall_s": time.perf_counter() - start}, indent=1) + "\n")
-    print(f"wrote {out} ({time.perf_counter() - start:.0f} s)")
+    write_results("design_error_transport", {"scene": str(SCENE.relative_to(ROOT)), "seconds": SECONDS,
+                                             "tunings": TUNED, "rows": rows, "wall_s": time.perf_counter() - start})
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -24,7 +24,7 @@ eccentricity) 0 to 15 mm. Each row: the trough's motion at the working frequency
 frequency (vibro.analysis.summary.summarize_load) and its trajectory over one working period
 (vibro.analysis.load_trajectory).
 
-    python bench/design_error_working_modes.py
+    python -m bench run design_error_working_modes [--machine 100|25|all]
 
 Writes bench/results/design_error_working_modes.json (about 2 min on one core).
 """
@@ -32,23 +32,17 @@ Writes bench/results/design_error_working_modes.json (about 2 min on one core).
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from bench.design_error_transport import load_figures  # noqa: E402
-from vibro.analysis.parasitic_harmonics import parasitic_harmonics  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.core.machine import bulk_load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.analysis.summary import summarize_load  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.seeds.block import load_figures
+from bench.suite import ROOT, case, write_results
+from vibro.analysis.parasitic_harmonics import parasitic_harmonics
+from vibro.analysis.summary import summarize_load
+from vibro.core.machine import bulk_load
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
 
 SECONDS = 1.5
 K_Y, K_RX = "mjcf.joint.spring_transverse.stiffness", "mjcf.joint.spring_rx.stiffness"
@@ -112,6 +106,7 @@ def study(name: str) -> list[dict]:
     return rows
 
 
+@case(results=("design_error_working_modes.json", "design_error_working_modes_*hz.json"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--machine", choices=(*MACHINES, "all"), default="all",
@@ -121,12 +116,6 @@ def main(argv: list[str] | None = None) -> int:
     names = [m for m in MACHINES if args.machine in (m, "all")]
     rows = [r for name in names for r in study(name)]
     suffix = "" if args.machine == "all" else f"_{args.machine}hz"
-    out = ROOT / "bench" / "results" / f"design_error_working_modes{suffix}.json"
-    out.write_text(json.dumps({"versions": versions(), "seconds": SECONDS, "machines": MACHINES, "rows": rows,
-                               "wall_s": time.perf_counter() - start}, indent=1) + "\n")
-    print(f"wrote {out} ({time.perf_counter() - start:.0f} s)")
+    write_results(f"design_error_working_modes{suffix}", {"seconds": SECONDS, "machines": MACHINES, "rows": rows,
+                                                          "wall_s": time.perf_counter() - start})
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -11,9 +11,9 @@ previous one's state). The reference is the first-order harmonic balance of
 a cubic in A^2 solved at every 0.01 Hz: one real amplitude outside the band, three inside it
 (the middle one unstable). The mass, stiffness, damping, k3 and F are read from the compiled
 scene, not restated here. The figures of docs/validation/nonlinear_responses.md
-come from bench/results/duffing_sweep.json (bench/figures.py draws them).
+come from bench/results/duffing_sweep.json (python -m bench run figures draws them).
 
-    python bench/duffing_sweep.py [--step 0.1]
+    python -m bench run duffing_sweep [--step 0.1]
 
 About 10 s on two cores (the two directions in two processes).
 """
@@ -21,24 +21,16 @@ About 10 s on two cores (the two directions in two processes).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-import vibro  # noqa: E402
-from vibro.experiments import sweep  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.experiments import sweep
 
 SCENE = ROOT / "scenes" / "duffing_oscillator.xml"
-OUT = ROOT / "bench" / "results" / "duffing_sweep.json"
 LOW_HZ, HIGH_HZ = 8.0, 16.0
 CHUNK_S, MAX_S = 1.5, 12.0      # a chunk holds 5 steadiness windows of 2 periods down to 8 Hz
 
@@ -76,10 +68,11 @@ def band(branches: list[dict]) -> list[float]:
     return [min(inside), max(inside)]
 
 
+@case(results=("duffing_sweep.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=0.1, help="sweep step [Hz]")
-    parser.add_argument("--out", default=str(OUT))
+    parser.add_argument("--out", help="the results file (default bench/results/duffing_sweep.json)")
     args = parser.parse_args(argv)
     started = time.perf_counter()
     osc = oscillator()
@@ -89,7 +82,6 @@ def main(argv: list[str] | None = None) -> int:
     keep = ("direction", "value", "double_amplitude_mm", "frequency_ratio", "phase_deg", "steady_state",
             "point_time_s")
     result = {
-        "versions": {**versions(), "vibro": vibro.__version__},
         "scene": str(SCENE.relative_to(ROOT)), "sweep": spec, "chunk_s": CHUNK_S, "max_s": MAX_S,
         "oscillator": osc,
         "sweep_points": [{k: r.get(k) for k in keep} for r in rows],
@@ -98,13 +90,10 @@ def main(argv: list[str] | None = None) -> int:
         "reference": "harmonic balance of m x'' + c x' + k x + k3 x^3 = F cos w t (seed 000 eq. II.104)",
         "wall_s": time.perf_counter() - started,
     }
-    Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
     up = [r for r in rows if r["direction"] == "up"]
     print(f"{len(rows)} points, {sum(not r['steady_state'] for r in rows)} not steady; harmonic balance band "
           f"{result['harmonic_balance_band_hz'][0]:.2f}-{result['harmonic_balance_band_hz'][1]:.2f} Hz; "
-          f"up peak {max(r['double_amplitude_mm'] for r in up):.1f} mm; {result['wall_s']:.0f} s; wrote {args.out}")
+          f"up peak {max(r['double_amplitude_mm'] for r in up):.1f} mm; {result['wall_s']:.0f} s")
+    write_results("duffing_sweep", result, args.out)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -7,8 +7,8 @@ frame), in resonance, or below it (out of phase). For each: the first mode, the 
 deflection amplitude and its phase against the frame's normal displacement, the transport
 velocity, the airborne share and the bed height.
 
-    python bench/elastic_bottom.py [--seconds 1] [--thickness 0.01 0.0025 0.002 0.0017 0.0014 0.0012]
-    python bench/elastic_bottom.py --study     # the book's 25 / 50 / 100 Hz frames, mode at f + 2, f, f - 2 Hz
+    python -m bench run elastic_bottom [--seconds 1] [--thickness 0.01 0.0025 0.002 0.0017 0.0014 0.0012]
+    python -m bench run elastic_bottom --study     # the book's 25 / 50 / 100 Hz frames, mode at f + 2, f, f - 2 Hz
 
 Writes bench/results/elastic_bottom.json (about 15 s per case; --study: 12 cases, about 4 min,
 to bench/results/elastic_bottom_study.json).
@@ -17,21 +17,15 @@ to bench/results/elastic_bottom_study.json).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.core.harmonics import harmonic  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.harmonics import harmonic
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
+from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz
 
 SCENE = ROOT / "scenes" / "elastic_bottom.xml"
 
@@ -61,19 +55,20 @@ def run(thickness: float, seconds: float, frequency_hz: float = 50.0) -> dict:
             "wall_time_s": summary["wall_time_s"]}
 
 
+@case(results=("elastic_bottom.json", "elastic_bottom_study.json"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)
     parser.add_argument("--thickness", type=float, nargs="+", default=[0.01, 0.0025, 0.002, 0.0017, 0.0014, 0.0012])
     parser.add_argument("--study", action="store_true", help="the 25 / 50 / 100 Hz study")
-    parser.add_argument("--out", default=None)
+    parser.add_argument("--out", help="the results file (default bench/results/elastic_bottom.json, with --study "
+                        "elastic_bottom_study.json)")
     args = parser.parse_args(argv)
     t50 = 0.0017 / 50.61931767                      # thickness per hertz of the first mode [m/Hz]
     if args.study:
         cases = [(f, t) for f in (25.0, 50.0, 100.0) for t in (0.01, (f + 2) * t50, f * t50, (f - 2) * t50)]
     else:
         cases = [(50.0, t) for t in args.thickness]
-    out = args.out or str(ROOT / "bench" / "results" / ("elastic_bottom_study.json" if args.study else "elastic_bottom.json"))
     rows = []
     for frequency, t in cases:
         r = run(t, args.seconds, frequency)
@@ -82,10 +77,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['middle_deflection_amplitude_mm']:.3f} mm at {r['deflection_phase_deg']:+.0f} deg to the frame "
               f"({r['frame_normal_amplitude_mm']:.3f} mm), transport {r['transport_velocity_mm_s']:.1f} mm/s, "
               f"airborne {r['airborne_fraction']:.2f}, bed {r['bed_height_mm']:.1f} mm", flush=True)
-    Path(out).write_text(json.dumps({"versions": versions(), "seconds": args.seconds, "runs": rows}, indent=1))
-    print(f"wrote {out}")
+    write_results("elastic_bottom_study" if args.study else "elastic_bottom", {"seconds": args.seconds, "runs": rows},
+                  args.out)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -10,7 +10,7 @@ degree of freedom, whose displacement lags the force by atan2(2 zeta r, 1 - r^2)
 with the bias the natural frequency of bench/magnetic_circuit.json (free decay and
 f0 sqrt(1 + k_m / k0)) takes f0's place in the figure.
 
-    python bench/feeder_sweep.py
+    python -m bench run feeder_sweep
 
 Writes bench/results/feeder_sweep.json; about 1 min on two cores (the four curves in two
 processes).
@@ -19,23 +19,15 @@ processes).
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-import vibro  # noqa: E402
-from vibro.core.modes import natural_modes  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.experiments.sweep import curves, sweep  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.validation import AXIS  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.modes import natural_modes
+from vibro.core.scene import load
+from vibro.experiments.sweep import curves, sweep
+from vibro.validation import AXIS
 
 SCENE = ROOT / "scenes" / "em_feeder_50hz.xml"
-OUT = ROOT / "bench" / "results" / "feeder_sweep.json"
 RANGE = "magnet.frequency_hz=44:60:0.5"
 BIAS = (0, 1000)
 KEEP = ("direction", "value", "double_amplitude_mm", "frequency_ratio", "phase_deg", "force_peak_n", "impacts",
@@ -48,16 +40,17 @@ def working_mode() -> dict:
     return {"frequency_hz": mode.frequency_hz, "damping_ratio": mode.damping_ratio, "describe": mode.describe()}
 
 
+@case(results=("feeder_sweep.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=str(OUT))
+    parser.add_argument("--out", help="the results file (default bench/results/feeder_sweep.json)")
     args = parser.parse_args(argv)
     started = time.perf_counter()
     curve_list = [c for ni in BIAS for c in curves(str(SCENE), [f"magnet.bias_ampere_turns={ni}"], RANGE, "both",
                                                    chunk_s=0.4, max_s=2.0, tol=0.02)]
     rows = sweep(curve_list, workers=2)
     n = len(curve_list[0].values)
-    result = {"versions": {**versions(), "vibro": vibro.__version__}, "scene": str(SCENE.relative_to(ROOT)),
+    result = {"scene": str(SCENE.relative_to(ROOT)),
               "sweep": RANGE, "chunk_s": 0.4, "max_s": 2.0, "tol": 0.02, "working_mode": working_mode(),
               "curves": []}
     for i, curve in enumerate(curve_list):
@@ -65,14 +58,11 @@ def main(argv: list[str] | None = None) -> int:
         result["curves"].append({"bias_ampere_turns": BIAS[i // 2], "direction": curve.direction,
                                  "points": [{k: r.get(k) for k in KEEP} for r in part]})
     result["wall_s"] = time.perf_counter() - started
-    Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
     for c in result["curves"]:
         best = max(c["points"], key=lambda p: p["double_amplitude_mm"])
         print(f"bias {c['bias_ampere_turns']:5d} {c['direction']:4}: peak {best['double_amplitude_mm']:.3f} mm at "
               f"{best['value']} Hz, {sum(not p['steady_state'] for p in c['points'])} points not steady")
-    print(f"working mode {result['working_mode']['describe']}; wrote {args.out} ({result['wall_s']:.0f} s)")
+    print(f"working mode {result['working_mode']['describe']} ({result['wall_s']:.0f} s)")
+    write_results("feeder_sweep", result, args.out)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -7,7 +7,7 @@ natural frequencies (vibro.core.modes.linearize, the same that `vibro modes` use
 formula p_ij = pi^2 ((i/a)^2 + (j/b)^2) sqrt(D / (rho t)) (the book's p_ij; f = p / (2 pi)) for
 three grid refinements, to decide how vibro models an elastic bottom.
 
-    python bench/flex_plate.py [--grids 9x5 17x9 33x17]
+    python -m bench run flex_plate [--grids 9x5 17x9 33x17]
 
 Writes bench/results/flex_plate.json (about 30 s; the finest grid most of it).
 """
@@ -15,22 +15,16 @@ Writes bench/results/flex_plate.json (about 30 s; the finest grid most of it).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
 import time
-from pathlib import Path
 
 import mujoco
 import numpy as np
 from scipy.linalg import eigh
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz  # noqa: E402
-from vibro.core.modes import linearize  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.suite import case, write_results
+from vibro.core.modes import linearize
+from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz
 
 A, B, T, E, NU, RHO = 0.4, 0.2, 0.002, 2.1e11, 0.3, 7850.0
 
@@ -61,10 +55,11 @@ def flex_modes_hz(nx: int, ny: int, count: int = 4) -> list[float]:
     return [float(x) for x in f[f > 1.0][:count]]
 
 
+@case(results=("flex_plate.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--grids", nargs="+", default=["9x5", "17x9", "33x17"])
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "flex_plate.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/flex_plate.json)")
     args = parser.parse_args(argv)
     reference = plate_formula_hz()
     rows = []
@@ -76,12 +71,7 @@ def main(argv: list[str] | None = None) -> int:
                      "wall_s": time.perf_counter() - start})
         print(f"{grid:>6}: " + ", ".join(f"{o:.1f} Hz (x{o / r:.3f})" for o, r in zip(ours, reference)), flush=True)
     print("plate formula: " + ", ".join(f"{r:.1f} Hz" for r in reference))
-    Path(args.out).write_text(json.dumps({"versions": versions(), "plate": {"a_m": A, "b_m": B, "t_m": T, "E_pa": E,
-                                          "nu": NU, "rho_kg_m3": RHO}, "plate_formula_hz": reference,
-                                          "flex": rows}, indent=1))
-    print(f"wrote {args.out}")
+    write_results("flex_plate", {"plate": {"a_m": A, "b_m": B, "t_m": T, "E_pa": E, "nu": NU, "rho_kg_m3": RHO},
+                                 "plate_formula_hz": reference, "flex": rows}, args.out)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

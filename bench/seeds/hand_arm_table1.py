@@ -13,7 +13,7 @@ Beside each figure the seed's value. The seed's arm parameters are "in accordanc
 10068" but not printed; ours are those of mjcf/hand_arm_parameters.toml (z: Dong et al. 2007,
 a 4-dof model without m0), so the comparison is of magnitudes, not a reproduction.
 
-    python bench/hand_arm_table1.py [--seconds 3]
+    python -m bench run hand_arm_table1 [--seconds 3]
 
 Writes bench/results/hand_arm_table1.json (about 30 s).
 """
@@ -21,18 +21,12 @@ Writes bench/results/hand_arm_table1.json (about 30 s).
 from __future__ import annotations
 
 import argparse
-import json
-import sys
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.core.scene import from_spec, read_spec  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import from_spec, read_spec
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "impact_drill_hand_arm.xml"
 #: seed 002 Table 1 (Z direction): point -> (RMS acceleration [m/s^2], velocity [m/s], displacement [m])
@@ -67,10 +61,11 @@ def run(config: str, seconds: float) -> dict:
     return {"config": config, "seconds": seconds, "rear_z": rows, **{k: summary[k] for k in keep}}
 
 
+@case(results=("hand_arm_table1.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0)
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "hand_arm_table1.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/hand_arm_table1.json)")
     args = parser.parse_args(argv)
     runs = [run(config, args.seconds) for config in ("z_only", "scene")]
     for r in runs:
@@ -85,12 +80,6 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {point:6s}  {a:7.3f} m/s^2 [{row['seed'][0]:.4g}]  {v:.4f} m/s [{row['seed'][1]:.4g}]  "
                   f"{x * 1e3:.3f} mm [{row['seed'][2] * 1e3:.4g}]  peak {row['peak'][0]:.0f} m/s^2")
         print(f"  a_hv {r['vibration_total_value_m_s2']}, A(8) {r['a8_m_s2']} for {r['exposure_hours']} h")
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps({"versions": versions(), "seed_table1": SEED_TABLE1, "runs": runs}, indent=1))
-    print(f"wrote {out}")
+    write_results("hand_arm_table1", {"seed_table1": SEED_TABLE1, "runs": runs}, args.out)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

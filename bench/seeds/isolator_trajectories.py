@@ -14,7 +14,7 @@ quantitative reference is the free body in translation, 2 m_w e / (m_k + 2 m_w) 
 30 deg work direction (seed 001 Table 1: m_w = 4 kg, e = 21.1 mm, m_k = 50.92 kg), as
 `vibro validate` checks it.
 
-    python bench/isolator_trajectories.py [--seconds 20]
+    python -m bench run isolator_trajectories [--seconds 20]
 
 Writes bench/results/isolator_trajectories.json; about 6 s on one core.
 """
@@ -22,25 +22,17 @@ Writes bench/results/isolator_trajectories.json; about 6 s on one core.
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-import vibro  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.analysis.vibrators import fastening_points, point_positions  # noqa: E402
-from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
-from vibro.core.scene import from_spec, load  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.analysis.vibrators import fastening_points, point_positions
+from vibro.builders.conveyor_variants import conveyor_variant
+from vibro.core.scene import from_spec, load
+from vibro.experiments.run import simulate
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
-OUT = ROOT / "bench" / "results" / "isolator_trajectories.json"
 CONFIGS = {"lab bench": None, "resultant through the centre of mass": (30.0, 0.0, 0.151, 0.0)}
 M_W, E_M, M_K = 4.0, 0.0211, 50.92        # seed 001 Table 1, as vibro.validation.inertial_conveyor
 PERIODS = 4
@@ -72,10 +64,11 @@ def run(variant, seconds: float) -> dict:
             "path_sample_s": 4 * dt, "periods": PERIODS, "wall_time_s": record.wall_time_s}
 
 
+@case(results=("isolator_trajectories.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0)
-    parser.add_argument("--out", default=str(OUT))
+    parser.add_argument("--out", help="the results file (default bench/results/isolator_trajectories.json)")
     args = parser.parse_args(argv)
     started = time.perf_counter()
     runs = {}
@@ -85,15 +78,11 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name}: {site} {p['longitudinal_double_amplitude_mm']:.2f} / "
                   f"{p['vertical_double_amplitude_mm']:.2f} mm at {p['angle_deg']:.1f} deg", flush=True)
     free_body = 2 * M_W * E_M / (M_K + 2 * M_W) * 1e3
-    result = {"versions": {**versions(), "vibro": vibro.__version__}, "scene": str(SCENE.relative_to(ROOT)),
+    result = {"scene": str(SCENE.relative_to(ROOT)),
               "seconds": args.seconds, "runs": runs,
               "free_body": {"amplitude_mm": free_body, "angle_deg": 30.0,
                             "source": "free body 2 m_w e / (m_k + 2 m_w), seed 001 Table 1; work direction 30 deg"},
               "wall_s": time.perf_counter() - started}
-    Path(args.out).write_text(json.dumps(result) + "\n")
-    print(f"wrote {args.out} ({result['wall_s']:.0f} s)")
+    write_results("isolator_trajectories", result, args.out)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

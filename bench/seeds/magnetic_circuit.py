@@ -12,28 +12,24 @@
    of the driven response, on scenes/em_feeder_50hz.xml (main 50/50 mode) and
    scenes/em_feeder_25_50.xml (25/50).
 
-    python bench/magnetic_circuit.py
+    python -m bench run magnetic_circuit
 
 Writes bench/results/magnetic_circuit.json (about 2 min on one core).
 """
 
 from __future__ import annotations
 
-import json
+import argparse
 import math
-import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.plugins.exciters import iron as core  # noqa: E402
-from vibro.plugins.exciters.electromagnet import constant_mmf_pull, constant_mmf_stiffness, reluctance  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.experiments.sweep import curves, sweep  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
+from vibro.experiments.sweep import curves, sweep
+from vibro.plugins.exciters import iron as core
+from vibro.plugins.exciters.electromagnet import constant_mmf_pull, constant_mmf_stiffness, reluctance
 
 S25 = ROOT / "scenes" / "em_feeder_25_50.xml"
 S50 = ROOT / "scenes" / "em_feeder_50hz.xml"
@@ -132,9 +128,11 @@ def frequency_sweeps(scene: Path, bias_values, spec: str, max_s: float, sets=())
     return out
 
 
-def main() -> int:
+@case(results=("magnetic_circuit.json",))
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     start = time.time()
-    result = {"versions": versions(), "book_table_iii_1": TABLE}
+    result = {"book_table_iii_1": TABLE}
     result["table_iii_1"] = table_iii_1()
     for scene in (S50, S25):
         mu = reduced_mass(scene)
@@ -146,9 +144,6 @@ def main() -> int:
     result["sweep_25_50"] = frequency_sweeps(S25, (0, 872), "magnet.frequency_hz=46:54:1", 2.0, IRON25)
     result["mode_stiffness_n_m"] = MODE_K
     result["wall_s"] = time.time() - start
-    out = ROOT / "bench" / "results" / "magnetic_circuit.json"
-    out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps(result, indent=1, default=str))
     for r in result["table_iii_1"]:
         print(f"{r['reading']} H={r['h_a_m']}: 2A {r['double_amplitude_mm']:.2f} mm ratio {r['frequency_ratio']:.3f} "
               f"impacts {r['impacts']} swing {r['flux_swing_half_wb']:.2e} Q22 {r['q_iii22_1e2']} "
@@ -160,9 +155,7 @@ def main() -> int:
         for r in result[key]:
             print(key, r["bias_ampere_turns"], r["peak"], [(p["value"], round(p["double_amplitude_mm"], 3),
                                                              round(p["frequency_ratio"], 2)) for p in r["points"]])
-    print(f"wall {result['wall_s']:.0f} s -> {out}")
+    print(f"wall {result['wall_s']:.0f} s")
+    write_results("magnetic_circuit", result)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -10,25 +10,20 @@ rotation about its length (torsion, coupled with the transverse motion) can be t
    continuation), beside the torsion mode's frequency from `vibro modes`;
 2. error series at the tuned stiffness: e_y = 0, 5, 10, 15 mm.
 
-    python bench/parasitic_modes.py
+    python -m bench run parasitic_modes
 
 Writes bench/results/parasitic_modes.json (about 20 s).
 """
 
 from __future__ import annotations
 
-import json
-import sys
-from pathlib import Path
+import argparse
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.core.modes import natural_modes  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.experiments.sweep import curves, sweep  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.modes import natural_modes
+from vibro.core.scene import load
+from vibro.experiments.run import simulate
+from vibro.experiments.sweep import curves, sweep
 
 SCENE = ROOT / "scenes" / "em_feeder_spatial.xml"
 STIFF = ["mjcf.joint.spring_transverse.stiffness=1600000"]
@@ -42,7 +37,9 @@ def torsion_mode_hz(k_rx: float) -> float:
                key=lambda m: m.energy_share.get("trough", 0.0)).frequency_hz
 
 
-def main() -> int:
+@case(results=("parasitic_modes.json",))
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     rows = sweep(curves(str(SCENE), STIFF + ["errors.ey_m=0.01"], "mjcf.joint.spring_rx.stiffness=1000:13000:1000",
                         "up"), workers=1)
     tuning = [{"k_rx_nm_rad": r["value"], "torsion_mode_hz": torsion_mode_hz(r["value"]),
@@ -60,12 +57,7 @@ def main() -> int:
         print(f"e_y {r['ey_m'] * 1e3:4.1f} mm at k_rx {tuned:.0f}: torsion {r['torsion_amplitude_rad']:.3g} rad, "
               f"transverse {r['transverse_double_amplitude_mm'] * 1e3:.2f} um, along the axis "
               f"{r['trough_double_amplitude_mm']:.4f} mm")
-    out = ROOT / "bench" / "results" / "parasitic_modes.json"
-    out.write_text(json.dumps({"versions": versions(), "settings": STIFF, "tuning": tuning, "tuned_k_rx_nm_rad": tuned,
-                               "errors": errors}, indent=1))
-    print(f"wrote {out}")
+    write_results("parasitic_modes", {"settings": STIFF, "tuning": tuning, "tuned_k_rx_nm_rad": tuned,
+                                      "errors": errors})
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -7,7 +7,8 @@ resonance with its jump and hysteresis band (the hardening spring), and the low-
 resonances where n times the supply frequency meets f0 (f0 from vibro.core.modes), with the
 frequency ratio dominant / supply of each.
 
-Independent references, from linear mechanics and the force's shape only:
+Independent references, from linear mechanics and the force's shape only
+(vibro.references.rectified_drive):
 - positions: f0 / n;
 - heights: the half-wave pull F0 sin^2(w t) (0 <= w t <= pi, else 0; the resistive coil)
   expanded in a Fourier series (analytic coefficients, checked with numpy on the measured
@@ -16,7 +17,7 @@ Independent references, from linear mechanics and the force's shape only:
 - the main band: harmonic balance of x'' + 2 zeta w0 x' + w0^2 x + (k3/m) x^3 = (F1/m) cos w t
   with F1 the fundamental of the pull (the same cubic as tests/test_sweep.py).
 
-    python bench/rectified_resonances.py [--step 0.5] [--spring hardening|linear]
+    python -m bench run rectified_resonances [--step 0.5] [--spring hardening|linear]
 
 Writes bench/results/rectified_resonances.json, .csv and .png (about 45 s on two cores);
 ``--spring linear`` (k3 = 0: the rectified drive alone) writes rectified_resonances_linear.*.
@@ -25,92 +26,22 @@ Writes bench/results/rectified_resonances.json, .csv and .png (about 45 s on two
 from __future__ import annotations
 
 import argparse
-import json
-import math
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from bench.suite import ROOT, case, results_path, write_results
+from vibro.analysis import periodic
+from vibro.core.modes import natural_modes
+from vibro.core.scene import load
+from vibro.experiments import sweep
+from vibro.experiments.rectified_resonances import SCENE, oscillator
+from vibro.experiments.run import simulate
+from vibro.references.rectified_drive import halfwave_coefficients, harmonic_balance_band, linear_p2p
 
-from vibro.analysis import periodic  # noqa: E402
-from vibro.experiments import sweep  # noqa: E402
-from vibro.core.modes import natural_modes  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-
-SCENE = ROOT / "scenes" / "rectified_oscillator.xml"
-OUT = ROOT / "bench" / "results" / "rectified_resonances"
 RANGE = "magnet.frequency_hz=7:61:{step}"
 CHUNK_S, MAX_S = 1.5, 6.0      # a chunk holds >= 5 steadiness windows of 2 periods down to 7 Hz
 ORDERS = (1, 2, 3, 4, 5)
-MU0 = 4e-7 * math.pi
-
-
-def oscillator(scene_path: str | Path = SCENE, assignments: tuple[str, ...] = ()) -> dict:
-    """Mass, stiffness, damping, cubic stiffness and the pull's peak F0 of the scene (SI)."""
-    scene = load(scene_path, list(assignments))
-    model, magnet = scene.model, scene.force("magnet").p
-    joint = model.joint("x")
-    dof = int(joint.dofadr[0])
-    mass = float(model.body_mass[model.body("trough").id])
-    l0 = magnet["turns"] ** 2 * MU0 * magnet["pole_area_m2"] / (magnet["poles"] * magnet["gap_m"])
-    current = math.sqrt(2.0) * magnet["voltage_v"] / magnet["resistance_ohm"]
-    return {"m_kg": mass, "k_n_m": float(model.jnt_stiffness[joint.id]), "c_n_s_m": float(model.dof_damping[dof]),
-            "k3_n_m3": float(scene.force("hardening").p["stiffness_n_m3"]), "l0_h": l0,
-            "peak_current_a": current,
-            "f0_peak_n": 0.5 * l0 * current**2 / magnet["gap_m"]}       # eq. III.28 at x = 0
-
-
-def halfwave_coefficients(n_max: int = 12) -> np.ndarray:
-    """Complex Fourier coefficients C_n / F0, n = 0..n_max, of F(t) = F0 sin^2(theta) on
-    0 <= theta <= pi, 0 on pi..2 pi: F = Re sum C_n e^{i n theta} (C_0 the mean 1/4).
-    C_2 = -1/4, C_n = 0 for even n >= 4, and for odd n C_n = -i b_n with
-    b_n = (1/n - (1/(n+2) + 1/(n-2)) / 2) / pi (b_1 = 4/(3 pi), b_3 = -4/(15 pi), b_5 = -4/(105 pi))."""
-    c = np.zeros(n_max + 1, dtype=complex)
-    c[0] = 0.25
-    if n_max >= 2:
-        c[2] = -0.25
-    for n in range(1, n_max + 1, 2):
-        c[n] = -1j * (1.0 / n - 0.5 * (1.0 / (n + 2) + 1.0 / (n - 2))) / math.pi
-    return c
-
-
-def receptance(f_hz: np.ndarray | float, m: float, k: float, c: float) -> np.ndarray:
-    """Linear receptance x / F [m/N] of the mass on its spring and damper."""
-    w = 2 * math.pi * np.asarray(f_hz, dtype=float)
-    return 1.0 / (k - m * w * w + 1j * c * w)
-
-
-def linear_p2p(f_supply_hz: np.ndarray, osc: dict, n_max: int = 12) -> np.ndarray:
-    """Double amplitude [m] of the linear oscillator under the half-wave pull at each supply
-    frequency: sum over n of C_n F0 H(n f) e^{i n theta}, peak to peak over a period."""
-    coeffs = halfwave_coefficients(n_max) * osc["f0_peak_n"]
-    theta = np.linspace(0.0, 2 * math.pi, 720, endpoint=False)
-    out = []
-    for f in np.atleast_1d(f_supply_hz):
-        x = sum(np.real(coeffs[n] * receptance(n * f, osc["m_kg"], osc["k_n_m"], osc["c_n_s_m"])
-                        * np.exp(1j * n * theta)) for n in range(1, n_max + 1))
-        out.append(float(np.ptp(x)))
-    return np.array(out)
-
-
-def harmonic_balance_band(osc: dict, force_n: float, lo_hz: float, hi_hz: float) -> tuple[float, float] | None:
-    """Edges [Hz] of the band with three harmonic-balance amplitudes of the Duffing oscillator
-    m x'' + c x' + k x + k3 x^3 = F cos w t (eq. II.104), None if there is none."""
-    m, k, c, k3 = osc["m_kg"], osc["k_n_m"], osc["c_n_s_m"], osc["k3_n_m3"]
-    inside = []
-    for hz in np.arange(lo_hz, hi_hz, 0.01):
-        w = 2 * math.pi * hz
-        a, b = 0.75 * k3 / m, k / m - w * w
-        roots = np.roots([a * a, 2 * a * b, b * b + (c / m * w) ** 2, -(force_n / m) ** 2])
-        if sum(1 for r in roots if abs(r.imag) < 1e-9 * abs(r) and r.real > 0) == 3:
-            inside.append(hz)
-    return (min(inside), max(inside)) if inside else None
 
 
 def resonances(values: np.ndarray, amplitude: np.ndarray, f0_hz: float, orders=ORDERS) -> list[dict]:
@@ -208,22 +139,21 @@ def _outside_band(values, up, down) -> float:
     return float(np.max(np.abs(up - down)[keep] / np.maximum(up, down)[keep]))
 
 
-def main() -> None:
+@case(results=("rectified_resonances.*", "rectified_resonances_linear.*"))
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=0.5, help="sweep step [Hz]")
     parser.add_argument("--spring", choices=("hardening", "linear"), default="hardening",
                         help="the scene's hardening spring, or k3 = 0")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     linear = args.spring == "linear"
     result = measure(args.step, assignments=("hardening.stiffness_n_m3=0",) if linear else ())
-    out = OUT.with_name(OUT.name + "_linear") if linear else OUT
-    out.parent.mkdir(parents=True, exist_ok=True)
+    out = "rectified_resonances_linear" if linear else "rectified_resonances"
     name = "magnet.frequency_hz"
-    sweep.write_csv(str(out.with_suffix(".csv")), result["rows"], name)
-    sweep.plot(str(out.with_suffix(".png")), result["rows"], name)
+    results_path(out).parent.mkdir(parents=True, exist_ok=True)
+    sweep.write_csv(str(results_path(f"{out}.csv")), result["rows"], name)
+    sweep.plot(str(results_path(f"{out}.png")), result["rows"], name)
     result.pop("rows")
-    result["versions"] = versions()
-    out.with_suffix(".json").write_text(json.dumps(result, indent=1))
     print(f"f0 {result['f0_modes_hz']:.2f} Hz; sweep {result['sweep_wall_s']:.1f} s wall "
           f"({result['simulated_s']:.0f} s simulated, {result['points_not_steady']} points not steady)")
     for r in result["resonances"]:
@@ -234,8 +164,5 @@ def main() -> None:
     print(f"  jumps {result['jumps']}; harmonic balance band {result['harmonic_balance_band_hz']}")
     print(f"  up/down outside the band within {result['max_up_down_difference_outside_band']:.4f}")
     print(f"  force harmonics {result['force_harmonics_measured']}")
-    print(f"wrote {out.with_suffix('.json')}, .csv, .png")
-
-
-if __name__ == "__main__":
-    main()
+    write_results(out, result)
+    return 0

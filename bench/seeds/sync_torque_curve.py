@@ -11,7 +11,7 @@ section 3, Table 2) against Blekhman's first approximation.
    approximation with the rotors carried by the body and without them (`carry_rotors=False`),
    beside the paper's values (vibro.validation.TABLE2).
 
-    python bench/sync_torque_curve.py
+    python -m bench run sync_torque_curve
 
 Writes bench/results/sync_torque_curve.json; about 45 s on one core.
 """
@@ -19,32 +19,25 @@ Writes bench/results/sync_torque_curve.json; about 45 s on one core.
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-import vibro  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-from vibro.experiments.sync_torque import synchronizing_torque  # noqa: E402
-from vibro.builders.conveyor_variants import conveyor_variant  # noqa: E402
-from vibro.references.blekhman import vibrational_torque  # noqa: E402
-from vibro.validation import TABLE2  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.builders.conveyor_variants import conveyor_variant
+from vibro.experiments.sync_torque import synchronizing_torque
+from vibro.references.blekhman import vibrational_torque
+from vibro.validation import TABLE2
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
-OUT = ROOT / "bench" / "results" / "sync_torque_curve.json"
 SPEED_HZ = 24.9
 PAPER_LAB_NM = 1.2      # seed 001 section 3: "centre of mass 0.132 m above the line of action"
 
 
+@case(results=("sync_torque_curve.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=str(OUT))
+    parser.add_argument("--out", help="the results file (default bench/results/sync_torque_curve.json)")
     args = parser.parse_args(argv)
     started = time.perf_counter()
     stepped = synchronizing_torque(SCENE, [], SPEED_HZ, count=8)
@@ -63,7 +56,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"gamma {gamma:4.1f} nu {nu:4.1f}: paper {paper:.2f}, ours {ours:.3f}, first approximation "
               f"{carried:.3f}, body alone {alone:.3f} N m", flush=True)
     result = {
-        "versions": {**versions(), "vibro": vibro.__version__},
         "scene": str(SCENE.relative_to(ROOT)), "speed_hz": SPEED_HZ,
         "lab_bench": {
             "time_stepped": {"alpha_deg": stepped["curve"]["alpha_deg"],
@@ -78,10 +70,6 @@ def main(argv: list[str] | None = None) -> int:
         "table2": rows,
         "wall_s": time.perf_counter() - started,
     }
-    Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
-    print(f"wrote {args.out} ({result['wall_s']:.0f} s)")
+    write_results("sync_torque_curve", result, args.out)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -9,7 +9,7 @@ the seed's statements (Fig. III.4, III.5):
 - without the diode: switch-on from rest at a voltage zero, 20 s runs (the mode must last),
   against the same with the diode, at 150 V and 212.1 V.
 
-    python bench/two_gap_readings.py [--step 1.0]
+    python -m bench run two_gap_readings [--step 1.0]
 
 Writes bench/results/two_gap_readings.json (about 5 minutes on two cores).
 """
@@ -17,21 +17,14 @@ Writes bench/results/two_gap_readings.json (about 5 minutes on two cores).
 from __future__ import annotations
 
 import argparse
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
-
-import report  # noqa: E402
-
-from vibro.experiments import sweep  # noqa: E402
-from vibro.experiments.run import simulate  # noqa: E402
-from vibro.core.scene import load  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.experiments import sweep
+from vibro.experiments.run import simulate
 
 SCENE_25 = ROOT / "scenes" / "two_gap_25hz.xml"
 SCENE_27 = ROOT / "scenes" / "two_gap_27p5hz.xml"
@@ -96,16 +89,14 @@ def without_diode(frequencies: list[float]) -> dict:
     return out
 
 
+@case(results=("two_gap_readings.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=1.0, help="frequency step of the curves [Hz]")
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "two_gap_readings.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/two_gap_readings.json)")
     args = parser.parse_args(argv)
-    start = time.perf_counter()
-    report.write(args.out, {"curves": curves(args.step), "switch_on": switch_on([41.0, 44.0, 45.0, 46.0, 46.5, 47.0]),
-                            "without_diode": without_diode([float(f) for f in np.arange(36.0, 47.01, 1.0)])}, start)
+    write_results("two_gap_readings", {"curves": curves(args.step),
+                                       "switch_on": switch_on([41.0, 44.0, 45.0, 46.0, 46.5, 47.0]),
+                                       "without_diode": without_diode([float(f) for f in np.arange(36.0, 47.01, 1.0)])},
+                  args.out)
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

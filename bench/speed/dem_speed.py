@@ -15,9 +15,9 @@ this machine's slow spells (up to 1.6 times the time) then hit both. Also writte
 the tries' ratios in turn (each vibro try over the LIGGGHTS try right after it) and the ratio of
 the two codes' median tries, and the same for the thread comparison at --thread-count. The
 MuJoCo-contact engine's figures on the same case come from bench/results/transport_speed.json
-(bench/transport_speed.py), for the ratio.
+(bench/speed/transport_speed.py), for the ratio.
 
-    python bench/dem_speed.py [--counts 1000 5000 20000 100000] [--seconds 0.2] [--no-peer]
+    python -m bench run dem_speed [--counts 1000 5000 20000 100000] [--seconds 0.2] [--no-peer]
 
 Writes bench/results/dem_speed.json.
 """
@@ -28,30 +28,18 @@ import argparse
 import json
 import math
 import os
-import platform
 import resource
 import statistics
 import subprocess
 import sys
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
+from bench.peers import liggghts_peer
+from bench.peers.bed import (BETA_DEG, DENSITY, FREQUENCY, FRICTION, GAMMA, POISSON, RADIUS, RAYLEIGH_FRACTION,
+                             RESTITUTION, SPREAD, WIDTH, YOUNGS, timestep)
+from bench.suite import ROOT, RESULTS, case, write_results
 
-RADIUS, SPREAD, DENSITY, YOUNGS, POISSON = 0.002, 0.1, 2500.0, 1e7, 0.3
-FRICTION, RESTITUTION = 0.5, 0.5
-WIDTH, FREQUENCY, BETA_DEG, GAMMA = 0.05, 50.0, 30.0, 2.0
-RAYLEIGH_FRACTION = 0.48
 SETTLE_S = 0.2
-
-
-def timestep() -> float:
-    import liggghts_peer
-
-    # the peer's own choice: the smallest of its five radius bins, a whole number of steps a period
-    return liggghts_peer.choose_timestep(RADIUS * (1 - 0.8 * SPREAD), YOUNGS, FREQUENCY, POISSON, DENSITY,
-                                         RAYLEIGH_FRACTION)[0]
 
 
 def scene_xml(count: int, dt: float, threads: int = 1) -> str:
@@ -114,8 +102,6 @@ def run_one(count: int, seconds: float, threads: int = 1) -> dict:
 
 
 def run_peer(count: int, seconds: float) -> dict | None:
-    import liggghts_peer
-
     if not liggghts_peer.available():
         print("LIGGGHTS not installed (apt-get install liggghts): peer skipped", file=sys.stderr)
         return None
@@ -127,7 +113,7 @@ def run_peer(count: int, seconds: float) -> dict | None:
 
 def mujoco_contacts_before() -> dict:
     """The MuJoCo-contact engine on the same bed (bench/results/transport_speed.json), by N."""
-    path = ROOT / "bench" / "results" / "transport_speed.json"
+    path = RESULTS / "transport_speed.json"
     if not path.is_file():
         return {}
     saved = json.loads(path.read_text())
@@ -138,6 +124,7 @@ def mujoco_contacts_before() -> dict:
     return rows
 
 
+@case(results=("dem_speed.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--counts", type=int, nargs="+", default=[1000, 5000, 20000, 100000])
@@ -149,20 +136,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--thread-count", type=int, default=20000, help="N of the thread comparison")
     parser.add_argument("--one", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--one-threads", type=int, default=1, help=argparse.SUPPRESS)
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "dem_speed.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/dem_speed.json)")
     args = parser.parse_args(argv)
     if args.one:
         print(json.dumps(run_one(args.one, args.seconds, args.one_threads)))
         return 0
-    import mujoco
-    import numpy
-
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
     rows, peers, threaded = [], [], []
 
     def measure(count: int, seconds: float, threads: int = 1) -> dict:
-        done = subprocess.run([sys.executable, __file__, "--one", str(count), "--seconds", str(seconds),
-                               "--one-threads", str(threads)], capture_output=True, text=True, env=env, check=True)
+        done = subprocess.run([sys.executable, "-m", "bench", "run", "dem_speed", "--one", str(count), "--seconds",
+                               str(seconds), "--one-threads", str(threads)], capture_output=True, text=True, env=env,
+                              check=True, cwd=ROOT)
         return json.loads(done.stdout.strip().splitlines()[-1])
 
     for count in args.counts:
@@ -205,9 +190,6 @@ def main(argv: list[str] | None = None) -> int:
               f" times one thread (median of the tries in turn {statistics.median(many['pair_ratios']):.2f})", flush=True)
     base = rows[0]["particle_steps_per_s"]
     out = {
-        "machine": {"platform": platform.platform(), "processor": platform.processor(), "cpus": os.cpu_count(),
-                    "python": platform.python_version()},
-        "versions": {"mujoco": mujoco.__version__, "numpy": numpy.__version__},
         "case": {"radius_m": RADIUS, "radius_spread": SPREAD, "density": DENSITY, "youngs_modulus": YOUNGS,
                  "poisson": POISSON, "friction": FRICTION, "restitution": RESTITUTION, "width_m": WIDTH,
                  "frequency_hz": FREQUENCY, "beta_deg": BETA_DEG, "throw_number": GAMMA,
@@ -234,10 +216,5 @@ def main(argv: list[str] | None = None) -> int:
         },
         "mujoco_contacts_sim_s_per_wall_s": mujoco_contacts_before(),
     }
-    Path(args.out).write_text(json.dumps(out, indent=1))
-    print(f"wrote {args.out}")
+    write_results("dem_speed", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -5,7 +5,7 @@ Each run is its own process (`vibro run ... --json`), its peak RSS from the oper
 (getrusage of the child). The long run's record keeps its last steps within
 RECORD_BUDGET_BYTES (64 MB), so its memory should not depend on the duration.
 
-    python bench/long_run.py [--duration 3600] [--scene scenes/em_feeder_50hz.xml]
+    python -m bench run long_run [--duration 3600] [--scene scenes/em_feeder_50hz.xml]
 
 Writes bench/results/long_run.json.
 """
@@ -14,15 +14,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from bench.suite import ROOT, case, write_results
+
 KEYS = ("double_amplitude_mm", "trough_double_amplitude_mm", "current_rms_a", "dominant_frequency_hz",
         "phase_deg", "gap_min_mm", "electrical_power_w", "energy_balance_error")
 
@@ -44,29 +43,19 @@ def run(scene: str, duration: float) -> dict:
             "record_from_s": summary.get("record_from_s"), **{k: summary.get(k) for k in KEYS}}
 
 
+@case(results=("long_run.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=3600.0)
     parser.add_argument("--scene", default=str(ROOT / "scenes" / "em_feeder_50hz.xml"))
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "long_run.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/long_run.json)")
     args = parser.parse_args(argv)
-    import mujoco
-    import numpy
-
     short, long = run(args.scene, 10.0), run(args.scene, args.duration)
     for row in (short, long):
         print(f"{row['duration_s']:g} s: peak {row['peak_rss_mb']:.0f} MB, wall {row['wall_s']:.0f} s, "
               + ", ".join(f"{k} {row[k]:.6g}" for k in KEYS if row[k] is not None), flush=True)
     differences = {k: (long[k] - short[k]) / abs(short[k]) for k in KEYS if short[k] and long[k] is not None}
-    out = {"machine": {"platform": platform.platform(), "processor": platform.processor(), "cpus": os.cpu_count(),
-                       "python": platform.python_version()},
-           "versions": {"mujoco": mujoco.__version__, "numpy": numpy.__version__},
-           "scene": args.scene, "short": short, "long": long, "relative_difference": differences,
+    out = {"scene": args.scene, "short": short, "long": long, "relative_difference": differences,
            "rss_long_over_short": long["peak_rss_mb"] / short["peak_rss_mb"]}
-    Path(args.out).write_text(json.dumps(out, indent=1))
-    print(f"wrote {args.out}")
+    write_results("long_run", out, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

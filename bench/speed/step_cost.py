@@ -8,7 +8,7 @@ scene, microseconds per step of
 and their ratios (same process, same model), plus the wall time of `vibro run` on
 2 s of the 50 Hz scene with a rerun recording.
 
-    python bench/step_cost.py [--steps 20000] [--repeat 5]
+    python -m bench run step_cost [--steps 20000] [--repeat 5]
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -25,12 +24,9 @@ from pathlib import Path
 
 import mujoco
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from vibro.core.scene import load  # noqa: E402
-from vibro.core.simulation import Simulation  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
+from bench.suite import ROOT, case, write_results
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
 
 SCENES = ["scenes/em_feeder_50hz.xml", "scenes/em_feeder_25_50.xml", "scenes/inertial_conveyor.xml"]
 
@@ -87,23 +83,18 @@ def cli_wall_time(repeat: int) -> dict:
             "wall_time_s": wall, "simulation_wall_time_s": summary["wall_time_s"], "rrd_bytes": size}
 
 
-def main() -> None:
+@case(results=("step_cost.json",))
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=20000)
     parser.add_argument("--repeat", type=int, default=5)
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "step_cost.json"))
-    args = parser.parse_args()
+    parser.add_argument("--out", help="the results file (default bench/results/step_cost.json)")
+    args = parser.parse_args(argv)
     result = {
-        "benchmark": "step_cost",
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-        "machine": {"processor": platform.processor() or platform.machine(), "cpus": os.cpu_count(),
-                    "node": platform.node()},
-        "versions": versions(),
         "scenes": [measure(path, args.steps, args.repeat) for path in SCENES],
         "cli_run_2s": cli_wall_time(max(1, args.repeat // 2)),
     }
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
     for s in result["scenes"]:
         us = s["us_per_step"]
         print(f"{s['scene']}: vibro {us['vibro']:.2f} us/step, bare mj_step {us['bare_python']:.2f} (Python loop) / "
@@ -111,7 +102,5 @@ def main() -> None:
     run = result["cli_run_2s"]
     print(f"vibro run 2 s with --save: {run['wall_time_s']:.2f} s wall ({run['simulation_wall_time_s']:.2f} s simulating), "
           f".rrd {run['rrd_bytes'] / 1e6:.2f} MB")
-
-
-if __name__ == "__main__":
-    main()
+    write_results("step_cost", result, args.out)
+    return 0

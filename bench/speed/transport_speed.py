@@ -7,7 +7,7 @@ simulated seconds per wall second and particle-steps per second on one core, the
 profile from mjData.timer, and the transport velocity measured.
 
 Both codes run at steps where the bed's transport velocity is converged (halving the step
-changes it by < 5 %, hopping and sliding; bench/transport_convergence.py,
+changes it by < 5 %, hopping and sliding; bench/checks/transport_convergence.py,
 bench/peers/liggghts_peer.py --rayleigh-fractions): vibro at the scene's 1 ms collisions in
 0.25 ms steps (3 steps per collision are not converged for sliding beds), and
 LIGGGHTS at 12 % of the Rayleigh time (the usual choice) and at 48 % (still converged). The settled bed is cached and not
@@ -15,7 +15,7 @@ timed (neither is LIGGGHTS's settling). The N = 1 000 bed with MuJoCo's default 
 settings (Newton, pyramidal cones, default impedance) and with the scene's earlier settings
 (2 ms collisions in 0.2 ms implicitfast steps, midphase on) gives the "before" profiles.
 
-    python bench/transport_speed.py [--seconds 0.3] [--counts 100 1000 5000] [--repeats 2] [--no-peer] [--threads 2]
+    python -m bench run transport_speed [--seconds 0.3] [--counts 100 1000 5000] [--repeats 2] [--no-peer] [--threads 2]
 
 Writes bench/results/transport_speed.json.
 """
@@ -23,36 +23,21 @@ Writes bench/results/transport_speed.json.
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import platform
 import sys
 import time
-from pathlib import Path
 
 import mujoco
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench" / "peers"))
+from bench.peers import liggghts_peer
+from bench.peers.bed import GAMMA, SCENE, bed
+from bench.suite import case, write_results
+from vibro.analysis.summary import summarize_load
+from vibro.core.machine import bulk_load
+from vibro.core.scene import load
+from vibro.core.simulation import Simulation
 
-from vibro.core.scene import load  # noqa: E402
-from vibro.core.simulation import Simulation  # noqa: E402
-from vibro.core.machine import bulk_load  # noqa: E402
-from vibro.analysis.summary import summarize_load  # noqa: E402
-from vibro.core.versions import versions  # noqa: E402
-
-SCENE = ROOT / "scenes" / "trough_kinematic.xml"
-GAMMA = 2.0
 TIMERS = ("POS_COLLISION", "POS_MAKE", "CONSTRAINT", "VELOCITY", "ADVANCE", "POS_KINEMATICS")
-
-
-def bed(count: int, extra: list[str] | None = None) -> list[str]:
-    length = 0.1 * max(1.0, count / 1000.0)
-    amplitude = GAMMA * 9.81 / (0.5 * (2 * 3.141592653589793 * 50.0) ** 2)
-    return [f"load.count={count}", "load.feed=periodic", "trough.back_wall=0", f"trough.length_m={length}",
-            "load.fill_length_m=0", f"drive.amplitude_m={amplitude}", "load.restitution=0.5",
-            "load.wall_restitution=0.5"] + (extra or [])
 
 
 def run_vibro(count: int, seconds: float, naive: bool = False, threads: int = 0, extra: list[str] | None = None,
@@ -116,10 +101,6 @@ def run_floor(count: int, seconds: float) -> dict:
 
 
 def run_peer(count: int, seconds: float, rayleigh_fraction: float) -> dict | None:
-    try:
-        import liggghts_peer
-    except ImportError:
-        return None
     if not liggghts_peer.available():
         print("LIGGGHTS not installed (apt-get install liggghts): peer skipped", file=sys.stderr)
         return None
@@ -145,6 +126,7 @@ PEER_FRACTIONS = (0.12, 0.48)
 PREVIOUS = ["sim.timestep_s=0.0002", "load.contact_time_s=0.002", "sim.integrator=implicitfast", "sim.midphase=enable"]
 
 
+@case(results=("transport_speed.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=0.3, help="simulated seconds timed per case")
@@ -153,12 +135,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=2, help="interleaved runs per case; the fastest is kept")
     parser.add_argument("--threads", type=int, default=0,
                         help="also time each N with MuJoCo's thread pool of this many workers")
-    parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "transport_speed.json"))
+    parser.add_argument("--out", help="the results file (default bench/results/transport_speed.json)")
     args = parser.parse_args(argv)
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    results = {"machine": {"platform": platform.platform(), "processor": platform.processor(),
-                           "cpus": os.cpu_count(), "python": platform.python_version()},
-               "versions": versions(), "case": {"gamma": GAMMA, "frequency_hz": 50.0, "beta_deg": 30.0,
+    results = {"case": {"gamma": GAMMA, "frequency_hz": 50.0, "beta_deg": 30.0,
                                                 "radius_m": 0.002, "radius_spread": 0.1, "seconds": args.seconds},
                "vibro": [], "mujoco_floor": [], "liggghts": [], "threadpool": [], "before": [], "ratios": []}
     earlier = "earlier scene: 2 ms collisions, 0.2 ms implicitfast steps, midphase"
@@ -198,8 +178,6 @@ def main(argv: list[str] | None = None) -> int:
                                       "liggghts_timestep_s": peer["timestep_s"],
                                       "speed_ratio": ours["sim_s_per_wall_s"] / peer["sim_s_per_wall_s"],
                                       "velocity_mm_s": [ours.get("transport_velocity_mm_s"), peer["transport_velocity_mm_s"]]})
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     for ours in (r for r in results["vibro"] if "error" not in r):
         print(f"N={ours['n']:5d} {ours['settings']}: {ours['sim_s_per_wall_s']:.4f} sim s / wall s, "
               f"{ours['particle_steps_per_s']:.3g} particle-steps/s, v = {ours['transport_velocity_mm_s']:.1f} mm/s")
@@ -213,9 +191,5 @@ def main(argv: list[str] | None = None) -> int:
               f"{ratio['liggghts_rayleigh_fraction']:.0%} Rayleigh: x{ratio['speed_ratio']:.2f}")
     for pooled in results["threadpool"]:
         print(f"N={pooled['n']:5d}, {pooled['threads']} threads: x{pooled['speed_ratio_vs_one_thread']:.2f} one thread")
-    print(f"wrote {args.out}")
+    write_results("transport_speed", results, args.out)
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,7 +1,8 @@
 """The documents' names are alive: every file a page of docs/ or the README names (tests/...,
 bench/..., scenes/..., vibro/..., plugins/..., docs/..., mjcf/..., studies/..., .ci/...; a bare
-``test_x.py``, a test's ``::name``, a bare scene file) exists in the repository, and every
-relative Markdown link (figures included) resolves, down to its ``#anchor`` on a page."""
+``test_x.py``, a test's ``::name``, a bare scene file, a bench case run by name) exists in the
+repository, and every relative Markdown link (figures included) resolves, down to its
+``#anchor`` on a page."""
 
 from __future__ import annotations
 
@@ -23,6 +24,9 @@ TEST_NAME = re.compile(r"`(test_\w+)`")
 #: a scene or model file named bare: ``two_gap_27p5hz.xml`` (not one an option writes: ``--write FITTED.xml``)
 XML_FILE = re.compile(r"(?<![\w./-])([\w-]+\.xml)\b")
 OUTPUT_OPTION = re.compile(r"--(write|out|save|json|csv|plot)[ =]$")
+#: a bench case run by name, ``python -m bench run dem_speed``: a module bench/<kind>/NAME.py
+#: (an upper-case NAME is a placeholder)
+BENCH_RUN = re.compile(r"python -m bench run\s+([a-z_]\w*)")
 LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\[\]]*\])*\]\(([^()\s]+)(?:\s+\"[^\"]*\")?\)")
 FENCE = re.compile(r"^\s*(```|~~~)")
 
@@ -96,6 +100,9 @@ def dead_names(text: str, doc: Path, root: Path = ROOT) -> list[str]:
             defined = "\n".join(p.read_text() for p in sorted(tests.rglob("test_*.py")))
         if not re.search(rf"^\s*def {m.group(1)}\b", defined, re.M):
             dead.append(m.group(1))
+    for m in BENCH_RUN.finditer(text):
+        if not any((root / "bench").glob(f"*/{m.group(1)}.py")):
+            dead.append(f"python -m bench run {m.group(1)}")
     models = {p.name for folder in ("scenes", "mjcf") for p in (root / folder).rglob("*.xml")}
     for m in XML_FILE.finditer(text):
         if m.group(1) not in models and not OUTPUT_OPTION.search(text[max(0, m.start() - 10):m.start()]):
@@ -125,6 +132,8 @@ def test_the_checker_finds_dead_names_and_passes_live_ones(tmp_path):
     (tmp_path / "bench" / "results").mkdir(parents=True)
     (tmp_path / "bench" / "sweep.py").write_text("def linear_p2p(x):\n    return x\n")
     (tmp_path / "bench" / "results" / "sweep.json").write_text("{}")
+    (tmp_path / "bench" / "seeds").mkdir()
+    (tmp_path / "bench" / "seeds" / "duffing_sweep.py").write_text("")
     (tmp_path / "scenes").mkdir()
     (tmp_path / "scenes" / "feeder.xml").write_text("<mujoco/>")
     (tmp_path / "docs" / "figures").mkdir(parents=True)
@@ -134,16 +143,18 @@ def test_the_checker_finds_dead_names_and_passes_live_ones(tmp_path):
     doc = tmp_path / "docs" / "validation" / "README.md"
     live = ("`tests/test_contact_law.py`, test_contact_law.py::test_restitution, `test_restitution`, "
             "`python bench/sweep.py` (bench/results/sweep.json, bench/results/sweep*.json), "
+            "`python -m bench run duffing_sweep`, `python -m bench run NAME`, `python -m bench run\nduffing_sweep --only x`, "
             "`bench/sweep.linear_p2p`, `scenes/feeder.xml` and `feeder.xml`, `--write fitted.xml`, ~/.cache/vibro, "
             "https://example.org/vibro/x, [speed](speed.md), [the bed](speed.md#the-bed-one-core), "
             "![speed](../figures/speed.png), docs/figures/speed.png\n"
             "```\n[not a link](nowhere.md)\n```\n")
     assert dead_names(live, doc, tmp_path) == []
     dead = ("Contact parameters (tests/test_contact_map.py); `test_contact_law.py::test_gone`; `test_gone`; "
-            "`python bench/moved.py`, `bench/sweep.nothing`, bench/results/gone*.json; `old.xml`; "
+            "`python bench/moved.py`, `bench/sweep.nothing`, bench/results/gone*.json; `python -m bench run gone`; "
+            "`old.xml`; "
             "see docs/validation.md; [speed](spead.md), [the bed](speed.md#the-beds), "
             "![speed](figures/speed.png)")
     assert dead_names(dead, doc, tmp_path) == [
         "tests/test_contact_map.py", "bench/moved.py", "bench/sweep.nothing", "bench/results/gone*.json",
-        "docs/validation.md", "tests/test_contact_law.py::test_gone", "test_gone",
+        "docs/validation.md", "tests/test_contact_law.py::test_gone", "test_gone", "python -m bench run gone",
         "old.xml", "spead.md", "speed.md#the-beds", "figures/speed.png"]

@@ -125,7 +125,7 @@ def test_the_report_embeds_every_figure_and_docs_figures_holds_only_those():
                 caption = lines[i + 1].strip()
                 assert caption.startswith("*") and caption.endswith("*") and len(caption) > 40, f"{md.name}: {line}"
     index = (DOCS / "validation" / "README.md").read_text()
-    assert "python bench/figlib/figures.py" in "\n".join(index.splitlines()[:30])
+    assert "python -m bench run figures" in "\n".join(index.splitlines()[:30])
 
 
 def _run(*args: str) -> subprocess.CompletedProcess:

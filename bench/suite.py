@@ -41,7 +41,9 @@ RECORDS = {
     "liggghts_spread01.json": "LIGGGHTS runs of the peer's bed with radii +-10 % (python -m bench run liggghts_peer "
                               "--cases sliding hopping --radius-spread 0.1), their figures copied by hand",
     "validate_before_split.json": "vibro validate --json before the bulk load and the engine were split (the rows "
-                                  "that tests/test_bed_hashes.py keeps to)",
+                                  "the split was checked against)",
+    "validate_split_comparison.json": "vibro validate --json after that split, row by row against "
+                                      "validate_before_split.json",
 }
 #: the keys of the block that write_results puts before a case's figures
 BLOCK = ("command", "machine", "versions")

@@ -1,6 +1,9 @@
-"""The validation report's figures (bench/figures.py): every registered figure drawn from
-bench/results, its style and provenance, the report's references to the PNGs, and the errors
-for a missing or malformed results file."""
+"""The validation report's figures (bench/figlib, ``python -m bench run figures``): every registered
+figure drawn from bench/results, its style and provenance, the results files it reads, the report's
+references to the PNGs, and the errors for a missing or malformed results file.
+
+The one test module that imports the bench (bench.figlib): the figures are matplotlib objects it
+looks into."""
 
 from __future__ import annotations
 
@@ -21,14 +24,12 @@ from PIL import Image
 import vibro
 from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "bench"))
-import figures  # noqa: E402  (bench/figures.py)
+from bench.figlib import figures
 
-SCRIPT = ROOT / "bench" / "figures.py"
 DOCS = ROOT / "docs"
 UNIT = re.compile(r"\[[^\[\]]+\]")
 #: a legend names where its reference comes from: a seed document, a bench file or peer, or vibro's own module
-SOURCE = re.compile(r"seed 00\d|bench/|vibro\.(references|analysis)")
+SOURCE = re.compile(r"seed 00\d|bench/|vibro\.(references|analysis|core|experiments)")
 IMAGE = re.compile(r"!\[[^\]]*\]\((?:\.\./)?figures/([^)\s]+\.png)\)")   # docs/x.md or docs/validation/x.md
 
 
@@ -69,6 +70,13 @@ def test_every_registered_figure_is_written_as_a_png_with_its_provenance(written
         sources = text["Source"].split(", ")
         assert sources, name
         assert all(s.startswith("bench/results/") and (ROOT / s).is_file() for s in sources), (name, sources)
+
+
+def test_the_results_a_figure_reads_are_those_its_source_names(drawn):
+    # the suite (python -m bench --list) tells which figures read a case's results from
+    # Figure.reads, read off each figure's source: a drawing opens exactly those files
+    for name, (_, sources) in drawn.items():
+        assert sorted(sources) == sorted(f"bench/results/{r}" for r in figures.FIGURES[name].reads), name
 
 
 def _shares_label(ax, which: str) -> bool:
@@ -129,7 +137,8 @@ def test_the_report_embeds_every_figure_and_docs_figures_holds_only_those():
 
 
 def _run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=120)
+    return subprocess.run([sys.executable, "-m", "bench", "run", "figures", *args], capture_output=True, text=True,
+                          timeout=120, cwd=ROOT)
 
 
 def test_a_missing_results_file_stops_with_exit_code_2_naming_it(tmp_path):

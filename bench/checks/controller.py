@@ -25,7 +25,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.experiments import control
 from vibro.experiments.run import simulate
@@ -141,7 +142,7 @@ def bed() -> dict:
     return out
 
 
-@case(results=("controller.json",))
+@suite.case(results=("controller.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-bed", action="store_true", help="leave out the particle bed (about 5 minutes)")

@@ -29,7 +29,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.analysis.apparent_mass import apparent_mass, first_harmonic, force_on_trough, machine_model
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
@@ -123,7 +124,7 @@ def compare(rows: dict) -> dict:
     return out
 
 
-@case(results=("dem_machines.json",))
+@suite.case(results=("dem_machines.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--machines", nargs="+", default=list(MACHINES), choices=list(MACHINES))

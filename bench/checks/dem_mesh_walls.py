@@ -27,7 +27,8 @@ import numpy as np
 
 from bench.peers.bed import (BETA_DEG, DENSITY, FREQUENCY, FRICTION, POISSON, RADIUS, RESTITUTION, SPREAD, WIDTH,
                              YOUNGS, timestep)
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 
 LENGTH, DEPTH, MARGIN, WALL = 0.1, 0.06, 0.02, 0.005
 CASES = {"sliding": 0.8, "hopping": 2.0}
@@ -91,7 +92,7 @@ def run(kind: str, gamma: float, seed: int, seconds: float) -> dict:
             "wall_s": wall, "inside": bool(np.all(np.abs(bed.pos[:, 1]) < WIDTH / 2) and np.all(bed.pos[:, 2] > 0))}
 
 
-@case(results=("dem_mesh_walls.json",))
+@suite.case(results=("dem_mesh_walls.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])

@@ -21,7 +21,8 @@ import json
 import mujoco
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.modes import natural_modes
 from vibro.core.scene import from_spec, load, read_spec
 from vibro.experiments.run import simulate
@@ -49,7 +50,7 @@ def working_mode_hz(spec: mujoco.MjSpec) -> float:
     return float(along[0].frequency_hz if along else np.nan)
 
 
-@case(results=("loaded_feeder.json",))
+@suite.case(results=("loaded_feeder.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.5)

@@ -13,7 +13,8 @@ import argparse
 import json
 import math
 
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 from vibro.references import point_theory
 from vibro.validation import single_particle
 
@@ -21,7 +22,7 @@ GAMMAS = (0.5, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0)
 BETA = math.radians(30.0)
 
 
-@case(results=("point_comparison.json",))
+@suite.case(results=("point_comparison.json",))
 def main(argv: list[str] | None = None) -> int:
     argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     rows = []

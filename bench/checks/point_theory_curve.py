@@ -18,13 +18,14 @@ import time
 
 import numpy as np
 
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 from vibro.references import point_theory
 
 FREQUENCY_HZ, BETA, MU = 50.0, math.radians(30.0), 0.5
 
 
-@case(results=("point_theory_curve.json",))
+@suite.case(results=("point_theory_curve.json",))
 def main(argv: list[str] | None = None) -> int:
     argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     started = time.perf_counter()

@@ -19,7 +19,8 @@ from __future__ import annotations
 import argparse
 
 from bench.peers.bed import CASES, SCENE, bed, run
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
 
@@ -35,7 +36,7 @@ def plan(step: float, contact: float) -> list[tuple[str, dict]]:
             ("seed 2", {"seed": 2}), ("seed 3", {"seed": 3})]
 
 
-@case(results=("transport_convergence.json",))
+@suite.case(results=("transport_convergence.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)

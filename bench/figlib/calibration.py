@@ -14,7 +14,7 @@ def calibration_feeder_springs(ctx: Context):
     (name, fitted), = run["parameters"].items()
     fig, ax = axes()
     reference_line(ax, hz, run.nums("measured_mm"), "measured: springs x 1.06, 2 % noise "
-                   "(bench/calibrate_seeds.py)", ls="none", marker="o", color=REFERENCE)
+                   "(bench/seeds/calibrate_seeds.py)", ls="none", marker="o", color=REFERENCE)
     vibro_line(ax, hz, run.nums("simulated_before_mm"), "vibro, shipped scene (springs x 1)", color=VIBRO_2,
                ls="--", marker=".")
     vibro_line(ax, hz, run.nums("simulated_after_mm"), f"vibro, calibrated (springs x {fitted.num('fitted'):.4f})",

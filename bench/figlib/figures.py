@@ -16,13 +16,13 @@ from pathlib import Path
 
 from bench.figlib import FIGURES, ResultsError, draw
 from bench.figlib.core import DOCS_FIGURES, RESULTS, Context, save
-from bench.suite import case
+from bench import suite
 
 __all__ = ["FIGURES", "ResultsError", "draw", "main"]
 PROG = "python -m bench run figures"
 
 
-@case(pictures=("docs/figures/*.png",))
+@suite.case(pictures=("docs/figures/*.png",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(DOCS_FIGURES), help="folder for the PNGs (default docs/figures)")

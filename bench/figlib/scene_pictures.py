@@ -18,7 +18,8 @@ from vibro.ui.headless import prefer_egl
 
 prefer_egl()   # before MuJoCo's import
 
-from bench.suite import ROOT, case, write_results  # noqa: E402
+from bench import suite  # noqa: E402
+from bench.suite import ROOT, write_results  # noqa: E402
 from vibro import Simulation, load  # noqa: E402
 from vibro.ui.cli import version_line  # noqa: E402
 from vibro.ui.render import View, parse_size, save_png  # noqa: E402
@@ -35,7 +36,7 @@ def picture(path: Path, out: Path, size: tuple[int, int]) -> float:
     return time.perf_counter() - start
 
 
-@case(results=("scene_pictures.json",), pictures=("docs/figures/scenes/*.png",))
+@suite.case(results=("scene_pictures.json",), pictures=("docs/figures/scenes/*.png",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenes", nargs="*", help="scene files (default: every scenes/*.xml)")

@@ -25,10 +25,11 @@ import argparse
 
 from bench.peers import liggghts_peer
 from bench.peers.bed import CASES, DEM, run, timestep
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 
 
-@case(results=("dem_peer.json",))
+@suite.case(results=("dem_peer.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)

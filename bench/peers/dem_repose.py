@@ -35,7 +35,8 @@ from pathlib import Path
 import numpy as np
 
 from bench.peers import liggghts_peer
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 
 DECK = ROOT / "bench" / "peers" / "liggghts" / "pour.in"
 
@@ -160,7 +161,7 @@ def run_liggghts(centres, radii, rolling: float, dt: float, save=None) -> dict |
     return dict(repose_angle(dump[:, 2:5], dump[:, 1], dump[:, 5:8]), wall_s=wall, atoms=int(len(dump)))
 
 
-@case(results=("dem_repose.json",))
+@suite.case(results=("dem_repose.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batches", type=int, default=100, help="batches of 20 spheres poured")
@@ -178,7 +179,8 @@ def main(argv: list[str] | None = None) -> int:
     for seed in args.seeds:
         centres, radii = batches(count, seed)
         for rolling in args.rolling:
-            save = (lambda code: Path(args.save) / f"{code}_mur{rolling}_seed{seed}.npz") if args.save else (lambda code: None)
+            def save(code: str, rolling=rolling, seed=seed) -> Path | None:
+                return Path(args.save) / f"{code}_mur{rolling}_seed{seed}.npz" if args.save else None
             row = {"rolling_friction": rolling, "seed": seed, "vibro": run_vibro(centres, radii, rolling, dt, save("vibro"))}
             if not args.no_peer:
                 row["liggghts"] = run_liggghts(centres, radii, rolling, dt, save("liggghts"))

@@ -36,7 +36,8 @@ from pathlib import Path
 import numpy as np
 
 from bench.peers import liggghts_peer
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 
 RADIUS, YOUNGS, TIMESTEP, DROP_STEP, DROP_SPEED = 0.005, 1e9, 3e-6, 3e-7, 0.3
 SHAPES = {
@@ -72,7 +73,7 @@ def ours(members: list, gamma: float, e: float, rotation: str, cap: str, limit: 
     return {"velocity_mm_s": 1e3 * velocity, "tilt_max_deg": float(np.max(tilts))}
 
 
-@case(results=("flat_grain_peer.json",))
+@suite.case(results=("flat_grain_peer.json",))
 def main(argv: list[str] | None = None) -> int:
     from vibro.experiments.flat_grain import flat_drop, point_on_trough
     from vibro.plugins.load import dem

@@ -30,7 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 
 HERE = Path(__file__).resolve().parent
 DECK = HERE / "liggghts" / "bed.in"
@@ -345,7 +346,7 @@ def _summary(r: dict) -> str:
             f"{r['particle_steps_per_s']:.3g} particle-steps/s")
 
 
-@case(results=("liggghts_cases*.json",))
+@suite.case(results=("liggghts_cases*.json",))
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--cases", nargs="+", default=["sliding", "hopping"], choices=sorted(CASES))

@@ -45,7 +45,8 @@ import numpy as np
 
 from bench.peers import liggghts_peer
 from bench.peers.bed import CASES, DEM, SCENE, bed, timestep
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 from vibro.analysis.apparent_mass import bed_reaction
 
 FREQUENCY = 50.0
@@ -144,7 +145,7 @@ def run_peer(case: Bed, seconds: float, seed: int) -> dict:
     return bed_reaction(tau, v, s, dt, case.direction, FREQUENCY, block=nevery)
 
 
-@case(results=("load_reaction.json",))
+@suite.case(results=("load_reaction.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)

@@ -35,7 +35,8 @@ import numpy as np
 from bench.peers import liggghts_peer
 from bench.peers.bed import CASES, DEM, SCENE, bed
 from bench.peers.bed import timestep as dem_timestep
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 from vibro.analysis.summary import summarize_load
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
@@ -111,7 +112,7 @@ def run_liggghts(case: str, seconds: float, layers: int, dt: float) -> dict:
             "bed_height_mm": top * 1e3, "velocity_profile": profile}
 
 
-@case(results=("velocity_profile.json",))
+@suite.case(results=("velocity_profile.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)

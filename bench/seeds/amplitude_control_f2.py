@@ -17,7 +17,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
 
@@ -40,7 +41,7 @@ def point(scene: str, settings: list[str]) -> dict:
                                           "gap_min_mm", "impacts", "steady_state")}
 
 
-@case(results=("amplitude_control_f2.json",))
+@suite.case(results=("amplitude_control_f2.json",))
 def main(argv: list[str] | None = None) -> int:
     argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     start = time.perf_counter()

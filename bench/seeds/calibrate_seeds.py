@@ -25,7 +25,8 @@ import time
 
 import numpy as np
 
-from bench.suite import BLOCK, ROOT, case, results_path, write_results
+from bench import suite
+from bench.suite import BLOCK, ROOT, results_path, write_results
 from vibro.core.scene import load
 from vibro.experiments import sweep, sync_torque
 from vibro.experiments.calibration.calibrate import calibrate
@@ -106,7 +107,7 @@ def seed000() -> dict:
     return report
 
 
-@case(results=("calibrate_seeds.json", "feeder_measured_resonance.csv"))
+@suite.case(results=("calibrate_seeds.json", "feeder_measured_resonance.csv"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", nargs="+", choices=("seed001", "seed000"), default=("seed001", "seed000"))

@@ -24,7 +24,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.builders.conveyor_variants import conveyor_variant
 from vibro.core.scene import from_spec, load
 from vibro.experiments.run import simulate
@@ -70,7 +71,7 @@ def run(config: str, seconds: float, settings: list[str]) -> dict:
             "load": {k: v for k, v in figures.items() if k != "section_profile"}, "sections": sections}
 
 
-@case(results=("conveyor_transport*.json",))
+@suite.case(results=("conveyor_transport*.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=6.0)

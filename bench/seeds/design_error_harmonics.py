@@ -34,7 +34,8 @@ import argparse
 import time
 
 from bench.seeds.block import load_figures
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.analysis.parasitic_harmonics import parasitic_harmonics
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
@@ -64,7 +65,7 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     return figures
 
 
-@case(results=("design_error_harmonics.json", "design_error_harmonics_*hz.json"))
+@suite.case(results=("design_error_harmonics.json", "design_error_harmonics_*hz.json"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--harmonic", choices=("100", "25", "all"), default="all",

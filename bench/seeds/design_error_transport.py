@@ -23,7 +23,8 @@ import argparse
 import time
 
 from bench.seeds.block import load_figures
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
 
@@ -46,7 +47,7 @@ def measure(settings: list[str], seconds: float = SECONDS) -> dict:
     return figures
 
 
-@case(results=("design_error_transport.json",))
+@suite.case(results=("design_error_transport.json",))
 def main(argv: list[str] | None = None) -> int:
     argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     start = time.perf_counter()

@@ -37,7 +37,8 @@ import time
 import numpy as np
 
 from bench.seeds.block import load_figures
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.analysis.parasitic_harmonics import parasitic_harmonics
 from vibro.analysis.summary import summarize_load
 from vibro.core.machine import bulk_load
@@ -106,7 +107,7 @@ def study(name: str) -> list[dict]:
     return rows
 
 
-@case(results=("design_error_working_modes.json", "design_error_working_modes_*hz.json"))
+@suite.case(results=("design_error_working_modes.json", "design_error_working_modes_*hz.json"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--machine", choices=(*MACHINES, "all"), default="all",

@@ -26,7 +26,8 @@ import time
 
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.experiments import sweep
 
@@ -68,7 +69,7 @@ def band(branches: list[dict]) -> list[float]:
     return [min(inside), max(inside)]
 
 
-@case(results=("duffing_sweep.json",))
+@suite.case(results=("duffing_sweep.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=0.1, help="sweep step [Hz]")

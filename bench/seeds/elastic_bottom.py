@@ -21,7 +21,8 @@ import math
 
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.harmonics import harmonic
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
@@ -55,7 +56,7 @@ def run(thickness: float, seconds: float, frequency_hz: float = 50.0) -> dict:
             "wall_time_s": summary["wall_time_s"]}
 
 
-@case(results=("elastic_bottom.json", "elastic_bottom_study.json"))
+@suite.case(results=("elastic_bottom.json", "elastic_bottom_study.json"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0)

@@ -21,7 +21,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.modes import natural_modes
 from vibro.core.scene import load
 from vibro.experiments.sweep import curves, sweep
@@ -40,7 +41,7 @@ def working_mode() -> dict:
     return {"frequency_hz": mode.frequency_hz, "damping_ratio": mode.damping_ratio, "describe": mode.describe()}
 
 
-@case(results=("feeder_sweep.json",))
+@suite.case(results=("feeder_sweep.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", help="the results file (default bench/results/feeder_sweep.json)")

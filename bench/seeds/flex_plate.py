@@ -22,7 +22,8 @@ import mujoco
 import numpy as np
 from scipy.linalg import eigh
 
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 from vibro.core.modes import linearize
 from vibro.plugins.elastic.elastic_bottom import plate_frequencies_hz
 
@@ -55,7 +56,7 @@ def flex_modes_hz(nx: int, ny: int, count: int = 4) -> list[float]:
     return [float(x) for x in f[f > 1.0][:count]]
 
 
-@case(results=("flex_plate.json",))
+@suite.case(results=("flex_plate.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--grids", nargs="+", default=["9x5", "17x9", "33x17"])

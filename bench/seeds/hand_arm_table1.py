@@ -24,7 +24,8 @@ import argparse
 
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import from_spec, read_spec
 from vibro.experiments.run import simulate
 
@@ -61,7 +62,7 @@ def run(config: str, seconds: float) -> dict:
     return {"config": config, "seconds": seconds, "rear_z": rows, **{k: summary[k] for k in keep}}
 
 
-@case(results=("hand_arm_table1.json",))
+@suite.case(results=("hand_arm_table1.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0)

@@ -26,7 +26,8 @@ import time
 
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.analysis.vibrators import fastening_points, point_positions
 from vibro.builders.conveyor_variants import conveyor_variant
 from vibro.core.scene import from_spec, load
@@ -64,7 +65,7 @@ def run(variant, seconds: float) -> dict:
             "path_sample_s": 4 * dt, "periods": PERIODS, "wall_time_s": record.wall_time_s}
 
 
-@case(results=("isolator_trajectories.json",))
+@suite.case(results=("isolator_trajectories.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0)

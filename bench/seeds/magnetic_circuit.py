@@ -24,7 +24,8 @@ import math
 import time
 from pathlib import Path
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
 from vibro.experiments.sweep import curves, sweep
@@ -128,7 +129,7 @@ def frequency_sweeps(scene: Path, bias_values, spec: str, max_s: float, sets=())
     return out
 
 
-@case(results=("magnetic_circuit.json",))
+@suite.case(results=("magnetic_circuit.json",))
 def main(argv: list[str] | None = None) -> int:
     argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     start = time.time()

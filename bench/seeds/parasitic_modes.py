@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import argparse
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.modes import natural_modes
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
@@ -37,7 +38,7 @@ def torsion_mode_hz(k_rx: float) -> float:
                key=lambda m: m.energy_share.get("trough", 0.0)).frequency_hz
 
 
-@case(results=("parasitic_modes.json",))
+@suite.case(results=("parasitic_modes.json",))
 def main(argv: list[str] | None = None) -> int:
     argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     rows = sweep(curves(str(SCENE), STIFF + ["errors.ey_m=0.01"], "mjcf.joint.spring_rx.stiffness=1000:13000:1000",

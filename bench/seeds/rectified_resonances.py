@@ -30,7 +30,8 @@ import time
 
 import numpy as np
 
-from bench.suite import ROOT, case, results_path, write_results
+from bench import suite
+from bench.suite import ROOT, results_path, write_results
 from vibro.analysis import periodic
 from vibro.core.modes import natural_modes
 from vibro.core.scene import load
@@ -139,7 +140,7 @@ def _outside_band(values, up, down) -> float:
     return float(np.max(np.abs(up - down)[keep] / np.maximum(up, down)[keep]))
 
 
-@case(results=("rectified_resonances.*", "rectified_resonances_linear.*"))
+@suite.case(results=("rectified_resonances.*", "rectified_resonances_linear.*"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=0.5, help="sweep step [Hz]")

@@ -23,7 +23,8 @@ import time
 
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.builders.conveyor_variants import conveyor_variant
 from vibro.experiments.sync_torque import synchronizing_torque
 from vibro.references.blekhman import vibrational_torque
@@ -34,7 +35,7 @@ SPEED_HZ = 24.9
 PAPER_LAB_NM = 1.2      # seed 001 section 3: "centre of mass 0.132 m above the line of action"
 
 
-@case(results=("sync_torque_curve.json",))
+@suite.case(results=("sync_torque_curve.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", help="the results file (default bench/results/sync_torque_curve.json)")

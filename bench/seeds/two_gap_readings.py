@@ -21,7 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.experiments import sweep
 from vibro.experiments.run import simulate
@@ -89,7 +90,7 @@ def without_diode(frequencies: list[float]) -> dict:
     return out
 
 
-@case(results=("two_gap_readings.json",))
+@suite.case(results=("two_gap_readings.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=1.0, help="frequency step of the curves [Hz]")

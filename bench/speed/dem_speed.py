@@ -37,7 +37,8 @@ import time
 from bench.peers import liggghts_peer
 from bench.peers.bed import (BETA_DEG, DENSITY, FREQUENCY, FRICTION, GAMMA, POISSON, RADIUS, RAYLEIGH_FRACTION,
                              RESTITUTION, SPREAD, WIDTH, YOUNGS, timestep)
-from bench.suite import ROOT, RESULTS, case, write_results
+from bench import suite
+from bench.suite import ROOT, RESULTS, write_results
 
 SETTLE_S = 0.2
 
@@ -124,7 +125,7 @@ def mujoco_contacts_before() -> dict:
     return rows
 
 
-@case(results=("dem_speed.json",))
+@suite.case(results=("dem_speed.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--counts", type=int, nargs="+", default=[1000, 5000, 20000, 100000])

@@ -20,7 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 
 KEYS = ("double_amplitude_mm", "trough_double_amplitude_mm", "current_rms_a", "dominant_frequency_hz",
         "phase_deg", "gap_min_mm", "electrical_power_w", "energy_balance_error")
@@ -43,7 +44,7 @@ def run(scene: str, duration: float) -> dict:
             "record_from_s": summary.get("record_from_s"), **{k: summary.get(k) for k in KEYS}}
 
 
-@case(results=("long_run.json",))
+@suite.case(results=("long_run.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=3600.0)

@@ -24,7 +24,8 @@ from pathlib import Path
 
 import mujoco
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 
@@ -83,7 +84,7 @@ def cli_wall_time(repeat: int) -> dict:
             "wall_time_s": wall, "simulation_wall_time_s": summary["wall_time_s"], "rrd_bytes": size}
 
 
-@case(results=("step_cost.json",))
+@suite.case(results=("step_cost.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=20000)

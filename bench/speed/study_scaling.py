@@ -21,7 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench.suite import ROOT, case, write_results
+from bench import suite
+from bench.suite import ROOT, write_results
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
 from vibro.experiments.run import simulate
@@ -37,7 +38,7 @@ collect = ["load.transport_velocity_mm_s", "throw_number"]
 """
 
 
-@case(results=("study_scaling.json",))
+@suite.case(results=("study_scaling.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=2.0)

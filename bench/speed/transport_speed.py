@@ -31,7 +31,8 @@ import mujoco
 
 from bench.peers import liggghts_peer
 from bench.peers.bed import GAMMA, SCENE, bed
-from bench.suite import case, write_results
+from bench import suite
+from bench.suite import write_results
 from vibro.analysis.summary import summarize_load
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
@@ -126,7 +127,7 @@ PEER_FRACTIONS = (0.12, 0.48)
 PREVIOUS = ["sim.timestep_s=0.0002", "load.contact_time_s=0.002", "sim.integrator=implicitfast", "sim.midphase=enable"]
 
 
-@case(results=("transport_speed.json",))
+@suite.case(results=("transport_speed.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=0.3, help="simulated seconds timed per case")

@@ -4,7 +4,7 @@
   rides on the working member. The springs' axis is turned by alpha (axis.angle_deg, plugin
   elastic_axis) against the line of the magnet's force, which lies at 20 deg to the horizontal;
   positive alpha turns the springs' axis steeper. Transport against alpha:
-  python bench/adjustable_transport.py.
+  python -m bench run adjustable_transport.
 
   Design numbers: trough (working member) m1 = 10 kg, 800 x 200 mm, on the exciter housing
   m2 = 30 kg (reduced mass 7.5 kg); longitudinal vibration at 52 Hz, transverse at 48 Hz

@@ -15,7 +15,7 @@
   The exciting winding driven by its printed voltage instead: scenes/amplitude_control_f2_voltage.xml.
 
     vibro run scenes/amplitude_control_f2.xml --set regulator.force_n=1460
-    python bench/amplitude_control_f2.py          # Table III.2
+    python -m bench run amplitude_control_f2      # Table III.2
 -->
 <mujoco model="amplitude_control_f2">
   <include file="../mjcf/feeder_25_50_machine.xml"/>

@@ -2,7 +2,7 @@
   The three-mass machine of seed 000 Part I §1.4 (Fig. I.5-I.6, eq. I.41-I.42): reactive mass,
   trough and the transported load, each free in all six directions, with the errors of the
   exciting force as scene parameters (plugin design_errors, all zero here) so that transport
-  can be measured against them (Fig. I.12-I.20; python bench/design_error_transport.py):
+  can be measured against them (Fig. I.12-I.20; python -m bench run design_error_transport):
 
     vibro run scenes/em_feeder_spatial_loaded.xml --set errors.phi0_rad=0.1
 

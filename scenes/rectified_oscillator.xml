@@ -25,7 +25,7 @@
 
     vibro sweep scenes/rectified_oscillator.xml --param magnet.frequency_hz=7:61:0.5 \
         --direction both --chunk 1.5 --max-point-time 6 --out afc.csv --plot afc.png
-  (bench/rectified_resonances.py, tests/test_rectified_resonances.py)
+  (bench/seeds/rectified_resonances.py, tests/test_rectified_resonances.py)
 -->
 <mujoco model="rectified_oscillator">
   <option timestep="0.0002" integrator="implicitfast" gravity="0 0 0"/>

@@ -3,7 +3,7 @@
   I.17): the loaded spatial machine of em_feeder_spatial_loaded.xml (reactive mass 35 kg, trough
   15 kg, one 0.45 kg block, each free in 6 dof; plugin design_errors) driven by the two-gap
   exciter of seed 000 Part III §4 (plugin two_gap_electromagnet, `parallel` reading, diode):
-  50 Hz pulses, the machine vibrates at 25 Hz (python bench/design_error_working_modes.py).
+  50 Hz pulses, the machine vibrates at 25 Hz (python -m bench run design_error_working_modes).
 
   Design numbers (where each comes from):
     main springs 4 x 73.3 kN/m (damping 17 N s/m each): working mode 26.7 Hz along the exciter

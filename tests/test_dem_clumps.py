@@ -68,7 +68,7 @@ def test_a_grain_landing_flat_rebounds_as_one_contact_with_sqrt_n_times_the_damp
     # multisphere), so n at once are one contact of mass m/n with sqrt(n) times the damping:
     # beta_n = sqrt(n) beta(e), e_n = exp(pi beta_n / sqrt(1 - beta_n^2))
     # (dem.flat_landing_restitution: 0.223 for the tablet at e = 0.5; LIGGGHTS 3.8 rebounds at
-    # 0.2226, bench/flat_grain_peer.py). 1 % (one sphere's own rebound is 0.4 % off this mapping).
+    # 0.2226, bench/peers/flat_grain_peer.py). 1 % (one sphere's own rebound is 0.4 % off this mapping).
     expected = dem.flat_landing_restitution(e, len(members))
     assert expected < 0.8 * e
     assert flat_drop(members, e) == pytest.approx(expected, rel=0.01)
@@ -79,7 +79,7 @@ def test_a_grain_whose_normal_force_cannot_pull_rebounds_as_its_equation_of_moti
     # reference: with limit_force=on the n contacts at once are still one contact of sqrt(n)
     # times the damping, which lets go where its force would pull: dem.hertz_rebound
     # (0.1075 for the tablet at e = 0.1, where it does not rebound without the limit). LIGGGHTS
-    # 3.8 with limitForce on: 0.1069, 0.3410, 0.2619 (bench/flat_grain_peer.py). 1 %.
+    # 3.8 with limitForce on: 0.1069, 0.3410, 0.2619 (bench/peers/flat_grain_peer.py). 1 %.
     expected = dem.flat_landing_restitution(e, len(members), limit_force=True)
     assert expected > dem.flat_landing_restitution(e, len(members)) + 0.1
     assert flat_drop(members, e, limit_force="on") == pytest.approx(expected, rel=0.01)
@@ -88,7 +88,7 @@ def test_a_grain_whose_normal_force_cannot_pull_rebounds_as_its_equation_of_moti
 def test_a_grain_whose_normal_force_cannot_pull_moves_as_in_liggghts():
     # reference: LIGGGHTS 3.8, the same locked tablet (contacts' e = 0.1) at Gamma 2 with
     # limitForce on and its Coulomb cap (tangential_cap=spring): 82.14 mm/s
-    # (bench/flat_grain_peer.py; 77.47 with limitForce off, where vibro gives 77.47). 0.5 %.
+    # (bench/peers/flat_grain_peer.py; 77.47 with limitForce off, where vibro gives 77.47). 0.5 %.
     ours, _ = grain_on_trough(TABLET, 2.0, 0.1, rotation="locked", limit_force="on", tangential_cap="spring")
     assert 1e3 * ours == pytest.approx(82.14, rel=0.005)
 
@@ -100,7 +100,7 @@ def test_a_grain_that_cannot_turn_follows_the_material_point_theory(gamma):
     # 4 spheres at once, so its contacts get e = dem.restitution_for_flat_landing(0.1, 4) = 0.378.
     # The theory's point neither rolls nor tips: rotation=locked (LIGGGHTS's tflag off off off:
     # LIGGGHTS 3.8 gives the same grain 77.47 mm/s at Gamma 2 against our 77.47 with its
-    # Coulomb cap, bench/flat_grain_peer.py). E = 1e9 Pa, where the flights no longer start
+    # Coulomb cap, bench/peers/flat_grain_peer.py). E = 1e9 Pa, where the flights no longer start
     # and end in the contact springs (near lift-off the gap is -15 % at 1e7 Pa). 5 % (the issue's).
     e = dem.restitution_for_flat_landing(0.1, len(TABLET))
     ours, tilts = grain_on_trough(TABLET, gamma, e, rotation="locked")

@@ -1,5 +1,5 @@
 """Design errors near the superharmonic (100 Hz) and subharmonic (25 Hz) parasitic modes
-(seed 000 Part I §1.4.5, Fig. I.14, I.17, I.19-I.20; bench/design_error_harmonics.py)."""
+(seed 000 Part I §1.4.5, Fig. I.14, I.17, I.19-I.20; bench/seeds/design_error_harmonics.py)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """Design errors on machines whose working vibration is at 100 Hz or in the 25/50 subharmonic
-mode (seed 000 Part I §1.4.5, Fig. I.14, I.17, I.19-I.20; bench/design_error_working_modes.py)."""
+mode (seed 000 Part I §1.4.5, Fig. I.14, I.17, I.19-I.20; bench/seeds/design_error_working_modes.py)."""
 
 from __future__ import annotations
 

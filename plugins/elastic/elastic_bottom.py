@@ -15,7 +15,7 @@ modal coordinate), stiffness p_k^2 / m_k and damping 2 zeta p_k / m_k, m_k = sum
 so the tiles' stiffness matrix is exactly M Phi diag(p^2) Phi^T M: the discrete plate has the
 plate's frequencies. Modes above ``max_mode_hz`` get that frequency instead (they matter little
 at 25-100 Hz, and their true stiffness would need a far smaller time step; the summary says how
-many). The flex shell is not used: bench/flex_plate.py measures it 14-21 % stiff.
+many). The flex shell is not used: bench/seeds/flex_plate.py measures it 14-21 % stiff.
 """
 
 from __future__ import annotations

@@ -148,7 +148,7 @@ class Context:
         if label not in self.sources:
             self.sources.append(label)
         if not path.is_file():
-            raise ResultsError(path, "", "missing (run the benchmark that writes it)")
+            raise ResultsError(path, "", "missing (run the case that writes it: python -m bench --list)")
         return path
 
     def json(self, name: str) -> Node:

@@ -3,7 +3,7 @@ current (seed 000 Part II section 14, Part III section 8).
 
 scenes/em_feeder_50hz.xml (half-wave, 230 V) swept over the supply frequency 44-60 Hz in
 0.5 Hz steps, both directions with continuation (vibro.experiments.sweep, as
-bench/magnetic_circuit.py sweeps it up only: 0.4 s chunks, at most 2 s a point, steady within
+bench/seeds/magnetic_circuit.py sweeps it up only: 0.4 s chunks, at most 2 s a point, steady within
 2 %), at magnet.bias_ampere_turns = 0 and 1000. The reference is linear: the working mode along
 the exciter axis (frequency and damping ratio by vibro.core.modes, `vibro modes`) as one
 degree of freedom, whose displacement lags the force by atan2(2 zeta r, 1 - r^2), r = f / f0;

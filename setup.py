@@ -1,18 +1,27 @@
-"""Build of the native particle engine (plugins/load/native/dem_engine.c) against the installed
-``mujoco`` wheel's headers and library; everything else is in pyproject.toml."""
+"""Build of the native particle engine (plugins/load/native/, one concept a file) against the
+installed ``mujoco`` wheel's headers and library; everything else is in pyproject.toml.
 
+The engine's settings and state layout are defined once, in plugins/load/engine_schema.py:
+before compiling, the build writes the C header ``engine_schema.h`` from it into its temporary
+include folder (never committed)."""
+
+import importlib.util
 import os
+import sys
 from pathlib import Path
 
-from setuptools import Extension, find_packages, setup
+from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
+HERE = Path(__file__).resolve().parent
 NATIVE = "vibro.plugins.load._dem_engine"
+NATIVE_DIR = Path("plugins") / "load" / "native"
+SCHEMA = Path("plugins") / "load" / "engine_schema.py"
 SKIP = os.environ.get("VIBRO_NO_NATIVE", "") not in ("", "0")
 PORTABLE = os.environ.get("VIBRO_PORTABLE", "") not in ("", "0")  # no -march=native (a wheel for other machines)
 
 NO_COMPILER = """
-vibro: the native particle engine (plugins/load/native/dem_engine.c) could not be compiled:
+vibro: the native particle engine (plugins/load/native/) could not be compiled:
 {error}
 
 It needs a C compiler (gcc or clang) and the headers of the `mujoco` package. On Debian or
@@ -22,12 +31,28 @@ load.engine=mujoco), set VIBRO_NO_NATIVE=1.
 """
 
 
+def write_schema_header(folder: Path) -> Path:
+    """engine_schema.h from the schema (read by its file: the package need not be importable
+    yet), rewritten only when it changes."""
+    spec = importlib.util.spec_from_file_location("vibro_engine_schema", HERE / SCHEMA)
+    schema = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = schema   # (its dataclasses look their module up)
+    spec.loader.exec_module(schema)
+    header = folder / "engine_schema.h"
+    text = schema.c_header()
+    folder.mkdir(parents=True, exist_ok=True)
+    if not header.is_file() or header.read_text(encoding="utf-8") != text:
+        header.write_text(text, encoding="utf-8")
+    return header
+
+
 class BuildNative(build_ext):
     """Compile against the mujoco found in the build environment; a clear message without a compiler."""
 
     def build_extension(self, ext):
         import mujoco
 
+        ext.include_dirs.append(str(write_schema_header(Path(self.build_temp) / "include").parent))
         package = Path(mujoco.__file__).parent
         libraries = sorted(package.glob("libmujoco.so.*")) or sorted(package.glob("libmujoco.*.dylib"))
         ext.include_dirs.append(str(Path(mujoco.HEADERS_DIR).parent))
@@ -53,14 +78,14 @@ class BuildNative(build_ext):
         raise SystemExit(NO_COMPILER.format(error=failure)) from None
 
 
+def native_files(pattern: str) -> list[str]:
+    return sorted(str(path.relative_to(HERE)) for path in (HERE / NATIVE_DIR).glob(pattern))
+
+
 extensions = [] if SKIP else [
-    Extension(NATIVE, sources=["plugins/load/native/dem_engine.c"],
+    Extension(NATIVE, sources=native_files("*.c"), depends=native_files("*.h") + [str(SCHEMA)],
               extra_compile_args=["-O3", "-std=c11", "-fno-math-errno", "-fno-trapping-math",
-                                  "-ffp-contract=off", "-Wall"]),
+                                  "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]),
 ]
 
-# every package under vibro/ and plugins/ (the latter installed as vibro.plugins), found, not listed
-packages = ["vibro", *(f"vibro.{p}" for p in find_packages("vibro")),
-            "vibro.plugins", *(f"vibro.plugins.{p}" for p in find_packages("plugins"))]
-
-setup(packages=packages, ext_modules=extensions, cmdclass={"build_ext": BuildNative})
+setup(ext_modules=extensions, cmdclass={"build_ext": BuildNative})

@@ -1,12 +1,15 @@
 """The native particle engine ``vibro.dem``: loading, its state as numpy views, its time step.
 
-The engine is a MuJoCo engine plugin compiled from ``plugins/load/native/dem_engine.c`` at
-install (see that file for the contact law and the state layout). ``import mujoco`` registers it
-in every process through the entry point ``mujoco.plugins`` -> :func:`register_engine`, so a
-scene declaring ``<plugin plugin="vibro.dem">`` opens in ``python -m mujoco.viewer`` too.
+The engine is a MuJoCo engine plugin compiled from ``plugins/load/native/`` at install (see
+README.md there for the stages of a step and the state layout). Its settings and state layout
+are defined once, in :mod:`vibro.plugins.load.engine_schema`: this module's ATTRIBUTES,
+HEADER_FIELDS, state views, RAYLEIGH_SHARE and damping mapping come from there, and so does the
+C header the engine compiles against. ``import mujoco`` registers it in every process through
+the entry point ``mujoco.plugins`` -> :func:`register_engine`, so a scene declaring
+``<plugin plugin="vibro.dem">`` opens in ``python -m mujoco.viewer`` too.
 
-This module imports nothing of vibro beyond itself at import time: the entry point runs while
-``mujoco`` is still being imported.
+This module imports nothing of vibro beyond the schema at import time: the entry point runs
+while ``mujoco`` is still being imported.
 """
 
 from __future__ import annotations
@@ -20,17 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from vibro.plugins.load import engine_schema as schema
+
 PLUGIN = "vibro.dem"
-HEADER_FIELDS = {  # header slots of the state (dem_engine.c, enum H_*)
-    "a0": slice(0, 3), "a1": slice(3, 6), "omega": 6, "phase": 7, "steps": 8, "overflow": 9,
-    "rebuilds": 10, "max_overlap": 11, "contacts": 12, "wall_force": slice(13, 16), "version": 16, "bank": 17,
-    "probe_velocity": 18, "probe_outside": 19, "probe_passed": 20, "probe_flight": 21, "probe_wraps": 22,
-}
-ATTRIBUTES = ("count", "radius", "radius_spread", "density", "youngs_modulus", "poisson", "restitution",
-              "friction", "rolling_friction", "wall_youngs_modulus", "wall_poisson", "wall_restitution",
-              "wall_friction", "wall_rolling_friction", "skin", "max_contacts", "fill", "seed", "color",
-              "tangential_cap", "periodic", "threads", "probe_geom", "probe", "clump", "clump_mass",
-              "clump_inertia", "rotation", "limit_force")
+HEADER_FIELDS = schema.header_fields()   # header slots of the state, by name (int or slice)
+ATTRIBUTES = tuple(setting.key for setting in schema.SETTINGS)   # MuJoCo's attribute order
 _registered = False
 _load_error = ""
 
@@ -80,19 +77,42 @@ def require_engine(where: str) -> None:
             "(`python -m pip install -e .`; it was skipped if VIBRO_NO_NATIVE was set), or use load.engine=mujoco")
     import mujoco
 
-    built = _layout_function()(1, 1, 0, (ctypes.c_int * 21)())
+    digest = built_schema_digest()
+    if digest != schema.digest():
+        raise SceneError(f"{where}: the native particle engine was built from another engine_schema "
+                         f"({digest or 'none'}, this one is {schema.digest()}): {rebuild}")
+    built = _library().vibro_dem_layout(1, 1, 0, (ctypes.c_int * (len(schema.blocks()) + 1))())
     if built != mujoco.mj_version():
         raise SceneError(f"{where}: the native particle engine was compiled against MuJoCo {built} but MuJoCo "
                          f"{mujoco.mj_version()} is running: {rebuild}")
 
 
 @functools.lru_cache(maxsize=1)
-def _layout_function():
+def _library() -> ctypes.CDLL:
     lib = ctypes.CDLL(str(library_path()))
-    fn = lib.vibro_dem_layout
-    fn.argtypes = (ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.POINTER(ctypes.c_int))
-    fn.restype = ctypes.c_int
-    return fn
+    lib.vibro_dem_layout.argtypes = (ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.POINTER(ctypes.c_int))
+    lib.vibro_dem_layout.restype = ctypes.c_int
+    return lib
+
+
+def built_schema_digest() -> str:
+    """The digest of the schema the compiled engine was built from ("" for one older than the
+    schema); equal to ``engine_schema.digest()`` when the build is current."""
+    try:
+        fn = _library().vibro_dem_schema_digest
+    except AttributeError:
+        return ""
+    fn.restype = ctypes.c_char_p
+    return fn().decode()
+
+
+def built_layout(n: int, k: int, nwall: int) -> dict[str, int]:
+    """The state's block offsets as the compiled engine lays them out (a cross-check of
+    ``engine_schema.state_offsets``): each block's start by name, and ``total``."""
+    names = [block.name for block in schema.blocks()]
+    out = (ctypes.c_int * (len(names) + 1))()
+    _library().vibro_dem_layout(n, k, nwall, out)
+    return dict(zip(names + ["total"], out))
 
 
 @dataclass
@@ -138,10 +158,10 @@ class Engine:
                            phase: float = 0.0) -> None:
         """Extra acceleration of every particle, a0 + a1 sin(omega t + phase) [m/s^2], world frame:
         the inertial field of a trough frame in translation (a kinematic drive), beside gravity."""
-        self.header[0:3] = constant
-        self.header[3:6] = amplitude
-        self.header[6] = omega
-        self.header[7] = phase
+        self.header[HEADER_FIELDS["a0"]] = constant
+        self.header[HEADER_FIELDS["a1"]] = amplitude
+        self.header[HEADER_FIELDS["omega"]] = omega
+        self.header[HEADER_FIELDS["phase"]] = phase
 
     def value(self, field: str):
         return self.header[HEADER_FIELDS[field]]
@@ -185,13 +205,22 @@ def config(model, instance: int) -> dict[str, str]:
     return {key: value.decode() for key, value in zip(ATTRIBUTES, raw)}
 
 
-def config_number(model, instance: int, key: str, default: float) -> float:
+def config_number(model, instance: int, key: str, default: float | None = None) -> float:
+    """A number of the instance's config: as given, else ``default``, else the schema's default
+    (another setting's value times its factor where the schema says so)."""
     text = config(model, instance)[key]
-    return float(text) if text else default
+    if text:
+        return float(text)
+    if default is not None:
+        return default
+    setting = schema.BY_KEY[key]
+    if setting.default_from is not None:
+        return setting.default_factor * config_number(model, instance, setting.default_from)
+    return math.nan if setting.default is None else float(setting.default)
 
 
 def wall_geoms(model, body: int) -> np.ndarray:
-    """The walls the engine sees on ``body``: its colliding boxes, planes and meshes (as dem_engine.c)."""
+    """The walls the engine sees on ``body``: its colliding boxes, planes and meshes (as native/state_layout.c)."""
     import mujoco
 
     kinds = (int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_PLANE), int(mujoco.mjtGeom.mjGEOM_MESH))
@@ -217,29 +246,36 @@ def engine(model, data, instance: int | None = None) -> Engine:
     body = [k for k in range(model.nbody) if model.body_plugin[k] == instance][0]
     walls = wall_geoms(model, body)
     n = int(config_number(model, instance, "count", 0))
-    k = int(config_number(model, instance, "max_contacts", 16))
-    off = (ctypes.c_int * 21)()
-    _layout_function()(n, k, len(walls), off)
-    if off[15] != model.plugin_statenum[instance]:
-        raise RuntimeError(f"vibro.dem: state layout {off[15]} != {model.plugin_statenum[instance]} slots")
-    state = data.plugin_state[model.plugin_stateadr[instance]:model.plugin_stateadr[instance] + off[15]]
+    k = int(config_number(model, instance, "max_contacts"))
+    off = schema.state_offsets(n, k, len(walls))
+    total = off["total"][0]
+    if total != model.plugin_statenum[instance]:
+        raise RuntimeError(f"vibro.dem: state layout {total} != {model.plugin_statenum[instance]} slots")
+    state = data.plugin_state[model.plugin_stateadr[instance]:model.plugin_stateadr[instance] + total]
+
+    def block(name: str, width: int = 1) -> np.ndarray:
+        start, stop = off[name]
+        return state[start:stop].reshape(n, width) if width > 1 else state[start:stop]
+
     return Engine(
-        instance=instance, n=n, walls=walls, density=config_number(model, instance, "density", 2500.0),
-        pos=state[off[2]:off[3]].reshape(n, 3), quat=state[off[3]:off[4]].reshape(n, 4),
-        vel=state[off[4]:off[5]].reshape(n, 3), omega=state[off[5]:off[6]].reshape(n, 3),
-        radius=state[off[6]:off[7]], flag=state[off[7]:off[8]], contacts=state[off[8]:off[8] + n],
-        wall_normal=state[off[1]:off[2]], header=state[:off[0]],
-        along=state[off[16]:off[16] + n], travel=state[off[17]:off[17] + n], last_touch=state[off[18]:off[18] + n],
-        rise=state[off[19]:off[19] + n], touch_height=state[off[20]:off[20] + n],
+        instance=instance, n=n, walls=walls, density=config_number(model, instance, "density"),
+        pos=block("pos", 3), quat=block("quat", 4), vel=block("vel", 3), omega=block("omega", 3),
+        radius=block("radius"), flag=block("flag"), contacts=block("contacts"), wall_normal=block("wall_normal"),
+        header=block("header"), along=block("along"), travel=block("travel"), last_touch=block("last_touch"),
+        rise=block("rise"), touch_height=block("touch_height"),
         mass_factor=config_number(model, instance, "clump_mass", 4.0 / 3.0 * math.pi))
 
 
 # -- time step -----------------------------------------------------------------------------------
 def rayleigh_time(radius: float, density: float, youngs: float, poisson: float) -> float:
     """Rayleigh time of the smallest sphere, t_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766),
-    G = E / (2 (1 + nu)) (the usual DEM step criterion, as LIGGGHTS's check/timestep/gran)."""
-    shear = youngs / (2.0 * (1.0 + poisson))
-    return math.pi * radius * math.sqrt(density / shear) / (0.1631 * poisson + 0.8766)
+    G = E / (2 (1 + nu)) (the usual DEM step criterion, as LIGGGHTS's check/timestep/gran; the
+    schema's formula, the engine's too)."""
+    return _rayleigh_time(radius, density, youngs, poisson)
+
+
+_rayleigh_time = schema.formula("rayleigh_time")
+_damping_beta = schema.formula("damping_beta")
 
 
 def hertz_time(radius: float, density: float, youngs: float, poisson: float, speed: float,
@@ -254,9 +290,10 @@ def hertz_time(radius: float, density: float, youngs: float, poisson: float, spe
 
 
 #: The largest step as a share of the Rayleigh time (LIGGGHTS converges at 48 % on the
-#: vibrating bed: docs/validation/liggghts.md) and the fewest steps per Hertz wall impact at the largest
-#: speed (a binary impact resolved in 10 steps gives e 1.5 % high, in 20 steps 0.3 %).
-RAYLEIGH_SHARE = 0.5
+#: vibrating bed: docs/validation/liggghts.md; the schema's constant, the engine's too) and the fewest
+#: steps per Hertz wall impact at the largest speed (a binary impact resolved in 10 steps gives
+#: e 1.5 % high, in 20 steps 0.3 %).
+RAYLEIGH_SHARE = schema.RAYLEIGH_SHARE
 STEPS_PER_IMPACT = 5
 
 
@@ -270,11 +307,9 @@ def longest_timestep(radius: float, density: float, youngs: float, poisson: floa
 # -- clumps ----------------------------------------------------------------------------------------
 def damping_beta(restitution: float) -> float:
     """LIGGGHTS's damping factor of a restitution e, beta = ln e / sqrt(ln^2 e + pi^2) (the
-    engine's and LIGGGHTS's Hertz dashpot: gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*)); -1 at e = 0."""
-    if restitution <= 0.0:
-        return -1.0
-    log = math.log(restitution)
-    return log / math.sqrt(log * log + math.pi**2)
+    engine's and LIGGGHTS's Hertz dashpot: gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*)); -1 at e = 0.
+    The schema's formula, the engine's too."""
+    return _damping_beta(restitution)
 
 
 def restitution_of_beta(beta: float) -> float:

@@ -56,10 +56,6 @@ Batch* allocate_batches(int threads);
 void derive_law(Dem* s);
 void flush(const Pass* c, double* restrict force, double* restrict torque, double* restrict touching, Tally* tally);
 
-// mesh_walls.c: the contacts of particle i's spheres with mesh wall w
-void mesh_touch(const Pass* c, int i, int w, double* restrict force, double* restrict torque,
-                double* restrict touching, Tally* tally, int nm, int spheres);
-
 // the history of a contact in the current bank: the tangential spring of partner p among
 // particle i's slots, NULL for a new contact
 static inline const double* find_slot(const double* count, const double* slots, int k, int i, double p) {

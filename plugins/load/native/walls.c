@@ -1,8 +1,9 @@
 // vibro.dem: the walls, the colliding boxes and planes of the body the engine is attached to
-// (its meshes: mesh_walls.c). Each particle's walls within reach at the last mask build (a bit
-// per wall, 32 at most: past that every wall is tested), their closest points, and the
-// particles' contacts with them, the walls moving with the body.
-#include "contact.h"
+// (its meshes: mesh_walls.c, mesh_contact.h). Each particle's walls within reach at the last
+// mask build (a bit per wall, 32 at most: past that every wall is tested), their closest
+// points, and the particles' contacts with them, the walls moving with the body; the pass over
+// a particle's walls in ascending order, boxes, planes and meshes alike.
+#include "mesh_contact.h"
 
 // closest point of a wall geom to centre c: normal (from the wall to c, unit) and signed
 // distance; returns 0 when c is farther than `reach` from the wall (tested axis by axis)

@@ -136,3 +136,10 @@ def test_a_choice_out_of_the_schema_is_refused_with_the_choices():
         mujoco.MjData(model({"rotation": "tumbling"}))
     with pytest.raises(ValueError, match=r"config fill=1 2 must be 6 numbers \[m\]"):
         mujoco.MjData(model({"fill": "1 2"}))
+
+
+def test_the_readme_names_every_file_of_the_engine():
+    native = ROOT / "plugins" / "load" / "native"
+    text = (native / "README.md").read_text()
+    files = sorted(p.name for p in [*native.glob("*.c"), *native.glob("*.h")])
+    assert files and [f for f in files if f"| `{f}` |" not in text] == []

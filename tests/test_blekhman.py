@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from vibro.references.blekhman import linear_machine, vibrational_torque
+from vibro.experiments.sync_torque import scene_machine, scene_vibrational_torque
+from vibro.references.blekhman import vibrational_torque
 from vibro.builders.conveyor_variants import conveyor_variant
 from vibro.experiments.sync_torque import eq44_sync_torque
 
@@ -45,7 +46,7 @@ def test_counter_rotating_rotors_on_a_free_plane_body():
     # module: tolerance 1e-9 relative.
     a, d = 0.3, 0.1
     model = _planar((a, d), (-a, -d))
-    out = vibrational_torque(model, SPEED_HZ, suspension=False, rotors=[("r1", 1), ("r2", -1)])
+    out = vibrational_torque(model, SPEED_HZ, rotors=[("r1", 1), ("r2", -1)])
     w = 2.0 * math.pi * SPEED_HZ
     r2 = a * a + d * d
     j = JZ + 2.0 * (JS + M_W * (r2 + E * E))
@@ -66,7 +67,7 @@ def test_co_rotating_rotors_on_a_free_plane_body():
     # J = Jz + 2 (js + m (a^2 + e^2)): the "(1/M -+ r^2/J)" form. Tolerance 1e-9 relative.
     a = 0.15
     model = _planar((a, 0.0), (-a, 0.0))
-    out = vibrational_torque(model, SPEED_HZ, suspension=False, rotors=[("r1", 1), ("r2", 1)])
+    out = vibrational_torque(model, SPEED_HZ, rotors=[("r1", 1), ("r2", 1)])
     w = 2.0 * math.pi * SPEED_HZ
     mass = M0 + 2.0 * M_W
     j = JZ + 2.0 * (JS + M_W * (a * a + E * E))
@@ -81,7 +82,7 @@ def test_rotor_torque_has_no_term_bilinear_in_body_and_rotor_speed():
     # no moment about the shaft, so the rotor's bias torque has no part linear in the body's
     # velocity (what lets eq. (2) of vibro.references.blekhman drop it). Checked at a generic state of the
     # conveyor: |d tau_rotor / d v_body| < 1e-9 N m s relative to m e w ~ 13 N m s.
-    scene_model = linear_machine(SCENE, suspension=False)
+    scene_model = scene_machine(SCENE, suspension=False)
     m = scene_model.model
     d = mujoco.MjData(m)
     m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
@@ -109,7 +110,7 @@ def test_lab_bench_agrees_with_the_simulated_synchronizing_torque():
     # isolators, time-stepped) gave M_sync,max = 0.974 N m for scenes/inertial_conveyor.xml. The
     # first approximation with the isolators' K_q, B_q gives 0.9714 N m (-0.27 %); tolerance 1 %.
     # The free body gives 0.933 N m, and the body's rotation carries 98 % of the torque.
-    out = vibrational_torque(SCENE, 24.9, suspension=True)
+    out = scene_vibrational_torque(SCENE, 24.9, suspension=True)
     assert out["synchronizing_torque_nm"] == pytest.approx(0.974, rel=0.01)
     assert 0.9 < out["rotation_nm"] / out["synchronizing_torque_nm"] < 1.0
     assert abs(out["alpha_at_max_deg"] - 90.0) < 1.0
@@ -122,6 +123,6 @@ def test_free_body_row_1_is_seed_001_eq_44():
     # The module carries the rotors' own J_w, J_wxy too, which eq. 46 leaves out (0.2 % of J):
     # tolerance 0.3 %.
     spec = conveyor_variant(SCENE, 30.0, 0.0, 0.151, 0.0)
-    out = vibrational_torque(spec, 24.9, suspension=False)
+    out = scene_vibrational_torque(spec, 24.9, suspension=False)
     expected = eq44_sync_torque(50.92, 4.0, 0.0211, 0.151, 0.099, 5.76, 24.9)
     assert out["synchronizing_torque_nm"] == pytest.approx(expected, rel=3e-3)

@@ -35,8 +35,9 @@ LAYERS = (
 #: The package root is the public facade (``from vibro import load, Simulation``): its names
 #: resolve on first use, and every layer may read ``vibro.__version__`` from it.
 FACADE = "vibro"
-#: What a reference must never reach, through anything it imports: the step loop.
-UNREACHABLE_FROM_REFERENCES = ("vibro.core.simulation",)
+#: What a reference must never reach, through anything it imports: the step loop, and the scene
+#: loader and registry through which a scene's force models (the code under test) are loaded.
+UNREACHABLE_FROM_REFERENCES = ("vibro.core.simulation", "vibro.core.scene", "vibro.core.registry")
 
 
 def module_name(path: Path, root: Path = ROOT) -> str:

@@ -269,7 +269,7 @@ TABLE2 = ((30.0, 0.0, 0.151, 0.0, 0.59), (25.0, 5.0, 0.150, 0.013, 0.59), (20.0,
 def table2_sync_torque() -> list[dict]:
     """Seed 001 Table 2: synchronizing torque as the principal axes turn against the vibrators'
     working plane (resultant through the centre of mass). About a minute."""
-    from vibro.references.blekhman import vibrational_torque
+    from vibro.experiments.sync_torque import scene_vibrational_torque
     from vibro.builders.conveyor_variants import conveyor_variant
     from vibro.experiments.sync_torque import synchronizing_torque
 
@@ -277,7 +277,7 @@ def table2_sync_torque() -> list[dict]:
     for gamma, nu, xi10, eta10, _ in TABLE2:
         spec = conveyor_variant(SCENES / "inertial_conveyor.xml", gamma, nu, xi10, eta10)
         ours.append(synchronizing_torque(spec, [], 24.9, count=4)["synchronizing_torque_nm"])
-        theory.append(vibrational_torque(spec, 24.9)["synchronizing_torque_nm"])
+        theory.append(scene_vibrational_torque(spec, 24.9)["synchronizing_torque_nm"])
     paper = [row_[4] for row_ in TABLE2]
     ratios = np.array(ours) / np.array(paper)
     check = "seed 001 Table 2, synchronizing torque vs gamma/nu"

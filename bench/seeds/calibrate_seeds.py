@@ -31,7 +31,6 @@ from vibro.core.scene import load
 from vibro.experiments import sweep, sync_torque
 from vibro.experiments.calibration.calibrate import calibrate
 from vibro.experiments.run import simulate
-from vibro.references import blekhman
 from vibro.validation import SEED001_DECAY
 
 OUT = results_path("calibrate_seeds")
@@ -61,7 +60,7 @@ def seed001() -> dict:
         start = time.perf_counter()
         summary, _ = simulate(load(CONVEYOR, extra), 20.0)
         speed = float(np.mean(np.abs(summary["rotor_speed_hz"])))
-        first = blekhman.vibrational_torque(load(CONVEYOR, extra), speed)["synchronizing_torque_nm"]
+        first = sync_torque.scene_vibrational_torque(load(CONVEYOR, extra), speed)["synchronizing_torque_nm"]
         stepped = sync_torque.synchronizing_torque(CONVEYOR, extra, speed)["synchronizing_torque_nm"]
         machines[label] = {"work_direction_double_amplitude_mm": summary["work_direction_double_amplitude_mm"],
                            "work_direction_angle_deg": summary["work_direction_angle_deg"],

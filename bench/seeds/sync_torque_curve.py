@@ -27,7 +27,7 @@ from bench import suite
 from bench.suite import ROOT, write_results
 from vibro.builders.conveyor_variants import conveyor_variant
 from vibro.experiments.sync_torque import synchronizing_torque
-from vibro.references.blekhman import vibrational_torque
+from vibro.experiments.sync_torque import scene_vibrational_torque
 from vibro.validation import TABLE2
 
 SCENE = ROOT / "scenes" / "inertial_conveyor.xml"
@@ -42,15 +42,15 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     started = time.perf_counter()
     stepped = synchronizing_torque(SCENE, [], SPEED_HZ, count=8)
-    theory = vibrational_torque(SCENE, SPEED_HZ, alphas_deg=np.arange(0.0, 360.0 + 1e-9, 5.0))
+    theory = scene_vibrational_torque(SCENE, SPEED_HZ, alphas_deg=np.arange(0.0, 360.0 + 1e-9, 5.0))
     print(f"lab bench: time-stepped {stepped['synchronizing_torque_nm']:.3f} N m, first approximation "
           f"{theory['synchronizing_torque_nm']:.3f} N m", flush=True)
     rows = []
     for gamma, nu, xi10, eta10, paper in TABLE2:
         spec = conveyor_variant(SCENE, gamma, nu, xi10, eta10)
         ours = synchronizing_torque(spec, [], SPEED_HZ, count=4)["synchronizing_torque_nm"]
-        carried = vibrational_torque(spec, SPEED_HZ)["synchronizing_torque_nm"]
-        alone = vibrational_torque(spec, SPEED_HZ, carry_rotors=False)["synchronizing_torque_nm"]
+        carried = scene_vibrational_torque(spec, SPEED_HZ)["synchronizing_torque_nm"]
+        alone = scene_vibrational_torque(spec, SPEED_HZ, carry_rotors=False)["synchronizing_torque_nm"]
         rows.append({"gamma_deg": gamma, "nu_deg": nu, "xi10_m": xi10, "eta10_m": eta10, "paper_nm": paper,
                      "time_stepped_nm": ours, "first_approximation_nm": carried,
                      "first_approximation_body_alone_nm": alone})

@@ -27,6 +27,10 @@ from vibro.errors import VibroError
 from vibro.core.scene import from_spec, read_spec
 from vibro.core.simulation import Simulation
 from vibro.analysis.vibrators import MOTOR_TYPE
+from vibro.core.scene import Scene
+from vibro.references.blekhman import LinearMachine, linear_machine, vibrational_torque
+
+ROTOR_TYPES = ("induction_motor", "prescribed_rotor")   # force models that drive a rotor's hinge
 
 
 def _spec_of(source) -> mujoco.MjSpec:
@@ -144,3 +148,72 @@ def eq44_sync_torque(m_k: float, m_w: float, e: float, xi10: float, zeta10: floa
     j_star = j_eta + 2.0 * m_w * (zeta10 * zeta10 + xi10 * xi10 + e * e)
     numerator = m_w**2 * e**2 * length2 * w**2 * (m_star**2 + 4.0 * m_w * (m_w - m_star) * cos2)
     return numerator / (2.0 * m_star * (j_star * m_star - 4.0 * length2 * m_w**2 * cos2))
+
+
+# ----------------------------------------------------------------------------------------------
+# a scene's machine for Blekhman's first approximation (vibro.references.blekhman)
+
+
+def scene_machine(source, suspension: bool = True, rotors=None) -> LinearMachine:
+    """The linear machine of a vibro scene (a file, an MjSpec, copied, or a Scene): its rotors
+    (``rotors`` [(joint, direction)], by default those its ``induction_motor`` /
+    ``prescribed_rotor`` instances drive) and, with ``suspension``, the K and B of its force models
+    that provide ``generalized_stiffness_damping`` (the bushings), at keyframe 0 (else qpos0)."""
+    if isinstance(source, Scene):
+        scene = source
+    else:
+        name = (source.modelname or "spec") if isinstance(source, mujoco.MjSpec) else str(source)
+        scene = from_spec(_spec_of(source), name)
+    model = scene.model
+    if rotors is None:
+        rotors = _scene_rotors(scene)
+    springs, names = None, []
+    if suspension:
+        qpos = np.array(model.key_qpos[0] if model.nkey else model.qpos0, dtype=float)
+        springs, names = _suspension(scene, qpos)
+        if not names:
+            raise VibroError("the scene has no force model with generalized_stiffness_damping")
+    return linear_machine(model, rotors, springs, str(scene.path),
+                          [f"suspension: {', '.join(names)}" if names else "free body"])
+
+
+def scene_vibrational_torque(source, speed_hz: float, alphas_deg=None, suspension: bool = True, *,
+                             rotors=None, **options) -> dict:
+    """:func:`vibro.references.blekhman.vibrational_torque` of a vibro scene's machine."""
+    return vibrational_torque(scene_machine(source, suspension, rotors), speed_hz, alphas_deg, **options)
+
+
+def _scene_rotors(scene) -> list[tuple[str, float]]:
+    """(joint, direction) of the rotors the scene's motor / prescribed-rotor force models drive, in scene order."""
+    model = scene.model
+    out = []
+    for force in scene.forces:
+        if getattr(type(force), "TYPE", "") in ROTOR_TYPES:
+            aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, force.p["actuator"])
+            if aid < 0 or int(model.actuator_trntype[aid]) != int(mujoco.mjtTrn.mjTRN_JOINT):
+                raise VibroError(f"{force.name}: actuator {force.p['actuator']!r} is not on a joint")
+            joint = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, int(model.actuator_trnid[aid, 0]))
+            out.append((joint, float(force.p["direction"])))
+    return out
+
+
+def _suspension(scene, qpos: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray], list[str]]:
+    """Sum of (K_q, B_q) of the scene's force models that provide them (bushings), at qpos."""
+    model = scene.model
+    data = mujoco.MjData(model)
+    k, b = np.zeros((model.nv, model.nv)), np.zeros((model.nv, model.nv))
+    found = []
+    for force in scene.forces:
+        if not hasattr(force, "generalized_stiffness_damping"):
+            continue
+        bound = type(force)(force.name, force.p, force.source)   # a private, bound copy
+        bound.bind(model, data)
+        data.qpos[:] = qpos
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(model, data)
+        kq, bq = bound.generalized_stiffness_damping(model, data)
+        k += kq
+        b += bq
+        found.append(force.name)
+    return (k, b), found
+

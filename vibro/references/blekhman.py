@@ -16,8 +16,9 @@ Body (the dofs that are not rotor hinges, n_b of them, MuJoCo's generalized coor
           averaged over a revolution of the rotors (each rotor's mass m_w at its axis plus its
           inertia, J_w + m_w e^2 about the axis, (J_wxy + m_w e^2 / 2) across it) [kg, kg m^2]
     K, B  the suspension's generalized stiffness and damping, sum_j J_j^T K_j J_j, from the
-          scene's force models that provide ``generalized_stiffness_damping`` (the isolators,
-          ``vibro.plugins.elastic.bushing``); K = B = 0 for the free body [N/m, N m/rad; N s/m, N m s/rad]
+          caller's (a vibro scene's: its force models that provide ``generalized_stiffness_damping``,
+          the isolators, collected by ``vibro.experiments.sync_torque.scene_machine``); K = B = 0
+          for the free body [N/m, N m/rad; N s/m, N m s/rad]
     F     complex amplitude of the unbalance forces: rotor i puts the centrifugal force
           m_w e w^2 n_i(t) (n_i the crank direction) on the body at its axis; taken from MuJoCo's
           bias force with the rotor spinning at w, body at rest, gravity off:
@@ -71,7 +72,6 @@ import numpy as np
 
 from vibro.errors import VibroError
 
-ROTOR_TYPES = ("induction_motor", "prescribed_rotor")   # force models that drive a rotor's hinge
 SAMPLES = 8          # rotor angles per revolution for the harmonics (>= 3; the terms are of order <= 2)
 _FIT_ALPHAS = np.arange(0.0, 360.0, 45.0)               # alphas [deg] for the exact harmonic (4)
 
@@ -114,17 +114,6 @@ def _fourier_coefficients(alphas_deg, values) -> tuple[float, float, float]:
 # the machine
 
 
-def _scene_of(source):
-    """A vibro Scene from a scene file, an MjSpec (copied) or a Scene."""
-    from vibro.core.scene import Scene, from_spec, read_spec
-
-    if isinstance(source, Scene):
-        return source
-    if isinstance(source, mujoco.MjSpec):
-        return from_spec(source.copy(), source.modelname or "spec")
-    return from_spec(read_spec(source), str(source))
-
-
 def _rotor(model: mujoco.MjModel, joint: int, direction: float) -> Rotor:
     if int(model.jnt_type[joint]) != int(mujoco.mjtJoint.mjJNT_HINGE):
         raise VibroError(f"joint {joint} is not a hinge: not a rotor")
@@ -135,62 +124,22 @@ def _rotor(model: mujoco.MjModel, joint: int, direction: float) -> Rotor:
                  int(model.jnt_bodyid[joint]), float(direction))
 
 
-def _scene_rotors(scene) -> list[Rotor]:
-    """Rotors driven by the scene's motor / prescribed-rotor force models, in scene order."""
-    model = scene.model
-    out = []
-    for force in scene.forces:
-        if getattr(type(force), "TYPE", "") in ROTOR_TYPES:
-            aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, force.p["actuator"])
-            if aid < 0 or int(model.actuator_trntype[aid]) != int(mujoco.mjtTrn.mjTRN_JOINT):
-                raise VibroError(f"{force.name}: actuator {force.p['actuator']!r} is not on a joint")
-            out.append(_rotor(model, int(model.actuator_trnid[aid, 0]), float(force.p["direction"])))
-    return out
-
-
-def _suspension(scene, model: mujoco.MjModel, qpos: np.ndarray, dofs: np.ndarray):
-    """Sum of (K_q, B_q) of the scene's force models that provide them (bushings), at qpos."""
-    data = mujoco.MjData(model)
-    nv = model.nv
-    k, b = np.zeros((nv, nv)), np.zeros((nv, nv))
-    found = []
-    for force in scene.forces:
-        if not hasattr(force, "generalized_stiffness_damping"):
-            continue
-        bound = type(force)(force.name, force.p, force.source)   # a private, bound copy
-        bound.bind(model, data)
-        data.qpos[:] = qpos
-        data.qvel[:] = 0.0
-        mujoco.mj_forward(model, data)
-        kq, bq = bound.generalized_stiffness_damping(model, data)
-        k += kq
-        b += bq
-        found.append(force.name)
-    return k[np.ix_(dofs, dofs)], b[np.ix_(dofs, dofs)], found
-
-
-def linear_machine(source, suspension: bool = True, rotors=None) -> LinearMachine:
+def linear_machine(model: mujoco.MjModel, rotors, suspension=None, name: str = "model",
+                   notes: list[str] | None = None) -> LinearMachine:
     """Collect the model, the rotors and the suspension's K, B.
 
-    source: a scene file, an MjSpec (copied, not changed), a vibro Scene or a compiled MjModel
-    (then ``rotors`` is required and the body is free). rotors: optional [(joint name, direction)];
-    by default those of the scene's ``induction_motor`` / ``prescribed_rotor`` instances.
-    The state analysed is keyframe 0 (the conveyor's static equilibrium ``rest``), else qpos0.
-    suspension=False: free body (K = B = 0).
+    rotors: [(joint name, direction +1/-1), ...], two unbalanced rotors on hinges. suspension:
+    None for a free body (K = B = 0), or (K, B) full nv x nv generalized stiffness and damping
+    [N/m, N m/rad; N s/m, N m s/rad] at the state analysed. The state analysed is keyframe 0
+    (the conveyor's static equilibrium ``rest``), else qpos0. A vibro scene's machine (its motors'
+    rotors, its bushings' K and B): :func:`vibro.experiments.sync_torque.scene_machine`.
     """
-    scene = None if isinstance(source, mujoco.MjModel) else _scene_of(source)
-    model = source if scene is None else scene.model
-    if rotors is not None:
-        found = []
-        for joint_name, direction in rotors:
-            jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint_name)
-            if jid < 0:
-                raise VibroError(f"no joint named {joint_name!r}")
-            found.append(_rotor(model, jid, float(direction)))
-    elif scene is not None:
-        found = _scene_rotors(scene)
-    else:
-        raise VibroError("a compiled MjModel needs rotors=[(joint, direction), ...]")
+    found = []
+    for joint_name, direction in rotors:
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint_name)
+        if jid < 0:
+            raise VibroError(f"no joint named {joint_name!r}")
+        found.append(_rotor(model, jid, float(direction)))
     if len(found) < 2:
         raise VibroError(f"needs two rotors, found {[r.joint for r in found]}")
     bodies = [r.body for r in found]
@@ -204,16 +153,10 @@ def linear_machine(source, suspension: bool = True, rotors=None) -> LinearMachin
     rotor_dofs = {r.dof for r in found}
     body_dofs = np.array([i for i in range(model.nv) if i not in rotor_dofs])
     n = len(body_dofs)
-    k, b, names = np.zeros((n, n)), np.zeros((n, n)), []
-    if suspension:
-        if scene is None:
-            raise VibroError("suspension=True needs a scene (file, MjSpec or Scene): its bushings give K, B")
-        k, b, names = _suspension(scene, model, qpos, body_dofs)
-        if not names:
-            raise VibroError("the scene has no force model with generalized_stiffness_damping")
-    name = str(scene.path) if scene is not None else "model"
-    return LinearMachine(model, qpos, tuple(found), body_dofs, k, b, name,
-                         [f"suspension: {', '.join(names)}" if names else "free body"])
+    k, b = np.zeros((n, n)), np.zeros((n, n))
+    if suspension is not None:
+        k, b = (np.asarray(m, dtype=float)[np.ix_(body_dofs, body_dofs)] for m in suspension)
+    return LinearMachine(model, qpos, tuple(found), body_dofs, k, b, name, list(notes or ["free body"]))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -333,13 +276,13 @@ def translation_part(machine: LinearMachine, accel: np.ndarray, point: np.ndarra
 # entry point
 
 
-def vibrational_torque(source, speed_hz: float, alphas_deg=None, suspension: bool = True, *,
-                       rotors=None, carry_rotors: bool = True, samples: int = SAMPLES,
-                       split_point=None) -> dict:
+def vibrational_torque(source, speed_hz: float, alphas_deg=None, *, rotors=None, carry_rotors: bool = True,
+                       samples: int = SAMPLES, split_point=None) -> dict:
     """M_sync(alpha) = (T_1 - T_2)/2 by the first approximation, eq. (1)-(4), and its maximum.
 
-    source: scene file, MjSpec, Scene, compiled MjModel (free body; give ``rotors``) or a
-    LinearMachine (e.g. one whose ``model`` was edited for another reading). alphas_deg: phase
+    source: a LinearMachine (:func:`linear_machine`; a vibro scene's by
+    :func:`vibro.experiments.sync_torque.scene_machine`; or one whose ``model`` was edited for
+    another reading) or a compiled MjModel (a free body; give ``rotors``). alphas_deg: phase
     lags of rotor 2 [deg] at which the curve is reported (default 0, 15, .. 345). split_point:
     world point about which the body's motion is split into translation and rotation (default:
     the centre of mass of body and carried rotors).
@@ -348,7 +291,7 @@ def vibrational_torque(source, speed_hz: float, alphas_deg=None, suspension: boo
     servo_torques_nm), and at alpha_at_max the parts from translation and rotation of the body (translation_nm,
     rotation_nm, translation_share).
     """
-    machine = source if isinstance(source, LinearMachine) else linear_machine(source, suspension, rotors)
+    machine = source if isinstance(source, LinearMachine) else linear_machine(source, rotors)
     if len(machine.rotors) != 2:
         raise VibroError(f"needs exactly two rotors, got {len(machine.rotors)}")
     h = harmonics(machine, speed_hz, samples, carry_rotors)

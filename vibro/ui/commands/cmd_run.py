@@ -178,7 +178,6 @@ def _report(args, scene: Scene, record, axis, summary: dict, problem: str | None
 
 def _measure(args, summary: dict) -> dict:
     """The --measure figures, at the rotor speed the run reached."""
-    from vibro.references import blekhman
     from vibro.experiments import sync_torque
     from vibro.core.scene import load
 
@@ -186,7 +185,7 @@ def _measure(args, summary: dict) -> dict:
         raise VibroError(f"--measure {args.measure[0]}: {args.scene} has no pair of induction-motor vibrators")
     speed = float(abs(summary["rotor_speed_hz"][0]))
     out = sync_torque.synchronizing_torque(args.scene, args.assignments, speed)
-    theory = blekhman.vibrational_torque(load(args.scene, args.assignments), speed)
+    theory = sync_torque.scene_vibrational_torque(load(args.scene, args.assignments), speed)
     out["first_approximation_nm"] = theory["synchronizing_torque_nm"]
     if "sync-loss" in args.measure:
         limit = out["synchronizing_torque_nm"]

@@ -85,7 +85,7 @@ def test_settled_start_is_the_same_cached_or_not(tmp_path):
     (["load.shape=box"], ["trough_kinematic.xml", "'load'", "engine=dem takes shape=sphere", "'box'"]),
     (["sim.timestep_s=2e-4"], ["trough_kinematic.xml", "'load'", "needs a time step <=", "not 0.0002 s",
                                "sim.timestep_s"]),
-    (["load.poisson_ratio=0.5"], ["'load'", "poisson_ratio=0.5", "below 0.5"]),
+    (["load.poisson_ratio=0.5"], ["load.poisson_ratio=0.5", "must be < 0.5"]),
     (["load.tangential_cap=both"], ["load.tangential_cap", "both"]),
     (["load.limit_force=yes"], ["load.limit_force", "yes"]),
 ])

@@ -41,6 +41,7 @@ mesh on the same body is then the walls, and the box only its frame.
 from __future__ import annotations
 
 import math
+import re
 
 import mujoco
 import numpy as np
@@ -64,23 +65,48 @@ LATTICE_FILL = 0.6        # share of the pour lattice's sites that hold a partic
 PARK_DISTANCE = 100.0     # [m] where batch-mode particles go when they leave
 SNAPSHOT_BUDGET_BYTES = 256e6   # the 200 Hz snapshots a run keeps, its last ones (1000 particles: 40 s)
 
+#: Where the bulk load's bed differs from a bare engine instance (engine_schema.SETTINGS), and why.
+BED_DEFAULTS = {
+    "count": {"default": 500.0},                  # a bare instance must give its count
+    "radius_spread": {"default": 0.1},            # a poured bed of unequal spheres; the engine's 0: equal ones
+    "seed": {"integer": True},                    # it also seeds the pour and the feeds (numpy generators)
+    # the walls' friction and restitution are the trough's own (the engine's default: the particles')
+    "wall_friction": {"default": 0.5},
+    "wall_restitution": {"default": 0.5},
+    # 0 stands for the particles' value (the engine's default is theirs too)
+    "wall_youngs_modulus_pa": {"default": 0.0, "exclusive": False, "doc": "; 0: the particles'"},
+    "wall_poisson_ratio": {"default": 0.0, "doc": "; 0: the particles'"},
+}
+#: The engine settings only the native engine uses (MuJoCo's contacts have no place for them).
+DEM_ONLY = {"youngs_modulus_pa", "poisson_ratio", "wall_youngs_modulus_pa", "wall_poisson_ratio", "tangential_cap",
+            "limit_force", "threads"}
+
+
+def bed_param(setting) -> Param:
+    """The bulk load's ``--set`` parameter of an engine setting: name, unit, doc, kind and range
+    from the engine's schema, the default from it unless ``BED_DEFAULTS`` says otherwise."""
+    override = BED_DEFAULTS.get(setting.param, {})
+    doc = setting.doc
+    if "default" in override:   # the engine's note of its own default ("(default: the particles')") goes
+        doc = re.sub(r"\s*\(default: [^)]*\)", "", doc)
+    doc += override.get("doc", "") + (" (engine dem)" if setting.param in DEM_ONLY else "")
+    default = override.get("default", setting.default)
+    if setting.kind == "choice":
+        return Param(setting.param, setting.unit, doc, default, choices=setting.choices)
+    return Param(setting.param, setting.unit, doc, None if default is None else float(default),
+                 minimum=setting.minimum, exclusive=override.get("exclusive", setting.exclusive),
+                 maximum=setting.maximum, exclusive_maximum=setting.exclusive_maximum,
+                 integer=override.get("integer", setting.kind == "int"))
+
+
+BED_PARAMS = tuple(bed_param(setting) for setting in SETTINGS if setting.param is not None)
+
 
 class BulkLoad(ForceModel):
-    PARAMS = (
-        Param("count", "-", "number of particles", 500.0, minimum=1.0, integer=True),
-        Param("radius_m", "m", "mean particle radius (equal-volume sphere)", 0.002, minimum=0.0, exclusive=True),
-        Param("radius_spread", "-", "relative half-width of the uniform radius distribution", 0.1, minimum=0.0),
-        Param("density_kg_m3", "kg/m^3", "particle density", 2500.0, minimum=0.0, exclusive=True),
-        Param("friction", "-", "Coulomb friction coefficient particle-particle", 0.5, minimum=0.0),
-        Param("wall_friction", "-", "Coulomb friction coefficient particle-trough", 0.5, minimum=0.0),
-        Param("restitution", "-", "coefficient of restitution particle-particle", 0.5, minimum=0.0),
-        Param("wall_restitution", "-", "coefficient of restitution particle-trough", 0.5, minimum=0.0),
-        Param("rolling_friction", "-", "rolling resistance coefficient (torque <= mu_r r N); 0: free rolling",
-              0.0, minimum=0.0),
+    PARAMS = BED_PARAMS + (
         Param("contact_time_s", "s", "duration of a binary collision; 0: 10 time steps", 0.0, minimum=0.0),
         Param("shape", "-", "particle shape", "sphere", choices=SHAPES),
         Param("aspect", "-", "length/width of a clump (two spheres) or a grain", 1.5, minimum=1.0),
-        Param("seed", "-", "seed of the pour and of the radii", 1.0, minimum=0.0, integer=True),
         Param("fill_start_m", "m", "start of the filled region, from the inlet end", 0.0, minimum=0.0),
         Param("fill_length_m", "m", "length of the filled region; 0: the whole bottom", 0.0, minimum=0.0),
         Param("feed", "-", "what happens to a particle leaving the discharge end", "recirculate", choices=FEEDS),
@@ -102,21 +128,6 @@ class BulkLoad(ForceModel):
               "contype = conaffinity = 0, beside a mesh trough)", "trough_bottom", text=True),
         Param("engine", "-", "contact engine: the native DEM, MuJoCo's contacts, or auto (dem for spheres and "
               "clumps on a one-body trough, else mujoco)", "auto", choices=ENGINES),
-        Param("youngs_modulus_pa", "Pa", "Young's modulus of the particles (engine dem)", 1e7, minimum=0.0,
-              exclusive=True),
-        Param("poisson_ratio", "-", "Poisson's ratio of the particles (engine dem), below 0.5", 0.3, minimum=-1.0,
-              exclusive=True),
-        Param("wall_youngs_modulus_pa", "Pa", "Young's modulus of the trough (engine dem); 0: the particles'", 0.0,
-              minimum=0.0),
-        Param("wall_poisson_ratio", "-", "Poisson's ratio of the trough (engine dem); 0: the particles'", 0.0,
-              minimum=-1.0, exclusive=True),
-        Param("tangential_cap", "-", "engine dem: Coulomb limit on the whole tangential force, or on its spring "
-              "only (LIGGGHTS)", "total", choices=("total", "spring")),
-        Param("limit_force", "-", "engine dem: on: the normal force never pulls (LIGGGHTS's limitForce on; a "
-              "damped contact then rebounds faster than e, dem.hertz_rebound); off: it may at a contact's end",
-              "off", choices=("off", "on")),
-        Param("threads", "-", "engine dem: threads of a step (OpenMP; a run repeats for a given count)", 1.0,
-              minimum=1.0, integer=True),
         Param("impact_speed_m_s", "m/s", "largest impact speed the time step must resolve (engine dem)", 0.5,
               minimum=0.0, exclusive=True),
     )

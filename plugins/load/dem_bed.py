@@ -36,7 +36,6 @@ class DemBed:
             raise SceneError(f"{where}: engine=dem takes shape=sphere or clump, not {p['shape']!r} "
                              "(load.engine=mujoco for boxes and grains)")
         dem.require_engine(where)
-        self._check_values(where)
         body = trough_body_of(spec, bottom)
         moving_parts = moving_wall_geoms(body)
         if moving_parts:
@@ -57,17 +56,6 @@ class DemBed:
                 repr(float(v)) for v in [*origin, *frame[:, 0], load.length]))
         return hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/"
                             f"{self.poured.tobytes().hex()}{load.radii.tobytes().hex()}".encode()).hexdigest()
-
-    def _check_values(self, where: str) -> None:
-        p = self.load.p
-        for key in ("restitution", "wall_restitution"):
-            if p[key] > 1.0:
-                raise SceneError(f"{where}: {key}={p[key]:g} must be <= 1")
-        for key in ("poisson_ratio", "wall_poisson_ratio"):
-            if p[key] >= 0.5:
-                raise SceneError(f"{where}: {key}={p[key]:g} must be below 0.5")
-        if p["radius_spread"] >= 1.0:
-            raise SceneError(f"{where}: radius_spread={p['radius_spread']:g} must be below 1")
 
     def _grain(self) -> tuple[dict, float]:
         """The engine's shape config (empty for spheres) and its smallest sphere per unit radius."""

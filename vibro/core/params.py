@@ -33,7 +33,7 @@ class Param:
     minimum: smallest allowed number (inclusive unless ``exclusive``).
     size: number of values of a numeric parameter (a vector when > 1).
     integer: a count or an index: whole numbers only.
-    maximum: largest allowed number (inclusive).
+    maximum: largest allowed number (inclusive unless ``exclusive_maximum``).
     """
 
     name: str
@@ -47,6 +47,7 @@ class Param:
     size: int = 1
     integer: bool = False
     maximum: float | None = None
+    exclusive_maximum: bool = False
 
     @property
     def is_text(self) -> bool:
@@ -89,8 +90,9 @@ class Param:
             raise SceneError(f"{where}: {self.name}={number!r} is not finite [{self.unit}]")
         if self.integer and not number.is_integer():
             raise SceneError(f"{where}: {self.name}={number:g} is not a whole number")
-        if self.maximum is not None and number > self.maximum:
-            raise SceneError(f"{where}: {self.name}={number:g} must be <= {self.maximum:g} [{self.unit}]")
+        if self.maximum is not None and (number >= self.maximum if self.exclusive_maximum else number > self.maximum):
+            op = "<" if self.exclusive_maximum else "<="
+            raise SceneError(f"{where}: {self.name}={number:g} must be {op} {self.maximum:g} [{self.unit}]")
         if self.minimum is not None:
             bad = number <= self.minimum if self.exclusive else number < self.minimum
             if bad:

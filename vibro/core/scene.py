@@ -156,7 +156,7 @@ def apply_overrides(spec: mujoco.MjSpec, path: Path, classes: dict, assignments:
             applied[f"{instance}.{name}"] = value
             continue
         param = declaration(classes, instance, name, f"--set {text}", path)
-        params.write(spec, instance, param, param.check(value, f"--set {text}"))
+        params.write(spec, instance, param, param.check(value, f"--set {text}: {path}"))
         applied[f"{instance}.{name}"] = value
     return applied
 

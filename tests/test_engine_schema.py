@@ -62,6 +62,12 @@ def test_the_formulas_are_the_closed_forms():
         math.pi * 0.002 * math.sqrt(2500.0 / shear) / (0.1631 * 0.3 + 0.8766), rel=1e-15)
 
 
+def test_the_readme_shows_the_schemas_settings():
+    text = (ROOT / "plugins" / "load" / "native" / "README.md").read_text()
+    begin, end = "<!-- engine_schema.markdown_settings begin -->\n", "<!-- engine_schema.markdown_settings end -->"
+    assert text[text.index(begin) + len(begin):text.index(end)] == schema.markdown_settings()
+
+
 def test_the_readme_shows_the_schemas_layout():
     text = (ROOT / "plugins" / "load" / "native" / "README.md").read_text()
     begin, end = "<!-- engine_schema.markdown_layout begin -->\n", "<!-- engine_schema.markdown_layout end -->"

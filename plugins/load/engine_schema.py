@@ -18,7 +18,7 @@ header fields, state views and formulas from it. The module imports only the sta
 so the bulk load's parameters exist where the engine was not built (``VIBRO_NO_NATIVE=1``).
 
     python plugins/load/engine_schema.py --header engine_schema.h   # the C header
-    python plugins/load/engine_schema.py --markdown                 # the layout tables of native/README.md
+    python plugins/load/engine_schema.py --markdown                 # the tables of native/README.md
 """
 
 from __future__ import annotations
@@ -511,13 +511,31 @@ def markdown_layout() -> str:
     return "\n".join(rows) + "\n"
 
 
+def markdown_settings() -> str:
+    """The settings as a Markdown table (plugins/load/native/README.md): the config key, the bulk
+    load's ``--set`` name, unit, default, what a value must be, and what it is."""
+    rows = ["| config key | `--set load.` | unit | default | value | meaning |", "|---|---|---|---|---|---|"]
+    for s in SETTINGS:
+        if s.default_from:
+            default = f"{'' if s.default_factor == 1.0 else _number(s.default_factor) + ' x '}`{s.default_from}`"
+        elif s.default is None:
+            default = "required" if s.kind in ("double", "int") else "off"
+        elif isinstance(s.default, tuple):
+            default = " ".join(_number(v) for v in s.default)
+        else:
+            default = s.default if isinstance(s.default, str) else _number(s.default)
+        param = f"`{s.param}`" if s.param else ""
+        rows.append(f"| `{s.key}` | {param} | {s.unit} | {default} | {s.range_text()} | {s.doc} |")
+    return "\n".join(rows) + "\n"
+
+
 def main(argv: list[str]) -> int:
     if len(argv) == 2 and argv[0] == "--header":
         with open(argv[1], "w", encoding="utf-8") as out:
             out.write(c_header())
         return 0
     if argv == ["--markdown"]:
-        sys.stdout.write(markdown_layout())
+        sys.stdout.write(markdown_settings() + "\n" + markdown_layout())
         return 0
     sys.stderr.write(__doc__.split("\n\n")[-1])
     return 2

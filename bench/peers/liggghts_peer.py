@@ -187,16 +187,9 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
     length_m=None: 0.10 m, scaled with n above 1000 (0.5 m for 5000) so the bed
     depth stays the same.
     """
-    exe = executable()
-    if exe is None:
+    if executable() is None:
         raise RuntimeError("liggghts not found (apt-get install -y liggghts)")
-    if amplitude_m is not None:
-        gamma = amplitude_m * (2.0 * math.pi * frequency_hz) ** 2 * math.sin(math.radians(beta_deg)) / (
-            G * math.cos(math.radians(alpha_deg)))
-    elif gamma is None:
-        if case not in CASES:
-            raise ValueError(f"unknown case {case!r}; give gamma or one of {sorted(CASES)}")
-        gamma = CASES[case]
+    gamma, amplitude = _drive(case, gamma, amplitude_m, frequency_hz, beta_deg, alpha_deg)
     if rolling_friction not in (None, "off", "epsd2", "cdt"):
         raise ValueError("rolling_friction: None, 'epsd2' or 'cdt'")
     rf = rolling_friction or "off"
@@ -206,18 +199,10 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
     period = 1.0 / frequency_hz
     r_min = radius_m * (1.0 - 0.8 * radius_spread)  # smallest of the 5 radius bins
     t_rayleigh = rayleigh_time(r_min, youngs_modulus, poisson, density)
-    if timestep_s is None:
-        dt, steps_per_period = choose_timestep(r_min, youngs_modulus, frequency_hz, poisson,
-                                               density, rayleigh_fraction, nevery)
-    else:
-        steps_per_period = round(period / timestep_s)
-        if abs(steps_per_period * timestep_s - period) > 1e-9 * period or steps_per_period % nevery:
-            raise ValueError("timestep_s must divide the period into a multiple of nevery steps")
-        dt = timestep_s
+    dt, steps_per_period = _timestep(timestep_s, r_min, youngs_modulus, frequency_hz, poisson, density,
+                                     rayleigh_fraction, nevery)
     n_periods = max(1, round(duration_s * frequency_hz))
     n_avg = min(n_periods, max(1, round(average_s * frequency_hz)))
-    amplitude = amplitude_m if amplitude_m is not None else amplitude_from_gamma(gamma, frequency_hz, beta_deg,
-                                                                                  alpha_deg)
     seeds = prime_seeds(seed)
 
     variables = {
@@ -234,62 +219,35 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
     wd = Path(tempfile.mkdtemp(prefix="liggghts_bed_") if own_tmp else workdir)
     wd.mkdir(parents=True, exist_ok=True)
     log, process_wall = run_deck(variables, wd, timeout_s)
+    run = _read_run(log, wd, n, n_periods, steps_per_period // nevery, n_avg, block_periods)
 
-    loops = [m.groups() for m in LOOP_RE.finditer(log)]
-    settle_loop, vib_loop = loops[0], loops[-1]
-    settled, drive, done = (marker(log, tag) for tag in ("PEER_SETTLED", "PEER_DRIVE_START", "PEER_DONE"))
-    steps = int(vib_loop[2])
-    wall = float(vib_loop[0])
-    if int(settled["atoms"]) != n:
-        raise RuntimeError(f"only {int(settled['atoms'])} of {n} spheres were inserted")
-
-    data = np.loadtxt(wd / "vx.dat", comments="#", ndmin=2)
-    step0 = int(drive["step"])
-    data = data[data[:, 0] > step0]
-    per = steps_per_period // nevery  # samples per period
-    if len(data) != n_periods * per:
-        raise RuntimeError(f"expected {n_periods * per} samples, got {len(data)}")
-    period_vx = data[:, 1].reshape(n_periods, per).mean(axis=1)  # m/s, one per period
-    period_vz = data[:, 2].reshape(n_periods, per).mean(axis=1)
-    period_z = data[:, 3].reshape(n_periods, per).mean(axis=1)
-    window = period_vx[-n_avg:]
-    nblocks = n_avg // block_periods
-    blocks = window[len(window) - nblocks * block_periods:].reshape(nblocks, block_periods).mean(axis=1) \
-        if nblocks else np.array([window.mean()])
-    first = period_vx[: n_periods - n_avg]
-
-    simulated = steps * dt
     mass = density * 4.0 / 3.0 * math.pi * radius_m ** 3
+    simulated, wall = run["steps"] * dt, run["wall"]
+    settled = run["settled"]
     result = {
         "peer": "liggghts",
         "liggghts_version": version(),
         "case": case if gamma == CASES.get(case) else f"gamma={gamma:g}",
         "n": n,
-        "transport_velocity_mm_s": 1e3 * float(window.mean()),
-        "velocity_block_spread_mm_s": 1e3 * float(blocks.std(ddof=1)) if len(blocks) > 1 else float("nan"),
-        "velocity_block_means_mm_s": [1e3 * float(b) for b in blocks],
+        **run["velocities"],
         "block_periods": block_periods,
-        "velocity_before_window_mm_s": 1e3 * float(first.mean()) if len(first) else None,
-        "velocity_per_period_mm_s": [round(1e3 * float(v), 3) for v in period_vx],
-        "mean_vz_window_mm_s": 1e3 * float(period_vz[-n_avg:].mean()),
         "mean_height_settled_mm": 1e3 * settled["z_mean"],
-        "mean_height_window_mm": 1e3 * float(period_z[-n_avg:].mean()),
         "settled_ke_per_particle_J": settled["ke_per_particle"],
         "settled_rms_speed_mm_s": 1e3 * math.sqrt(2.0 * max(settled["ke_per_particle"], 0.0) / mass),
-        "final_ke_per_particle_J": done["ke_per_particle"],
+        "final_ke_per_particle_J": run["done"]["ke_per_particle"],
         "timestep_s": dt,
         "timestep_over_rayleigh": dt / t_rayleigh,
         "rayleigh_time_s": t_rayleigh,
         "steps_per_period": steps_per_period,
-        "steps": steps,
+        "steps": run["steps"],
         "simulated_s": simulated,
         "average_s": n_avg * period,
         "settle_s": math.ceil(settle_s / dt / nevery - 1e-6) * nevery * dt,  # as the deck rounds it
-        "settle_wall_s": float(settle_loop[0]),
+        "settle_wall_s": run["settle_wall"],
         "wall_s": wall,
         "process_wall_s": process_wall,
         "sim_s_per_wall_s": simulated / wall,
-        "particle_steps_per_s": n * steps / wall,
+        "particle_steps_per_s": n * run["steps"] / wall,
         "params": {
             "gamma": gamma, "amplitude_m": amplitude, "frequency_hz": frequency_hz,
             "beta_deg": beta_deg, "alpha_deg": alpha_deg, "length_m": length_m,
@@ -306,6 +264,65 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
     else:
         result["workdir"] = str(wd)
     return result
+
+
+def _drive(case: str, gamma: float | None, amplitude_m: float | None, frequency_hz: float, beta_deg: float,
+           alpha_deg: float) -> tuple[float, float]:
+    """(Gamma, A) of a case: the amplitude given, else Gamma given, else the named case's Gamma."""
+    if amplitude_m is not None:
+        gamma = amplitude_m * (2.0 * math.pi * frequency_hz) ** 2 * math.sin(math.radians(beta_deg)) / (
+            G * math.cos(math.radians(alpha_deg)))
+        return gamma, amplitude_m
+    if gamma is None:
+        if case not in CASES:
+            raise ValueError(f"unknown case {case!r}; give gamma or one of {sorted(CASES)}")
+        gamma = CASES[case]
+    return gamma, amplitude_from_gamma(gamma, frequency_hz, beta_deg, alpha_deg)
+
+
+def _timestep(timestep_s: float | None, r_min: float, youngs_modulus: float, frequency_hz: float, poisson: float,
+              density: float, rayleigh_fraction: float, nevery: int) -> tuple[float, int]:
+    """(dt, steps a period): the one given (checked), else about ``rayleigh_fraction`` of the Rayleigh time."""
+    if timestep_s is None:
+        return choose_timestep(r_min, youngs_modulus, frequency_hz, poisson, density, rayleigh_fraction, nevery)
+    period = 1.0 / frequency_hz
+    steps_per_period = round(period / timestep_s)
+    if abs(steps_per_period * timestep_s - period) > 1e-9 * period or steps_per_period % nevery:
+        raise ValueError("timestep_s must divide the period into a multiple of nevery steps")
+    return timestep_s, steps_per_period
+
+
+def _read_run(log: str, wd: Path, n: int, n_periods: int, per: int, n_avg: int, block_periods: int) -> dict:
+    """The run's markers, loop timings and its velocity figures from the log and vx.dat (``per``
+    samples a period)."""
+    loops = [m.groups() for m in LOOP_RE.finditer(log)]
+    settle_loop, vib_loop = loops[0], loops[-1]
+    settled, drive, done = (marker(log, tag) for tag in ("PEER_SETTLED", "PEER_DRIVE_START", "PEER_DONE"))
+    if int(settled["atoms"]) != n:
+        raise RuntimeError(f"only {int(settled['atoms'])} of {n} spheres were inserted")
+    data = np.loadtxt(wd / "vx.dat", comments="#", ndmin=2)
+    data = data[data[:, 0] > int(drive["step"])]
+    if len(data) != n_periods * per:
+        raise RuntimeError(f"expected {n_periods * per} samples, got {len(data)}")
+    period_vx = data[:, 1].reshape(n_periods, per).mean(axis=1)  # m/s, one per period
+    period_vz = data[:, 2].reshape(n_periods, per).mean(axis=1)
+    period_z = data[:, 3].reshape(n_periods, per).mean(axis=1)
+    window = period_vx[-n_avg:]
+    nblocks = n_avg // block_periods
+    blocks = window[len(window) - nblocks * block_periods:].reshape(nblocks, block_periods).mean(axis=1) \
+        if nblocks else np.array([window.mean()])
+    first = period_vx[: n_periods - n_avg]
+    velocities = {
+        "transport_velocity_mm_s": 1e3 * float(window.mean()),
+        "velocity_block_spread_mm_s": 1e3 * float(blocks.std(ddof=1)) if len(blocks) > 1 else float("nan"),
+        "velocity_block_means_mm_s": [1e3 * float(b) for b in blocks],
+        "velocity_before_window_mm_s": 1e3 * float(first.mean()) if len(first) else None,
+        "velocity_per_period_mm_s": [round(1e3 * float(v), 3) for v in period_vx],
+        "mean_vz_window_mm_s": 1e3 * float(period_vz[-n_avg:].mean()),
+        "mean_height_window_mm": 1e3 * float(period_z[-n_avg:].mean()),
+    }
+    return {"settled": settled, "done": done, "steps": int(vib_loop[2]), "wall": float(vib_loop[0]),
+            "settle_wall": float(settle_loop[0]), "velocities": velocities}
 
 
 # --------------------------------------------------------------------------- check

@@ -143,7 +143,6 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(run_one(args.one, args.seconds, args.one_threads)))
         return 0
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
-    rows, peers, threaded = [], [], []
 
     def measure(count: int, seconds: float, threads: int = 1) -> dict:
         done = subprocess.run([sys.executable, "-m", "bench", "run", "dem_speed", "--one", str(count), "--seconds",
@@ -151,6 +150,31 @@ def main(argv: list[str] | None = None) -> int:
                               check=True, cwd=ROOT)
         return json.loads(done.stdout.strip().splitlines()[-1])
 
+    rows, peers = time_counts(args, measure)
+    threaded = time_threads(args, measure) if args.threads > 1 else []
+    out = {
+        "case": {"radius_m": RADIUS, "radius_spread": SPREAD, "density": DENSITY, "youngs_modulus": YOUNGS,
+                 "poisson": POISSON, "friction": FRICTION, "restitution": RESTITUTION, "width_m": WIDTH,
+                 "frequency_hz": FREQUENCY, "beta_deg": BETA_DEG, "throw_number": GAMMA,
+                 "rayleigh_fraction": RAYLEIGH_FRACTION, "threads": 1},
+        "vibro_dem": rows,
+        "liggghts": peers,
+        "threads": threaded,
+        "ratios": ratios(rows, peers, threaded),
+        "mujoco_contacts_sim_s_per_wall_s": mujoco_contacts_before(),
+    }
+    write_results("dem_speed", out, args.out)
+    return 0
+
+
+def best(tries: list[dict]) -> dict:
+    """The fastest of the tries, with every try's speed beside it."""
+    return dict(max(tries, key=lambda r: r["sim_s_per_wall_s"]), tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in tries])
+
+
+def time_counts(args, measure) -> tuple[list[dict], list[dict]]:
+    """vibro.dem at each N, and LIGGGHTS beside it for N <= 5000: (rows, peers)."""
+    rows, peers = [], []
     for count in args.counts:
         seconds = args.seconds if count <= 5000 else args.large_seconds
         # the two codes in turn, `repeats` times each: the machine's slow spells hit both, and the
@@ -162,60 +186,54 @@ def main(argv: list[str] | None = None) -> int:
                 peer = run_peer(count, max(seconds, 0.3))
                 if peer:
                     peer_tries.append(peer)
-        row = dict(max(tries, key=lambda r: r["sim_s_per_wall_s"]),
-                   tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in tries])
+        row = best(tries)
         rows.append(row)
         print(f"vibro.dem n={count}: {row['sim_s_per_wall_s']:.3f} sim s / wall s, {row['particle_steps_per_s']:.3g} "
               f"particle-steps/s, {row['us_per_step']:.0f} us/step, peak {row['peak_rss_mb']:.0f} MB "
               f"(best of {row['tries_sim_s_per_wall_s']})", flush=True)
         if peer_tries:
-            peer = dict(max(peer_tries, key=lambda r: r["sim_s_per_wall_s"]),
-                        tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in peer_tries])
+            peer = best(peer_tries)
             peers.append(peer)
             pairs = [a / b for a, b in zip(row["tries_sim_s_per_wall_s"], peer["tries_sim_s_per_wall_s"])]
             row["pair_ratios"] = pairs
             print(f"LIGGGHTS  n={count}: {peer['sim_s_per_wall_s']:.3f} sim s / wall s "
                   f"(best of {peer['tries_sim_s_per_wall_s']}; ratio {row['sim_s_per_wall_s'] / peer['sim_s_per_wall_s']:.2f}, "
                   f"median of the tries in turn {statistics.median(pairs):.2f})", flush=True)
-    if args.threads > 1:
-        seconds = args.seconds if args.thread_count <= 5000 else args.large_seconds
-        ones, manys = [], []
-        for _ in range(args.repeats):   # in turn, the best of each
-            ones.append(measure(args.thread_count, seconds))
-            manys.append(measure(args.thread_count, seconds, args.threads))
-        one, many = (dict(max(tries, key=lambda r: r["sim_s_per_wall_s"]),
-                          tries_sim_s_per_wall_s=[r["sim_s_per_wall_s"] for r in tries]) for tries in (ones, manys))
-        many["pair_ratios"] = [b / a for a, b in zip(one["tries_sim_s_per_wall_s"], many["tries_sim_s_per_wall_s"])]
-        threaded = [one, many]
-        print(f"vibro.dem n={args.thread_count}: {args.threads} threads {many['sim_s_per_wall_s'] / one['sim_s_per_wall_s']:.2f}"
-              f" times one thread (median of the tries in turn {statistics.median(many['pair_ratios']):.2f})", flush=True)
+    return rows, peers
+
+
+def time_threads(args, measure) -> list[dict]:
+    """One thread against ``args.threads`` at ``args.thread_count``, in turn: [one, many]."""
+    seconds = args.seconds if args.thread_count <= 5000 else args.large_seconds
+    ones, manys = [], []
+    for _ in range(args.repeats):   # in turn, the best of each
+        ones.append(measure(args.thread_count, seconds))
+        manys.append(measure(args.thread_count, seconds, args.threads))
+    one, many = best(ones), best(manys)
+    many["pair_ratios"] = [b / a for a, b in zip(one["tries_sim_s_per_wall_s"], many["tries_sim_s_per_wall_s"])]
+    print(f"vibro.dem n={args.thread_count}: {args.threads} threads {many['sim_s_per_wall_s'] / one['sim_s_per_wall_s']:.2f}"
+          f" times one thread (median of the tries in turn {statistics.median(many['pair_ratios']):.2f})", flush=True)
+    return [one, many]
+
+
+def ratios(rows: list[dict], peers: list[dict], threaded: list[dict]) -> dict:
+    """vibro.dem against LIGGGHTS (best tries, the median of the tries in turn, the medians), cost
+    against N, threads against one."""
     base = rows[0]["particle_steps_per_s"]
-    out = {
-        "case": {"radius_m": RADIUS, "radius_spread": SPREAD, "density": DENSITY, "youngs_modulus": YOUNGS,
-                 "poisson": POISSON, "friction": FRICTION, "restitution": RESTITUTION, "width_m": WIDTH,
-                 "frequency_hz": FREQUENCY, "beta_deg": BETA_DEG, "throw_number": GAMMA,
-                 "rayleigh_fraction": RAYLEIGH_FRACTION, "threads": 1},
-        "vibro_dem": rows,
-        "liggghts": peers,
-        "threads": threaded,
-        "ratios": {
-            "vs_liggghts": {str(p["n"]): r["sim_s_per_wall_s"] / p["sim_s_per_wall_s"]
-                            for p in peers for r in rows if r["n"] == p["n"]},
-            # each vibro try over the LIGGGHTS try run right after it: a slow spell that hits both
-            # cancels; their median
-            "vs_liggghts_median_of_pairs": {str(r["n"]): statistics.median(r["pair_ratios"])
-                                            for r in rows if r.get("pair_ratios")},
-            "vs_liggghts_medians": {str(p["n"]): statistics.median(r["tries_sim_s_per_wall_s"])
-                                    / statistics.median(p["tries_sim_s_per_wall_s"])
-                                    for p in peers for r in rows if r["n"] == p["n"]},
-            "particle_steps_vs_first_n": {str(r["n"]): r["particle_steps_per_s"] / base for r in rows},
-            "threads_vs_one": (threaded[1]["sim_s_per_wall_s"] / threaded[0]["sim_s_per_wall_s"]) if threaded else None,
-            # each threaded try over the one-thread try right before it; the ratio of the medians
-            "threads_vs_one_median_of_pairs": statistics.median(threaded[1]["pair_ratios"]) if threaded else None,
-            "threads_vs_one_medians": (statistics.median(threaded[1]["tries_sim_s_per_wall_s"])
-                                       / statistics.median(threaded[0]["tries_sim_s_per_wall_s"])) if threaded else None,
-        },
-        "mujoco_contacts_sim_s_per_wall_s": mujoco_contacts_before(),
+    return {
+        "vs_liggghts": {str(p["n"]): r["sim_s_per_wall_s"] / p["sim_s_per_wall_s"]
+                        for p in peers for r in rows if r["n"] == p["n"]},
+        # each vibro try over the LIGGGHTS try run right after it: a slow spell that hits both
+        # cancels; their median
+        "vs_liggghts_median_of_pairs": {str(r["n"]): statistics.median(r["pair_ratios"])
+                                        for r in rows if r.get("pair_ratios")},
+        "vs_liggghts_medians": {str(p["n"]): statistics.median(r["tries_sim_s_per_wall_s"])
+                                / statistics.median(p["tries_sim_s_per_wall_s"])
+                                for p in peers for r in rows if r["n"] == p["n"]},
+        "particle_steps_vs_first_n": {str(r["n"]): r["particle_steps_per_s"] / base for r in rows},
+        "threads_vs_one": (threaded[1]["sim_s_per_wall_s"] / threaded[0]["sim_s_per_wall_s"]) if threaded else None,
+        # each threaded try over the one-thread try right before it; the ratio of the medians
+        "threads_vs_one_median_of_pairs": statistics.median(threaded[1]["pair_ratios"]) if threaded else None,
+        "threads_vs_one_medians": (statistics.median(threaded[1]["tries_sim_s_per_wall_s"])
+                                   / statistics.median(threaded[0]["tries_sim_s_per_wall_s"])) if threaded else None,
     }
-    write_results("dem_speed", out, args.out)
-    return 0

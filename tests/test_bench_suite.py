@@ -22,8 +22,6 @@ BENCH = ROOT / "bench"
 RESULTS = BENCH / "results"
 #: the bench's package files: the package itself, its entry point
 PACKAGE_FILES = {BENCH / "__init__.py", BENCH / "__main__.py"}
-#: the one test module that imports the bench: its figures are matplotlib objects it looks into
-IMPORTS_THE_BENCH = {"test_figures.py"}
 
 
 def _bench(*args: str) -> subprocess.CompletedProcess:
@@ -102,10 +100,8 @@ def test_one_entry_point_and_no_sys_path_edits():
                 f"{path.relative_to(ROOT)} runs on its own: python -m bench run NAME is the entry point"
 
 
-def test_no_test_imports_the_bench_but_the_figures_test():
+def test_no_test_imports_the_bench():
     for path in sorted((ROOT / "tests").glob("*.py")):
-        if path.name in IMPORTS_THE_BENCH:
-            continue
         assert not _imported(path), f"{path.name} imports {sorted(_imported(path))}"
         assert not _edits_sys_path(path), f"{path.name} edits sys.path (to reach bench/ as a folder of scripts?)"
 

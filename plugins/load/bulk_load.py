@@ -12,6 +12,12 @@ one of two engines (``engine``):
 - ``auto`` (the default): ``dem`` for spheres and clumps on a trough whose walls are one body,
   else ``mujoco``.
 
+Each engine is a bed behind one protocol (:mod:`vibro.plugins.load.bed`: ``mujoco_bed``,
+``dem_bed``); this module keeps what both share. The engine's settings that are parameters here
+(radius, density, materials, ...) take name, unit and range from the engine's schema
+(:mod:`vibro.plugins.load.engine_schema`, ``BED_DEFAULTS`` where the bed's defaults differ); a
+scene that declares the engine on its trough declares its bed in that instance's config.
+
 Trough frame: the bottom geom (a box) gives it -- x along the box from its inlet end
 (-x face) to the discharge end (+x face), z normal to its top face, origin on that face
 at the inlet end. Every probe is in this frame, velocities relative to the trough. On the

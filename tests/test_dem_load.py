@@ -42,7 +42,7 @@ def test_hopping_bed_moves_forward_and_presses_with_its_weight():
 def test_periodic_trough_wraps_and_keeps_the_travel():
     scene = load(KINEMATIC, DEM + ["load.feed=periodic", "trough.back_wall=0", "load.fill_length_m=0"])
     model = scene.force("load")
-    assert model.periodic
+    assert model.bed.periodic
     assert dem.config(scene.model, dem.instance_of(scene.model))["periodic"]
     sim = Simulation(scene)
     record = sim.run(0.6)
@@ -64,7 +64,7 @@ def test_batch_feed_parks_what_leaves_out_of_the_engine():
     model = scene.force("load")
     parked = model.parked
     assert parked.any()
-    assert np.all(model.dem.flag[parked] == 0)                # out of the engine: no contacts, no motion
+    assert np.all(model.bed.dem.flag[parked] == 0)                # out of the engine: no contacts, no motion
     # mass balance: the net mass through the section is the mass downstream of it (past it,
     # or gone) at the end less that at the start, within one particle (one on the section)
     x, _, _ = model.relative(model.data)
@@ -127,7 +127,7 @@ def test_an_inflow_brings_its_particles_in_at_its_rate_and_weighs_on_the_bottom(
     sim = Simulation(scene, frame_rate_hz=0)
     bulk = scene.force("load")
     sim.run(0.0995)
-    assert bulk.released == 0 and np.all(bulk.dem.flag[150:] == 0)
+    assert bulk.released == 0 and np.all(bulk.bed.dem.flag[150:] == 0)
     sim.run(0.05)
     assert bulk.released == pytest.approx(30, abs=1)
     summary, _ = simulate(scene, 0.5)

@@ -35,7 +35,7 @@ def test_a_bed_at_rest_presses_on_the_trough_with_its_weight(engine):
     sim = Simulation(scene, frame_rate_hz=0)
     model_load = bulk_load(scene)
     forces = []
-    sim.run(0.05, watch=(1, lambda d: forces.append(apparent_mass.force_on_trough(model_load, d))))
+    sim.run(0.05, watch=(1, lambda d: forces.append(model_load.bed.force_on_trough(d))))
     force = np.mean(forces[-100:], axis=0)
     weight = model_load.total_mass * 9.81
     assert force[2] == pytest.approx(-weight, rel=0.01)

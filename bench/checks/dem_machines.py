@@ -31,7 +31,7 @@ import numpy as np
 
 from bench import suite
 from bench.suite import ROOT, write_results
-from vibro.analysis.apparent_mass import apparent_mass, first_harmonic, force_on_trough, machine_model
+from vibro.analysis.apparent_mass import apparent_mass, first_harmonic, machine_model
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
@@ -59,7 +59,7 @@ def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, objec
     load_model = bulk_load(scene)
     bottom = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_GEOM, load_model.p["bottom"])
     trough = int(scene.model.geom_bodyid[bottom])
-    lag = 0.0 if load_model.engine == "dem" else float(scene.model.opt.timestep)
+    lag = load_model.bed.force_lag_steps * float(scene.model.opt.timestep)
     samples, where = [], None   # where: the bed's centre at the start, in the trough's frame
 
     def sample(d) -> None:
@@ -68,7 +68,7 @@ def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, objec
         if where is None:
             centre = (load_model.mass @ load_model.positions) / load_model.mass.sum()
             where = axes.T @ (centre - d.xpos[trough])
-        samples.append((d.time, *(d.xpos[trough] + axes @ where), *force_on_trough(load_model, d)))
+        samples.append((d.time, *(d.xpos[trough] + axes @ where), *load_model.bed.force_on_trough(d)))
 
     summary, record = simulate(scene, seconds, watch=(1, sample))
     samples = np.array(samples)

@@ -27,6 +27,8 @@ class Bed(Protocol):
     positions: np.ndarray       # (n, 3) [m] world, a view into the engine's state
     velocities: np.ndarray      # (n, 3) [m/s] world
     mass: np.ndarray            # (n,) [kg]
+    first_body: int | None      # the first particle's body id, None where the particles are no bodies
+    force_lag_steps: int        # steps by which force_on_trough lags the state it is read with
 
     def configure(self, spec: mujoco.MjSpec, bottom, timestep: float) -> str:
         """Put the bed into the scene (the load's radii, length and width set); the settled
@@ -47,6 +49,9 @@ class Bed(Protocol):
     def observe(self, data: mujoco.MjData) -> tuple[float, ...]:
         """The load's signals after the step: velocity, flight particle-steps, force on the
         bottom, mass passed, re-entries."""
+
+    def force_on_trough(self, data: mujoco.MjData) -> np.ndarray:
+        """The load's force on the trough now, world axes [N]."""
 
     def park(self, i: int) -> None:
         """Particle i out of the simulation."""

@@ -186,13 +186,6 @@ class BulkLoad(ForceModel):
                     "tools read)")
             self.p[setting.param] = value
 
-    def __getattr__(self, name: str):
-        """What the bed holds (its engine's views: ``dem``, ``bodies``, ``qvel``...) reads through the load."""
-        bed = self.__dict__.get("bed")
-        if bed is None or name.startswith("__"):
-            raise AttributeError(name)
-        return getattr(bed, name)
-
     def draw_radii(self) -> np.ndarray:
         """Every particle's equal-volume radius, drawn uniform within the spread from ``seed``."""
         rng = np.random.default_rng(int(self.p["seed"]))
@@ -248,6 +241,7 @@ class BulkLoad(ForceModel):
         self.bed.bind(model, data)
         self.positions, self.velocities = self.bed.positions, self.bed.velocities
         self.mass = self.bed.mass
+        self.first_body = self.bed.first_body
         self.total_mass = float(self.mass.sum())
         self.top = self.radii * (grain_shapes.BOX_HALF if p["shape"] == "box" else 1.0)   # centre to bottom face at rest
         self._top_min = float(self.top.min())

@@ -22,6 +22,8 @@ class DemBed:
     """The particles in the native engine, for the bulk load ``load`` (its parameters, pour and feeds)."""
 
     engine = "dem"
+    first_body = None      # the particles live in the engine's state, not as bodies
+    force_lag_steps = 0
 
     def __init__(self, load):
         self.load = load
@@ -214,6 +216,10 @@ class DemBed:
             normal = -float(bed.value("wall_force") @ data.geom_xmat[load.bottom].reshape(3, 3)[:, 2])
         return (load.velocity, float(bed.value("probe_flight")), normal, float(bed.value("probe_passed")),
                 float(load.reentered + bed.value("probe_wraps")))
+
+    def force_on_trough(self, data: mujoco.MjData) -> np.ndarray:
+        """The engine's reaction on its walls [N]."""
+        return np.array(self.dem.value("wall_force"), dtype=float)
 
     # -- what the feeds do to a particle ------------------------------------------------------
     def park(self, i: int) -> None:

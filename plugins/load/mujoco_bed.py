@@ -23,6 +23,7 @@ class MujocoBed:
     """The particles as MuJoCo bodies, for the bulk load ``load`` (its parameters, pour and feeds)."""
 
     engine = "mujoco"
+    force_lag_steps = 1    # the constraint forces read after a step are those of its solve, one step back
 
     def __init__(self, load):
         self.load = load
@@ -274,6 +275,11 @@ class MujocoBed:
             valid = k < 2 * (dim - 1)
             total += float(force[adr[valid] + k].sum())
         return total
+
+    def force_on_trough(self, data: mujoco.MjData) -> np.ndarray:
+        """Minus the constraint forces on the particles (their contacts with each other cancel) [N]."""
+        v0 = int(self.vadr[0])
+        return -data.qfrc_constraint[v0:v0 + 6 * self.load.n].reshape(-1, 6)[:, :3].sum(axis=0)
 
     # -- what the feeds do to a particle ------------------------------------------------------
     def park(self, i: int) -> None:

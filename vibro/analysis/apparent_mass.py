@@ -29,15 +29,6 @@ FEEDER_MODE_HZ, FEEDER_MODE_ZETA, FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG = 52.0172
 CONVEYOR_MOVING_KG = 50.92 + 2 * 4.0
 
 
-def force_on_trough(load_model, data) -> np.ndarray:
-    """The load's force on the trough now, world axes [N]: the engine's reaction on its walls, or
-    minus the constraint forces on the particles (their contacts with each other cancel)."""
-    if load_model.engine == "dem":
-        return np.array(load_model.dem.value("wall_force"), dtype=float)
-    v0 = int(load_model.vadr[0])
-    return -data.qfrc_constraint[v0:v0 + 6 * load_model.n].reshape(-1, 6)[:, :3].sum(axis=0)
-
-
 def first_harmonic(t: np.ndarray, x: np.ndarray, frequency: float) -> np.ndarray:
     """Complex amplitudes X of x(t) ~ Re(X e^(i w t)) + const (least squares, per column)."""
     w = 2 * np.pi * frequency

@@ -52,6 +52,9 @@ class ForceModel:
     #: Names of the parameters the command line set (``--set name.param=...``), as opposed to the
     #: scene file or the defaults; the scene loader fills it before ``configure``.
     assigned: frozenset[str] = frozenset()
+    #: The first of the bodies the model added to the scene (particles), None if it adds none: the
+    #: step loop's 3D frames stop before it (such a model records its bodies itself).
+    first_body: int | None = None
 
     def __init__(self, name: str, params: dict, source: str = "<scene>"):
         self.name = name

@@ -97,7 +97,7 @@ class Simulation:
         self.bodies = [b for b in (scene.machine["trough"], scene.machine["reactive_mass"])
                        if mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) >= 0]
         # 3D frames hold the machine's bodies; a bulk load records its particles itself
-        self.frame_bodies = min([f.first_body for f in scene.forces if hasattr(f, "first_body")] or [self.model.nbody])
+        self.frame_bodies = min([f.first_body for f in scene.forces if f.first_body is not None] or [self.model.nbody])
         self.reset()
 
     def reset(self) -> None:

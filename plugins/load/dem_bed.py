@@ -12,6 +12,7 @@ import numpy as np
 
 from vibro.errors import SceneError
 from vibro.plugins.load import dem, grain_shapes
+from vibro.plugins.load.engine_schema import SETTINGS
 from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS
 from vibro.plugins.load.trough_frame import bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
 
@@ -100,18 +101,16 @@ class DemBed:
         return instance
 
     def _config(self, bottom: str, shape: dict) -> dict[str, str]:
-        """The engine's config from the load's physical values, and its probes."""
+        """The engine's config: every setting that is a bulk-load parameter (engine_schema.SETTINGS'
+        ``param``) from the load's value, the count with the inflow, the walls' moduli where 0 says
+        "the particles'", the walls' rolling resistance the particles', and the probes."""
         load, p = self.load, self.load.p
-        youngs, poisson, wall_youngs, wall_poisson = self._materials()
+        values = dict(p, count=load.n)
+        _, _, values["wall_youngs_modulus_pa"], values["wall_poisson_ratio"] = self._materials()
+        whole = {param.name for param in load.PARAMS if param.integer}
+        config = {s.key: _config_text(s, values[s.param], s.param in whole) for s in SETTINGS if s.param is not None}
         return {
-            "count": str(load.n), "radius": repr(p["radius_m"]), "radius_spread": repr(p["radius_spread"]),
-            "density": repr(p["density_kg_m3"]), "youngs_modulus": repr(youngs), "poisson": repr(poisson),
-            "restitution": repr(p["restitution"]), "friction": repr(p["friction"]),
-            "rolling_friction": repr(p["rolling_friction"]), "wall_youngs_modulus": repr(wall_youngs),
-            "wall_poisson": repr(wall_poisson), "wall_restitution": repr(p["wall_restitution"]),
-            "wall_friction": repr(p["wall_friction"]), "wall_rolling_friction": repr(p["rolling_friction"]),
-            "seed": str(int(p["seed"])), "tangential_cap": p["tangential_cap"],
-            "limit_force": p["limit_force"], "threads": str(int(p["threads"])),
+            **config, "wall_rolling_friction": repr(p["rolling_friction"]),
             # the probes, computed by the engine: the bottom, the section, a flight
             "probe_geom": bottom,
             "probe": f"{load.length - p['section_m']!r} {FELL_OFF!r} {TOUCH_STEPS} {FLIGHT_RISE!r} "
@@ -234,6 +233,13 @@ class DemBed:
 
     def wraps(self) -> int:
         return int(self.dem.value("probe_wraps"))
+
+
+def _config_text(setting, value, whole: bool) -> str:
+    """A value as the engine's config reads it: a word, a whole number, or a float exactly (repr)."""
+    if setting.kind == "choice":
+        return str(value)
+    return str(int(value)) if whole else repr(float(value))
 
 
 def declared_engine(spec: mujoco.MjSpec, body):

@@ -1,27 +1,36 @@
 <!--
   Electromagnetic vibratory feeder, 50 Hz, two-mass resonant system (seed 000 Part II
-  section 14, Part III sections 1-3).
+  section 14, Part III sections 1-3): the machine, included by scenes/em_feeder_50hz.xml
+  (unloaded) and scenes/em_feeder_50hz_loaded.xml (with its bulk load).
 
   Design numbers (a small bench feeder; where each comes from):
     trough (working member + armature)  m1 = 15 kg     800 x 200 mm steel trough with bracket
     reactive mass (housing + stator)    m2 = 35 kg     m2/m1 ~ 2.3, usual for such feeders
     reduced mass   mu = m1 m2 / (m1 + m2) = 10.5 kg
-    main springs: 4 coil springs along the exciter axis, 255 kN/m each, k = 1.02 MN/m;
-      sqrt(k / mu) / (2 pi) = 49.6 Hz, but the springs' line passes 70-100 mm from both
-      centres of mass, so the bodies also pitch in this mode: `vibro modes` gives 52.0 Hz
-      along the exciter axis, 4 % above the 50 Hz supply (sub-resonant tuning: the load's
-      added mass lowers f0 towards, not through, 50 Hz);
+    line of force: the exciter axis at beta = 20 deg to the horizontal passes through the
+      trough's centre of mass with its design load (2.1 kg bed 17 mm deep: 20.4 mm below the
+      trough's origin) and through the reactive mass's centre of mass, 140 mm lower and
+      385 mm behind ("in the best case the direction of the exciting force corresponds to the
+      direction of the axis of the spring and passes through the center of gravity", seed 000
+      Part I §1.4): the resultant of the four main springs (two pairs 30 mm either side of the
+      line) and the magnet's pull both act along it, so the working mode is a translation
+      along the axis with no pitching (vibro modes: 52.0 Hz, trough 70 %)
+    main springs: 4 coil springs along the exciter axis, 280 kN/m each, k = 1.12 MN/m;
+      sqrt(k / mu) / (2 pi) = 52.0 Hz, 4 % above the 50 Hz supply (sub-resonant tuning: the
+      load's added mass lowers f0 towards, not through, 50 Hz, and the amplitude falls as the
+      bed grows, 0.80 -> 0.75 mm for the 2.1 kg bed);
       transverse / normal stiffness 450 / 670 kN/m and bending stiffness about the trough's
-      x / y / z axes 6000 / 20000 / 15000 N m/rad as joint springs, chosen so that no
-      parasitic mode sits near 25, 50 or 100 Hz (they fall at 31-42 Hz and 76 Hz)
-    damping of the main springs: 49 N s/m per spring -> zeta 0.034 in the working mode
-    suspension of the reactive mass: rubber mounts, 2.5-4 Hz in all six directions
-      (vertical 31.6 kN/m for 50 kg at 4 Hz; pre-loaded by springref so qpos0 is at rest)
-    vibration angle beta = 20 deg (exciter axis to horizontal), trough tilt 0
+      x / y / z axes 4000 / 36000 / 18000 N m/rad as joint springs, chosen so that no
+      parasitic mode sits near 25, 50 or 100 Hz (they fall at 30-40 Hz and 72-79 Hz)
+    damping of the main springs: 54 N s/m per spring -> zeta 0.034 in the working mode
+    suspension: rubber mounts at the machine's centre of mass (its weight puts no moment on
+      them), 2.2-5 Hz in all six directions, zeta about 0.1 (vertical 31.6 kN/m for 50 kg at
+      4 Hz; pre-loaded by springref so qpos0 is at rest)
+    trough tilt 0
     electromagnet: U-core, 2 pole faces of 12 cm^2, air gap 2.5 mm, iron path 0.25 m at
       mu_r 2500, 4000 turns, 180 ohm (about 1 km of 0.35 mm copper wire), half-wave diode
       on 230 V / 50 Hz: peak flux ~ 2 sqrt(2) U / (W omega) = 0.5 mWb less the resistive
-      drop (0.35 T), peak force ~ 130 N -> double amplitude ~ 1.2 mm, throw number ~ 1.3.
+      drop (0.35 T), peak force ~ 130 N -> double amplitude ~ 1.1 mm, throw number ~ 1.4.
 -->
 <mujoco model="em_feeder_50hz">
   <compiler angle="degree" autolimits="true"/>

@@ -203,7 +203,7 @@ def test_resume_refuses_what_it_cannot_continue(tmp_path):
     code, err = cli("run", "--resume", str(tmp_path / "missing.ckpt"))
     assert code == 2 and "no such checkpoint" in err
     code, err = cli("run", FEEDER, "--resume", str(junk))
-    assert code == 2 and "give neither" in err
+    assert code == 2 and "give no scene file" in err
     code, err = cli("run")
     assert code == 2 and "give a scene file" in err
 

@@ -4,6 +4,7 @@ recording, video and checkpoints."""
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from vibro.core.scene import Scene, load
 from vibro.ui.checks import output_file, positive, writer
 from vibro.ui.commands.run_summary import format_summary
 from vibro.ui.commands.shared import INTERRUPTED, scene_args, size as parse_size, version_line, write_json
+
+DEFAULT_CHECKPOINT_EVERY_S = 60.0
+RESUME_LINES = 20   # differences between a checkpoint and its scene listed one by one
 
 
 def add_parser(sub) -> None:
@@ -28,10 +32,14 @@ def add_parser(sub) -> None:
                           "about 30 s more)")
     run.add_argument("--checkpoint", metavar="PATH",
                      help="write the run's state to PATH every --checkpoint-every simulated seconds, to resume from")
-    run.add_argument("--checkpoint-every", type=positive, default=60.0, metavar="S",
+    run.add_argument("--checkpoint-every", type=positive, metavar="S",
                      help="simulated time between checkpoints [s] (default 60; rounded up to whole 3D frames)")
     run.add_argument("--resume", metavar="PATH",
-                     help="continue the run of a checkpoint (its scene, --set values and duration; bit for bit)")
+                     help="continue the run of a checkpoint (its scene, --set values and duration; bit for bit); "
+                          "refused if the scene's values differ from the checkpoint's")
+    run.add_argument("--resume-with-changes", action="store_true",
+                     help="with --resume: continue although the scene's values (or --set ones given now) differ "
+                          "from the checkpoint's, with the values now; the differences are printed")
     run.add_argument("--exaggerate", type=positive, default=1.0,
                      help="scale the bodies' displacements in the 3D recording and the video (default 1 = true scale)")
     run.add_argument("--video", metavar="PATH.mp4", help="render the run offscreen into an H.264 video")
@@ -61,6 +69,11 @@ def _check_outputs(args) -> tuple[int, int] | None:
     output_file(args.json, "--json")
     output_file(args.csv, "--csv")
     output_file(args.checkpoint, "--checkpoint")
+    if args.checkpoint_every is not None and not args.checkpoint:
+        raise VibroError(f"--checkpoint-every {args.checkpoint_every:g}: give --checkpoint PATH too (where to write "
+                         "the checkpoints)")
+    if args.resume_with_changes and not args.resume:
+        raise VibroError("--resume-with-changes: give --resume PATH too (the checkpoint to continue)")
     if not args.video:
         return None
     from vibro.ui import video
@@ -70,15 +83,15 @@ def _check_outputs(args) -> tuple[int, int] | None:
 
 
 def _checkpoint_payload(args) -> dict | None:
-    """The checkpoint of --resume (its scene and --set values become the run's), or None."""
+    """The checkpoint of --resume (its scene and --set values become the run's, --set values given
+    now after them), or None."""
     from vibro.core import checkpoint
 
     if args.resume:
-        if args.scene or args.assignments:
-            raise VibroError(f"--resume {args.resume}: continues the checkpoint's own scene and --set values; "
-                             "give neither")
+        if args.scene:
+            raise VibroError(f"--resume {args.resume}: continues the checkpoint's own scene; give no scene file")
         payload = checkpoint.read(args.resume)
-        args.scene, args.assignments = payload["scene"], payload["assignments"]
+        args.scene, args.assignments = payload["scene"], list(payload["assignments"]) + list(args.assignments)
         return payload
     if not args.scene:
         raise VibroError("vibro run: give a scene file (or --resume PATH)")
@@ -110,11 +123,13 @@ def _simulate(args, scene: Scene, payload: dict | None, duration: float, size):
     from vibro.core.simulation import Simulation, checkpoint_interval
 
     sim = Simulation(scene)
+    made = checkpoint.made_of(sim) if payload or args.checkpoint else None
     dt = float(scene.model.opt.timestep)
     axis = exciter_axis(scene, sim.model, sim.data)   # at rest, as the uninterrupted run takes it
     history, remaining = None, duration
     if payload:
-        checkpoint.restore(sim, payload, args.resume)
+        _compare(args, payload, made, sim)
+        checkpoint.restore(sim, payload, args.resume, retune=args.resume_with_changes)
         history = payload["record"]
         remaining = duration - history.total_steps * dt
         if round(remaining / dt) < 1:
@@ -122,8 +137,15 @@ def _simulate(args, scene: Scene, payload: dict | None, duration: float, size):
                              f"{duration:g} s already; give a longer --duration")
     save, steps = None, 0
     if args.checkpoint:
-        steps = checkpoint_interval(sim, args.checkpoint_every)
-        save = lambda so_far: checkpoint.save(args.checkpoint, sim, so_far, args.assignments, duration)  # noqa: E731
+        every = args.checkpoint_every if args.checkpoint_every is not None else DEFAULT_CHECKPOINT_EVERY_S
+        steps = checkpoint_interval(sim, every)
+        if steps >= round(remaining / dt):
+            print(f"vibro: --checkpoint {args.checkpoint}: checkpoints every {steps * dt:g} s (--checkpoint-every "
+                  f"{every:g}, in whole 3D frames) and the run {'goes on for' if payload else 'lasts'} "
+                  f"{remaining:g} s: no checkpoint will be written; give a shorter --checkpoint-every",
+                  file=sys.stderr)
+        save = lambda so_far: checkpoint.save(args.checkpoint, sim, so_far, args.assignments, duration,  # noqa: E731
+                                              made)
     recorder = _video_recorder(args, scene, sim, size, remaining) if args.video else None
     try:
         record = sim.run(remaining, progress=True, checkpoint=save, checkpoint_steps=steps, history=history,
@@ -137,6 +159,28 @@ def _simulate(args, scene: Scene, payload: dict | None, duration: float, size):
     return record, axis, history
 
 
+def _compare(args, payload: dict, made: dict, sim) -> None:
+    """Refuse a resume whose scene values differ from the checkpoint's, listing them; with
+    --resume-with-changes, print them and keep them for the summary."""
+    from vibro.core import checkpoint
+
+    checkpoint.check_fit(sim, payload, args.resume)
+    rows = checkpoint.differences(payload["made_of"], made, sim.model)
+    args.resume_changes = rows
+    if not rows:
+        return
+    listed = "\n".join(f"  {name}: {old} in the checkpoint, {new} now" if old or new else f"  {name}"
+                       for name, old, new in rows[:RESUME_LINES])
+    if len(rows) > RESUME_LINES:
+        listed += f"\n  and {len(rows) - RESUME_LINES} more"
+    if not args.resume_with_changes:
+        raise VibroError(f"--resume {args.resume}: {payload['scene']} with its --set values differs from the "
+                         f"checkpoint's; the run would go on with other values than it began with:\n{listed}\n"
+                         "give --resume-with-changes to continue with the values now, or restore the scene")
+    print(f"vibro: --resume {args.resume}: continuing with the values now (--resume-with-changes); the part "
+          f"before the checkpoint ran with the checkpoint's:\n{listed}", file=sys.stderr)
+
+
 def _summary(args, scene: Scene, record, axis, history) -> tuple[dict, str | None]:
     """The run's summary (--measure figures and versions included) and what is physically
     nonsense about it (None if nothing)."""
@@ -148,6 +192,9 @@ def _summary(args, scene: Scene, record, axis, history) -> tuple[dict, str | Non
     summary["interrupted"] = record.meta.get("interrupted", False)
     if history is not None:
         summary["resumed_from_s"] = history.total_steps * float(scene.model.opt.timestep)
+        if getattr(args, "resume_changes", None):
+            summary["resumed_with_changes"] = [{"name": name, "checkpoint": old, "now": new}
+                                               for name, old, new in args.resume_changes]
     problem = sanity.nonsense(scene, summary)
     if problem:
         summary["diverged"] = problem
@@ -218,6 +265,8 @@ def _record(args, scene: Scene, record, axis) -> None:
     paths = point_positions(scene, record, fastening_points(scene), last_second) if phase is not None else {}
     extra = {"phase_difference_deg": phase} if phase is not None else None
     try:
+        if args.save:   # a folder that does not exist yet (checked before the run)
+            Path(args.save).parent.mkdir(parents=True, exist_ok=True)
         stream = rerun_log.open_stream(save=args.save, spawn=args.spawn, channels=record.channels)
         rerun_log.log_model(stream, scene.model)
         rerun_log.log_record(stream, scene.model, record, axis=axis, exaggerate=args.exaggerate, extra=extra)

@@ -262,8 +262,10 @@ def _same(old, new) -> bool:
         return old.keys() == new.keys() and all(_same(old[k], new[k]) for k in old)
     if isinstance(old, (list, tuple)) and isinstance(new, (list, tuple)):
         return len(old) == len(new) and all(_same(a, b) for a, b in zip(old, new))
-    if isinstance(old, float) and isinstance(new, float) and old != old and new != new:
-        return True   # NaN
+    numbers = (int, float, np.integer, np.floating)
+    if isinstance(old, numbers) and isinstance(new, numbers) and not isinstance(old, bool) \
+            and not isinstance(new, bool):
+        return bool(old == new) or (old != old and new != new)   # 230 and 230.0 alike; NaN and NaN
     return type(old) is type(new) and bool(old == new)
 
 

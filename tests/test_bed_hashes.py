@@ -44,7 +44,7 @@ CASES = {
 }
 
 EXPECTED = {
-    "em_feeder_50hz_loaded": ("9bfdd88ed64e3ea8", "1f4aef79cb1bcf15", "93fb56f797fda744"),
+    "em_feeder_50hz_loaded": ("d95b673c18e5f0d9", "30557bc64e6980e2", "5ca411d87b7ca65f"),
     "inertial_conveyor_loaded": ("0a6522d0392e3800", "0ad22f80d2315c18", "11e7b6de471c31a1"),
     "trough_dem": ("85c855b3bd081925", "ea8c3fce6a6cae51", "b2b4ae965879acb3"),
     "trough_dem_batch": ("04281ab552bc3c12", "957cb9e7646039cc", "fdc373150354a0f4"),
@@ -91,7 +91,7 @@ def viewer_hash(scene_file: str, steps: int = 400) -> str:
 
 
 VIEWER_EXPECTED = {
-    "em_feeder_50hz_loaded.xml": "fd56d22b48efcbf3",
+    "em_feeder_50hz_loaded.xml": "3d727d5bd9d5232d",
     "inertial_conveyor_loaded.xml": "47cf40fc18323974",
     "trough_dem.xml": "cbcb1a2914b72f6f",
     "trough_dem_mesh.xml": "e5f00939ffa78ac7",

@@ -186,7 +186,7 @@ def test_spring_rate_from_a_measured_resonance_curve(tmp_path):
     from vibro.experiments.calibration.calibrate import calibrate
 
     feeder = Path(__file__).resolve().parents[1] / "scenes" / "em_feeder_50hz.xml"
-    springs = tuple(f"mjcf.tendon.spring{i}.stiffness={255000.0 * 1.06!r}" for i in range(1, 5))
+    springs = tuple(f"mjcf.tendon.spring{i}.stiffness={280000.0 * 1.06!r}" for i in range(1, 5))
     hz = (48.0, 50.0, 52.0, 54.0, 56.0)
     rows = sweep.run_curve(sweep.Curve(str(feeder), springs, "magnet", "frequency_hz", hz, "up", 0.2, 1.0))
     rng = np.random.default_rng(3)

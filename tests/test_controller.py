@@ -49,13 +49,15 @@ def test_controller_tracks_the_working_mode_before_and_after_the_load_step(contr
 def test_controller_holds_the_amplitude_within_2_percent_and_settles_in_half_a_second(controlled):
     # Reference: the figures: +-2 % of the setpoint after settling, settling under 0.5 s
     # after the load step. The amplitude is measured from the recorded trough motion (a fitted
-    # sine at the final frequency over the second before the change and the last second), not
-    # from the controller. Tolerance: as stated.
+    # sine at the final frequency from the reported settling to the change and over the last
+    # second), not from the controller. Tolerance: as stated.
     summary, record, scene = controlled
     c = summary["controller"]
     axis = scene.force("controller").axis
-    before = control.trough_double_amplitude_mm(scene, record, axis, (0.7, CHANGE_S),
-                                                c["after_changes"][0]["frequency_hz"])
+    first = c["after_changes"][0]          # from the lock until the load step
+    settled = first["from_s"] + first["settling_time_s"]
+    assert settled < CHANGE_S - 0.08       # at least four periods to measure before the step
+    before = control.trough_double_amplitude_mm(scene, record, axis, (settled, CHANGE_S), first["frequency_hz"])
     after = control.trough_double_amplitude_mm(scene, record, axis, (2.0, 3.0), c["frequency_hz"])
     assert before == pytest.approx(SETPOINT_MM, rel=0.02)
     assert after == pytest.approx(SETPOINT_MM, rel=0.02)

@@ -111,10 +111,11 @@ def test_moving_bottom_parts_need_mujoco_contacts():
 
 def test_loaded_feeder_trough_carries_the_bed():
     # the engine's reaction wrench goes onto the moving trough: over whole periods the bottom
-    # takes the bed's weight (Newton), and the machine still runs at its supply frequency
+    # takes the bed's weight (Newton), and the machine still runs at its supply frequency (0.6 s:
+    # 30 periods, enough for the frequency to 1 % past the mounts' start-up swing at 2-5 Hz)
     scene = load(ROOT / "scenes" / "em_feeder_50hz_loaded.xml", ["load.engine=dem", "sim.timestep_s=1e-4",
                                                                   "load.count=150", "load.settle_s=0.2"])
-    summary, _ = simulate(scene, 0.4)
+    summary, _ = simulate(scene, 0.6)
     figures = summary["load"]
     assert figures["normal_force_n"] == pytest.approx(figures["load_weight_normal_n"], rel=0.03)
     assert summary["dominant_frequency_hz"] == pytest.approx(50.0, rel=0.01)

@@ -103,15 +103,15 @@ def test_a_parasitic_mode_tuned_to_the_operating_frequency_amplifies_the_error()
     # the torsion of the trough is largest where its torsion mode (vibro modes) meets the 50 Hz
     # force: sweeping the torsional stiffness (mjcf.joint.spring_rx.stiffness, continuation) the
     # peak lies at a stiffness whose mode is within 2 Hz of 50 Hz and is over 3 times the
-    # amplitude at 27 Hz and 61 Hz tuning.
+    # amplitude at 25 Hz and 66 Hz tuning.
     from vibro.core.modes import natural_modes
     from vibro.experiments.sweep import curves, sweep
 
     stiff = ["mjcf.joint.spring_transverse.stiffness=1600000", "errors.ey_m=0.01"]
-    rows = sweep(curves(str(SCENE), stiff, "mjcf.joint.spring_rx.stiffness=2000:13000:1000", "up"), workers=1)
+    rows = sweep(curves(str(SCENE), stiff, "mjcf.joint.spring_rx.stiffness=1000:11000:1000", "up"), workers=1)
     torsion = {r["value"]: r["torsion_amplitude_rad"] for r in rows}
     peak = max(torsion, key=torsion.get)
-    assert torsion[peak] > 3.0 * torsion[2000.0] and torsion[peak] > 3.0 * torsion[13000.0]
+    assert torsion[peak] > 3.0 * torsion[1000.0] and torsion[peak] > 3.0 * torsion[11000.0]
     modes, _ = natural_modes(spec=load(SCENE, stiff + [f"mjcf.joint.spring_rx.stiffness={peak}"]).spec)
     torsion_modes = [m.frequency_hz for m in modes if m.body == "trough" and m.motion == "rotation about x"]
     assert min(abs(f - 50.0) for f in torsion_modes) < 2.0

@@ -13,7 +13,7 @@ def scene_copy(tmp_path, replace: tuple[str, str] | None = None):
     """Copy the 50 Hz scene (and the fragments it includes) with one text replaced."""
     shutil.copytree(ROOT / "mjcf", tmp_path / "mjcf")
     (tmp_path / "scenes").mkdir()
-    text = (ROOT / "scenes" / "em_feeder_50hz.xml").read_text()
+    text = (ROOT / "mjcf" / "em_feeder_50hz.xml").read_text()
     if replace:
         assert replace[0] in text
         text = text.replace(*replace)
@@ -42,7 +42,7 @@ def test_negative_parameter(tmp_path, capsys):
 
 
 def test_unknown_set_name(capsys):
-    path = ROOT / "scenes" / "em_feeder_50hz.xml"
+    path = ROOT / "mjcf" / "em_feeder_50hz.xml"
     code, err = run_cli(capsys, "run", str(path), "--set", "magnet.voltag_v=200")
     assert code == 2
     assert "voltag_v" in err and str(path) in err and "voltage_v" in err  # lists the known names
@@ -51,7 +51,7 @@ def test_unknown_set_name(capsys):
 
 
 def test_bad_set_value(capsys):
-    path = ROOT / "scenes" / "em_feeder_50hz.xml"
+    path = ROOT / "mjcf" / "em_feeder_50hz.xml"
     code, err = run_cli(capsys, "run", str(path), "--set", "magnet.supply=triphase")
     assert code == 2 and "triphase" in err and "halfwave" in err
     code, err = run_cli(capsys, "run", str(path), "--set", "magnet.gap_m=abc")
@@ -80,7 +80,7 @@ def test_unknown_force_model_and_stray_parameter(tmp_path, capsys):
 def test_divergence_names_time_and_body(tmp_path, capsys):
     # A main spring a million times too stiff for the 0.1 ms step: explicit stiffness
     # integration is unstable (w dt >> 2), the run must stop and say when and where.
-    path = scene_copy(tmp_path, ('<spatial name="spring1" class="spring" stiffness="255000"',
+    path = scene_copy(tmp_path, ('<spatial name="spring1" class="spring" stiffness="280000"',
                                  '<spatial name="spring1" class="spring" stiffness="2.55e11"'))
     # vibro run refuses the step before running, naming the largest that works
     code, err = run_cli(capsys, "run", str(path), "--duration", "0.2")

@@ -56,7 +56,7 @@ def test_feeder_50hz_nominal_run(feeder_path):
     assert summary["steady_state"] and summary["impacts"] == 0
     assert summary["dominant_frequency_hz"] == pytest.approx(50.0, rel=1e-3)
     assert 0.0 < summary["phase_deg"] < 90.0
-    assert summary["double_amplitude_mm"] == pytest.approx(1.231, rel=0.02)
+    assert summary["double_amplitude_mm"] == pytest.approx(1.128, rel=0.02)
     assert summary["energy_balance_error"] < 0.01
 
 

@@ -74,7 +74,7 @@ def seed001() -> dict:
 
 def measured_resonance(seed: int = 11, noise: float = 0.02) -> None:
     """The 'measured' up-sweep of a feeder with springs REAL_SPRINGS x the scene's, with noise."""
-    springs = [f"mjcf.tendon.spring{i}.stiffness={255000.0 * REAL_SPRINGS!r}" for i in range(1, 5)]
+    springs = [f"mjcf.tendon.spring{i}.stiffness={280000.0 * REAL_SPRINGS!r}" for i in range(1, 5)]
     curve = sweep.Curve(str(FEEDER), tuple(springs), "magnet", "frequency_hz", tuple(SWEEP_HZ), "up")
     rows = sweep.run_curve(curve)
     rng = np.random.default_rng(seed)
@@ -96,7 +96,7 @@ def seed000() -> dict:
     working = {}
     scale = float(fitted.fitted[0])
     for label, factor in (("nominal", 1.0), ("fitted", scale), ("real", REAL_SPRINGS)):
-        springs = [f"mjcf.tendon.spring{i}.stiffness={255000.0 * factor!r}" for i in range(1, 5)]
+        springs = [f"mjcf.tendon.spring{i}.stiffness={280000.0 * factor!r}" for i in range(1, 5)]
         summary, _ = simulate(load(FEEDER, springs), 2.0)
         working[label] = {k: summary.get(k) for k in ("double_amplitude_mm", "trough_double_amplitude_mm",
                                                        "dominant_frequency_hz", "phase_deg", "current_rms_a",

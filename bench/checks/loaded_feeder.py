@@ -1,14 +1,17 @@
-"""The 50 Hz electromagnetic feeder under a growing particle load: detuning and amplitude.
+"""The 50 Hz electromagnetic feeder under a growing particle load: detuning, amplitude, transport.
 
-For load counts 0, 200, 400, 800 (spheres r = 5 mm, 2500 kg/m^3: 0.13 kg each 100), the
-machine of scenes/em_feeder_50hz_loaded.xml is run for ``--seconds`` and the trough's double
-amplitude along the exciter axis, the response frequency and the transport figures are read.
-Beside each: the natural frequency of the working mode with the load's mass lumped rigidly
-onto the trough (``vibro modes`` of the machine with that mass added), and the amplitude of
-the machine carrying that rigid mass instead of particles (the lumped load of seed 000). The load is on MuJoCo's contacts (load.engine=mujoco at 0.2 ms),
-as in the tables of docs/validation/loaded_machines.md; bench/checks/dem_machines.py compares the native engine.
+For load counts 0, 400, 800, 1600 (the shipped bed), 3200 (spheres r = 5 mm, 2500 kg/m^3:
+0.13 kg each 100, over the whole bottom, rolling resistance 0.5, recirculated), the machine of
+scenes/em_feeder_50hz_loaded.xml is run for ``--seconds`` on the native engine (the scene's
+own) and the trough's double amplitude along the exciter axis, the response frequency and the
+transport figures are read, over ``--seeds`` pours for the shipped count. Beside each: the
+natural frequency of the working mode with the load's mass lumped rigidly onto the trough
+(``vibro modes`` of the machine with that mass added), the amplitude of the machine carrying
+that rigid mass instead of particles (the lumped load of seed 000), and the material-point
+theory's transport velocity (vibro.references.point_theory, the scene's mu and e) at the
+motion of the bottom under the bed (its amplitude and vibration angle, from the summary).
 
-    python -m bench run loaded_feeder [--seconds 1.5] [--counts 0 200 400 800]
+    python -m bench run loaded_feeder [--seconds 3] [--counts 0 400 800 1600 3200] [--seeds 3]
 
 Writes bench/results/loaded_feeder.json.
 """
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 
 import mujoco
 import numpy as np
@@ -26,11 +30,11 @@ from bench.suite import ROOT, write_results
 from vibro.core.modes import natural_modes
 from vibro.core.scene import from_spec, load, read_spec
 from vibro.experiments.run import simulate
+from vibro.references.point_theory import simulate_point
 
 LOADED = ROOT / "scenes" / "em_feeder_50hz_loaded.xml"
 BARE = ROOT / "scenes" / "em_feeder_50hz.xml"
-SETTINGS = ["sim.timestep_s=0.0002"]  # the step of MuJoCo's contacts, for the bare machine too
-MUJOCO_CONTACTS = ["load.engine=mujoco"] + SETTINGS  # the tables of docs/validation/loaded_machines.md
+SHIPPED = 1600
 AXIS = np.array([np.cos(np.radians(20.0)), 0.0, np.sin(np.radians(20.0))])
 
 
@@ -50,33 +54,56 @@ def working_mode_hz(spec: mujoco.MjSpec) -> float:
     return float(along[0].frequency_hz if along else np.nan)
 
 
+def point_theory_mm_s(load: dict, frequency_hz: float, mu: float, e: float) -> dict:
+    """The material point's transport at the bed point's motion (amplitude, vibration angle)."""
+    amplitude = load["bed_point_amplitude_mm"] * 1e-3
+    beta = math.radians(load["bed_point_vibration_angle_deg"])
+    point = simulate_point(amplitude, frequency_hz, beta, 0.0, mu, e=e, periods=40, settle_periods=20)
+    return {"point_theory_velocity_mm_s": point.mean_velocity * 1e3, "point_theory_flight": point.flight_fraction,
+            "point_theory_throw_number": point.throw_number}
+
+
+def loaded_row(count: int, seed: int, seconds: float) -> dict:
+    scene = load(LOADED, [f"load.count={count}", f"load.seed={seed}"])
+    p = scene.force("load").p
+    summary, _ = simulate(scene, seconds)
+    figures = summary["load"]
+    row = {"count": count, "seed": seed, "load_mass_kg": figures["load_mass_kg"],
+           "trough_double_amplitude_mm": summary["trough_double_amplitude_mm"],
+           "double_amplitude_mm": summary["double_amplitude_mm"], "current_rms_a": summary["current_rms_a"],
+           "dominant_frequency_hz": summary["dominant_frequency_hz"], "steady_state": summary["steady_state"],
+           "steady_from_s": summary["steady_from_s"], "wall_time_s": summary["wall_time_s"]}
+    row.update({k: figures.get(k) for k in ("transport_velocity_mm_s", "transport_velocity_block_spread_mm_s",
+                                            "transport_steady", "throw_number", "airborne_fraction",
+                                            "mass_flow_kg_h", "bed_height_mm", "bed_point_amplitude_mm",
+                                            "bed_point_vibration_angle_deg")})
+    row.update(point_theory_mm_s(figures, 50.0, p["friction"], p["restitution"]))
+    return row
+
+
 @suite.case(results=("loaded_feeder.json",))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=1.5)
-    parser.add_argument("--counts", type=int, nargs="+", default=[0, 200, 400, 800])
+    parser.add_argument("--seconds", type=float, default=3.0)
+    parser.add_argument("--counts", type=int, nargs="+", default=[0, 400, 800, SHIPPED, 3200])
+    parser.add_argument("--seeds", type=int, default=3, help="pours of the shipped count")
     parser.add_argument("--out", help="the results file (default bench/results/loaded_feeder.json)")
     args = parser.parse_args(argv)
     rows = []
     for count in args.counts:
         if count == 0:
-            summary, _ = simulate(load(BARE, SETTINGS), args.seconds)
-            mass = 0.0
+            summary, _ = simulate(load(BARE), args.seconds)
+            runs = [{"count": 0, "seed": None, "load_mass_kg": 0.0,
+                     **{k: summary[k] for k in ("trough_double_amplitude_mm", "double_amplitude_mm", "current_rms_a",
+                                                "dominant_frequency_hz", "steady_state", "steady_from_s")}}]
         else:
-            summary, _ = simulate(load(LOADED, [f"load.count={count}"] + MUJOCO_CONTACTS), args.seconds)
-            mass = summary["load"]["load_mass_kg"]
-        rigid, _ = simulate(from_spec(with_rigid_mass(mass), BARE, SETTINGS), args.seconds)
-        row = {"count": count, "load_mass_kg": mass,
-               "working_mode_lumped_hz": working_mode_hz(with_rigid_mass(mass)),
-               "trough_double_amplitude_mm": summary.get("trough_double_amplitude_mm"),
-               "double_amplitude_mm": summary.get("double_amplitude_mm"),
-               "current_rms_a": summary.get("current_rms_a"),
-               "rigid_mass_trough_double_amplitude_mm": rigid.get("trough_double_amplitude_mm"),
-               "steady_state": summary.get("steady_state")}
-        if "load" in summary:
-            row.update({k: summary["load"].get(k) for k in ("transport_velocity_mm_s", "throw_number",
-                                                             "airborne_fraction", "mass_flow_kg_h", "bed_height_mm")})
-        rows.append(row)
-        print(json.dumps(row), flush=True)
-    write_results("loaded_feeder", {"seconds": args.seconds, "rows": rows}, args.out)
+            runs = [loaded_row(count, seed, args.seconds) for seed in range(1, 1 + (args.seeds if count == SHIPPED else 1))]
+        mass = runs[0]["load_mass_kg"]
+        rigid, _ = simulate(from_spec(with_rigid_mass(mass), BARE, []), args.seconds)
+        for row in runs:
+            row.update({"working_mode_lumped_hz": working_mode_hz(with_rigid_mass(mass)),
+                        "rigid_mass_trough_double_amplitude_mm": rigid["trough_double_amplitude_mm"]})
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    write_results("loaded_feeder", {"seconds": args.seconds, "engine": "dem", "rows": rows}, args.out)
     return 0

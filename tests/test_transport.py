@@ -138,3 +138,109 @@ def test_section_profile_bins_the_travel_by_where_it_happens():
     for section in profile:
         assert section["vertical_velocity_rms_mm_s"] == pytest.approx(rms, rel=0.01)
         assert section["vertical_velocity_iqr_mm_s"] == pytest.approx(50.0, rel=0.01)
+
+
+class _LoopLoad:
+    """A made-up recirculating load for the steadiness test: no snapshots, its mass and geometry."""
+
+    def __init__(self, count=1000, mass_kg=0.084, length_m=0.3, hopper_m=0.03):
+        self.name, self.n, self.n_fill, self.total_mass, self.length = "load", count, count, mass_kg, length_m
+        self.p = {"feed": "recirculate", "hopper_length_m": hopper_m, "layers": 4, "sections": 3}
+        self.snap_time = []
+
+
+def _loop_record(velocity, passed, dt):
+    """A record of the load's channels from per-step velocity [m/s] and passed mass [kg]."""
+    from vibro.core.simulation import Record
+    n = len(velocity)
+    values = np.column_stack([velocity, np.zeros(n), np.zeros(n), passed, np.zeros(n)])
+    channels = ["load.velocity_m_s", "load.flight_particle_steps", "load.normal_force_n", "load.passed_mass_kg",
+                "load.reentered"]
+    return Record(np.arange(n) * dt, channels, ["m/s", "-", "N", "kg", "-"], values, np.empty(0),
+                  np.empty((0, 1, 3)), np.empty((0, 1, 4)), np.empty((0, 0, 3)))
+
+
+def _figures(velocity_of_t, flow_of_t, seconds=4.0, dt=1e-3, noise_m_s=0.002):
+    """summarize_transport on a made-up record: the velocity and the mass flow through the section
+    as functions of time (50 Hz, 20 steps a period), the velocity with a seeded white noise."""
+    from vibro.analysis.transport import summarize_transport
+    t = np.arange(int(round(seconds / dt))) * dt
+    velocity = velocity_of_t(t) + np.random.default_rng(3).normal(0.0, noise_m_s, len(t))
+    passed = np.cumsum(flow_of_t(t)) * dt
+    return summarize_transport(_LoopLoad(), _loop_record(velocity, passed, dt), dt, 50.0, 0.0, None)
+
+
+def _continuity(v_m_s):
+    """The made-up load's steady flow at velocity v: M v / (L - hopper / 2) [kg/s]."""
+    return 0.084 * v_m_s / (0.3 - 0.015)
+
+
+def test_a_steady_record_reports_steady():
+    # Reference: a constant velocity (70 mm/s, white noise of 2 mm/s a step: block means within
+    # 0.1 mm/s) and the flow continuity gives for it: every test passes, the window is the whole
+    # run from its first block on, and the figures are the made-up ones.
+    figures = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.full_like(t, _continuity(0.07)))
+    assert figures["transport_steady"] is True and figures["transport_velocity_steady"] is True
+    assert figures["transport_unsteady_reasons"] == [] and figures["transport_unsteady_reason"] is None
+    assert figures["transport_velocity_mm_s"] == pytest.approx(70.0, abs=0.1)
+    assert figures["mass_flow_kg_h"] == pytest.approx(_continuity(0.07) * 3600.0, rel=1e-3)
+    assert figures["mass_flow_continuity_kg_h"] == pytest.approx(figures["mass_flow_kg_h"], rel=2e-3)
+    assert figures["section_reached_s"] == 0.0
+    assert figures["transport_periods"] >= 100
+
+
+def test_a_drifting_record_reports_drift():
+    # Reference: a velocity that falls linearly by 10 % over the run, 70 to 63 mm/s, far beyond
+    # the block scatter (0.1 mm/s) and the 1 % worth a longer run: no window of 6 blocks or more
+    # is free of it, so the figures are not steady and the drift is about that of the window.
+    figures = _figures(lambda t: 0.07 * (1.0 - 0.025 * t), lambda t: _continuity(0.07 * (1.0 - 0.025 * t)))
+    assert figures["transport_steady"] is False and figures["transport_velocity_steady"] is False
+    assert "velocity_drift" in figures["transport_unsteady_reasons"]
+    window = figures["transport_window_s"]
+    assert figures["transport_velocity_drift_mm_s"] == pytest.approx(-70.0 * 0.025 * (window[1] - window[0]), rel=0.1)
+    assert "drifts" in figures["transport_unsteady_reason"]
+
+
+def test_a_hump_of_material_passing_the_section_is_not_steady():
+    # Reference: the flow of test_a_steady_record_reports_steady with the poured heap passing
+    # the section (a Gaussian hump of twice the flow, 0.3 s wide, at 2 s): the flow varies
+    # slowly, so the steady window starts after it.
+    q = _continuity(0.07)
+    figures = _figures(lambda t: np.full_like(t, 0.07), lambda t: q * (1.0 + 2.0 * np.exp(-((t - 2.0) / 0.3) ** 2)))
+    assert figures["transport_window_s"][0] > 2.45        # the hump is 12 % of the flow at 2.5 s
+    assert figures["transport_steady"] is True
+    assert figures["mass_flow_kg_h"] == pytest.approx(q * 3600.0, rel=0.02)
+    from vibro.analysis.transport import flow_varies
+    blocks = q * (1.0 + 2.0 * np.exp(-((np.arange(40) * 0.1 - 2.0) / 0.3) ** 2))
+    assert flow_varies(blocks) and not flow_varies(q + 0.05 * q * (-1.0) ** np.arange(40))
+
+
+def test_a_bed_that_has_not_reached_the_section_is_not_steady():
+    # Reference: nothing crosses the section (the made-up bed poured upstream of it): the mass
+    # flow is 0 and the reason names the section; a flow that only starts late is held against
+    # continuity (M v / lap) and its window starts after the bed reached the section.
+    figures = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.zeros_like(t))
+    assert figures["transport_steady"] is False and figures["transport_velocity_steady"] is True
+    assert figures["transport_unsteady_reasons"] == ["section_not_reached"]
+    assert figures["mass_flow_kg_h"] == 0.0 and figures["section_reached_s"] is None
+    late = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.where(t > 3.0, _continuity(0.07), 0.0))
+    assert late["section_reached_s"] == pytest.approx(3.0)
+    assert late["transport_window_s"][0] > 3.0
+    assert "window_too_short" in late["transport_unsteady_reasons"]
+
+
+def test_a_short_run_whose_bed_has_not_reached_the_section_warns():
+    # Reference: 100 spheres poured over the first 50 mm of the 300 mm trough, 0.3 s at about
+    # 80 mm/s: the bed moves 25 mm, so nothing reaches the section 10 mm before the discharge end;
+    # vibro run's summary says so in a warning line.
+    from vibro.ui.commands.run_summary import format_summary
+    scene = load(ROOT / "scenes" / "trough_dem.xml", ["load.count=100", "load.fill_length_m=0.05",
+                                                      "load.settle_s=0.2"])
+    summary, _ = simulate(scene, 0.3)
+    figures = summary["load"]
+    assert figures["transport_steady"] is False
+    assert "section_not_reached" in figures["transport_unsteady_reasons"]
+    assert "window_too_short" in figures["transport_unsteady_reasons"]
+    assert figures["mass_flow_kg_h"] == 0.0
+    warning = [line for line in format_summary(summary).splitlines() if "WARNING" in line]
+    assert len(warning) == 1 and "NOT steady" in warning[0] and "has not reached" in warning[0]

@@ -3,7 +3,15 @@
 Everything is taken over whole vibration periods of the steady part of the run: the run is
 cut into blocks of ``BLOCK_PERIODS`` periods; the steady part starts at the first block
 after which every block's mean transport velocity stays within ``STEADY_TOL`` (relative,
-with a floor of ``STEADY_FLOOR``) of the mean of the last half of the blocks.
+with a floor of ``STEADY_FLOOR``) of the mean of the last half of the blocks, after the bed
+has reached the mass-flow section, and where neither the blocks' velocity nor their mass flow
+drifts (:func:`drift`).
+
+Whether the figures are steady (``transport_steady``, the reasons in
+``transport_unsteady_reasons``): no material crossed the section (the bed has not reached it),
+the window holds fewer than ``MIN_BLOCKS`` blocks, the velocity or the mass flow drifts over
+the window, or (a recirculating or periodic feed) the mass flow differs from what continuity
+gives for the load's mass and velocity, M v / lap (the bed has not spread along the trough).
 """
 
 from __future__ import annotations
@@ -11,6 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy import stats
 
 from vibro.analysis import periodic
 from vibro.core.simulation import Record
@@ -19,6 +28,27 @@ G = 9.81               # standard gravity in the throw number [m/s^2]
 BLOCK_PERIODS = 5      # periods per block of the steady-state test
 STEADY_TOL = 0.05      # relative band of the block means around the final mean
 STEADY_FLOOR = 0.002   # [m/s] absolute floor of that band (a nearly still bed)
+#: fewest blocks in the window: below 10 the trend test (n - 3 degrees of freedom) needs a trend
+#: beyond 4.4 standard errors (Student's quantile at DRIFT_LEVEL), 9.2 at 6 blocks: a drift passes unseen
+MIN_BLOCKS = 10
+DRIFT_LEVEL = 0.0027   # two-sided false-alarm rate of the trend test: the normal 3-sigma level
+#: smallest drift across the window worth a longer run: the spread of the hopping bed's transport
+#: velocity over pour seeds (+-1 %, docs/validation/liggghts.md)
+DRIFT_TOL = 0.01
+DRIFT_FLOOR = STEADY_FLOOR * DRIFT_TOL / STEADY_TOL   # [m/s] its floor, scaled as the steady band's
+#: continuity's allowance for the recirculated particles' re-entry anywhere in the hopper and the
+#: particle mean of the velocity (not weighted by mass): a spread bed holds it within 1 % (5000
+#: spheres on 400 mm, 6-20 s); three standard errors of the window's mean flow come on top
+CONTINUITY_TOL = 0.05
+REASONS = {
+    "section_not_reached": "no material crossed the mass-flow section: the bed has not reached it "
+                           "(lengthen the run, or fill up to the discharge end)",
+    "window_too_short": "the steady window holds fewer than {min_periods} periods (lengthen the run)",
+    "velocity_drift": "the transport velocity still drifts ({velocity_drift:+.3g} mm/s across the window)",
+    "mass_flow_drift": "the mass flow still varies slowly over the window (trend {flow_drift:+.3g} kg/h across it)",
+    "flow_continuity": "the mass flow is not M v / lap = {continuity:.4g} kg/h: the bed has not spread "
+                       "along the trough yet (lengthen the run)",
+}
 
 
 def steady_blocks(velocity: np.ndarray, per_block: int) -> tuple[int, np.ndarray]:
@@ -34,6 +64,120 @@ def steady_blocks(velocity: np.ndarray, per_block: int) -> tuple[int, np.ndarray
     return min(first, nblocks // 2), means
 
 
+def block_flows(passed: np.ndarray, per_block: int, dt: float) -> np.ndarray:
+    """Mass flow through the section in each block [kg/s], from the running passed mass (per step)."""
+    nblocks = len(passed) // per_block
+    increments = np.diff(passed[: nblocks * per_block], prepend=passed[0]) if nblocks else np.zeros(0)
+    return increments.reshape(nblocks, per_block).sum(axis=1) / (per_block * dt)
+
+
+def drift(blocks: np.ndarray, floor: float = 0.0) -> tuple[float, bool]:
+    """Change of the blocks' least-squares linear trend across them (slope x count), and whether it
+    is a drift: beyond Student's t quantile at ``DRIFT_LEVEL`` times its standard error, and beyond
+    ``DRIFT_TOL`` of the blocks' mean (``floor`` at least). The standard error takes the blocks'
+    scatter about a quadratic fit (so a curved drift is not counted as scatter; n - 3 degrees of
+    freedom), widened by sqrt((1 + r) / (1 - r)) for the lag-1 autocorrelation r of those
+    residuals (an AR(1) series of block means; r clipped to 0..0.9)."""
+    n = len(blocks)
+    if n < 4:
+        return 0.0, False
+    y = np.asarray(blocks, dtype=float)
+    k = np.arange(n) - (n - 1) / 2
+    kk = float(np.dot(k, k))
+    slope = float(np.dot(k, y) / kk)
+    residual = y - np.polyval(np.polyfit(k, y, 2), k)
+    scatter = float(np.dot(residual, residual))
+    r = min(max(float(np.dot(residual[1:], residual[:-1]) / scatter), 0.0), 0.9) if scatter > 0 else 0.0
+    error = math.sqrt(scatter / (n - 3) / kk * (1 + r) / (1 - r))
+    change = slope * n
+    significant = abs(slope) > stats.t.ppf(1 - DRIFT_LEVEL / 2, n - 3) * error
+    return change, bool(significant and abs(change) > max(DRIFT_TOL * abs(float(np.mean(y))), floor))
+
+
+def flow_varies(flows: np.ndarray) -> bool:
+    """Whether the blocks' mass flows vary slowly beyond their block-to-block scatter: von Neumann's
+    ratio of the mean square successive difference to the variance, eta = sum (q_k+1 - q_k)^2 /
+    sum (q_k - q)^2 (2 for independent blocks, variance 4 (n - 2) / (n^2 - 1)), below 2 by the
+    normal quantile at ``DRIFT_LEVEL``, one-sided, times its standard deviation, and the slow part's
+    standard deviation, sqrt(var - msd / 2), beyond ``DRIFT_TOL`` of the mean flow. A flowing bed
+    crosses the section in blocks that alternate about their mean (eta above 2); a ramp, a hump of
+    material passing or a flow that stops gives eta well below 2."""
+    n = len(flows)
+    if n < 4:
+        return False
+    y = np.asarray(flows, dtype=float)
+    spread = float(np.dot(y - y.mean(), y - y.mean()))
+    if spread <= 0:
+        return False
+    successive = float(np.sum(np.diff(y) ** 2))
+    eta = successive / spread
+    limit = 2.0 - stats.norm.ppf(1 - DRIFT_LEVEL) * math.sqrt(4.0 * (n - 2) / (n * n - 1))
+    slow = math.sqrt(max(spread / (n - 1) - successive / (2 * (n - 1)), 0.0))
+    return bool(eta < limit and slow > DRIFT_TOL * abs(float(y.mean())))
+
+
+def steady_window(means: np.ndarray, flows: np.ndarray, first: int) -> tuple[int, int | None]:
+    """First block of the steady window, and the first block in which material crossed the section
+    (None: none did). The window starts at ``first`` (the band test of :func:`steady_blocks`) or
+    later: after the block in which the bed reached the section, at the first block from which on
+    neither the blocks' velocity ``means`` drift nor (the bed at the section) their mass ``flows``
+    vary (:func:`flow_varies`), with ``MIN_BLOCKS`` left; where there is no such block, at that
+    lower bound."""
+    crossed = np.flatnonzero(flows != 0)
+    reached = int(crossed[0]) if crossed.size else None
+    lower = max(first, reached + 1) if reached else first      # block 0 flowing: from the record's start
+    lower = min(lower, max(len(means) - 1, 0))
+    for start in range(lower, len(means) - MIN_BLOCKS + 1):
+        if not drift(means[start:], DRIFT_FLOOR)[1] and (
+                reached is None or not flow_varies(flows[start:])):
+            return start, reached
+    return lower, reached
+
+
+def continuity_flow(mass_kg: float, velocity_m_s: float, length_m: float, hopper_m: float, feed: str) -> float | None:
+    """Steady mass flow through any section of a load that goes round [kg/s]: by continuity the flow
+    is the same along the trough, so the load's sum of mass x velocity, M v, is the flow times the
+    lap. Periodic feed: the lap is the trough length L; recirculating: L - hopper / 2 (the particles
+    re-enter anywhere in the hopper, the flow growing through it). None for a batch feed."""
+    lap = {"periodic": length_m, "recirculate": length_m - hopper_m / 2}.get(feed)
+    return mass_kg * velocity_m_s / lap if lap else None
+
+
+def steadiness(means: np.ndarray, flows: np.ndarray, reached: int | None, flow_kg_s: float,
+               continuity_kg_s: float | None, periods: int) -> dict:
+    """Whether the window's figures are steady, and why not: ``means`` and ``flows`` are the
+    window's blocks (velocity [m/s], mass flow [kg/s]), ``reached`` the block in
+    which material first crossed the section (None: never), ``flow_kg_s`` the window's mass flow,
+    ``continuity_kg_s`` its value by :func:`continuity_flow` (None: not a loop), ``periods`` the
+    window's whole periods. Continuity holds within ``CONTINUITY_TOL`` plus three standard errors
+    of the window's flow (the blocks' scatter)."""
+    velocity_change, velocity_drifts = drift(means, DRIFT_FLOOR)
+    flow_change = drift(flows)[0] if reached is not None else 0.0
+    reasons = []
+    if reached is None:
+        reasons.append("section_not_reached")
+    if len(means) < MIN_BLOCKS:
+        reasons.append("window_too_short")
+    if velocity_drifts:
+        reasons.append("velocity_drift")
+    if reached is not None and flow_varies(flows):
+        reasons.append("mass_flow_drift")
+    if reached is not None and continuity_kg_s and len(flows) > 1:
+        error = float(np.std(flows, ddof=1)) / math.sqrt(len(flows))
+        if abs(flow_kg_s - continuity_kg_s) > CONTINUITY_TOL * abs(continuity_kg_s) + 3.0 * error:
+            reasons.append("flow_continuity")
+    values = {"min_periods": MIN_BLOCKS * BLOCK_PERIODS, "velocity_drift": velocity_change * 1e3,
+              "flow_drift": flow_change * 3600.0, "continuity": (continuity_kg_s or 0.0) * 3600.0}
+    return {"transport_steady": not reasons,
+            "transport_velocity_steady": not {"window_too_short", "velocity_drift"} & set(reasons),
+            "transport_unsteady_reasons": reasons,
+            "transport_unsteady_reason": "; ".join(REASONS[r].format(**values) for r in reasons) or None,
+            "transport_periods": periods,
+            "transport_velocity_drift_mm_s": velocity_change * 1e3,
+            "mass_flow_drift_kg_h": flow_change * 3600.0,
+            "mass_flow_continuity_kg_h": continuity_kg_s * 3600.0 if continuity_kg_s is not None else None}
+
+
 def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_rad: float,
                         trough_normal: np.ndarray | None) -> dict:
     """The load's transport figures over the steady part of ``rec``.
@@ -47,6 +191,9 @@ def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_
     per_period = max(1, round(period / dt))
     per_block = per_period * BLOCK_PERIODS
     first, means = steady_blocks(velocity, per_block)
+    passed_all = rec[f"{name}.passed_mass_kg"]
+    flows = block_flows(passed_all, per_block, dt)
+    first, reached = steady_window(means, flows, first) if len(flows) else (first, None)
     start = first * per_block
     whole = (len(velocity) - start) // per_period * per_period
     window = slice(start, start + whole) if whole else slice(0, len(velocity))
@@ -55,12 +202,18 @@ def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_
         "transport_window_s": [float(t0), float(t1)],
         "transport_velocity_mm_s": float(np.mean(velocity[window]) * 1e3),
         "transport_velocity_block_spread_mm_s": float(np.std(means[first:]) * 1e3) if len(means) > first + 1 else None,
+        "section_reached_s": float(rec.time[reached * per_block]) if reached is not None else None,
         "airborne_fraction": _airborne(rec[f"{name}.flight_particle_steps"][window], load.n),
         "normal_force_n": float(np.mean(rec[f"{name}.normal_force_n"][window])),
         "load_weight_normal_n": load.total_mass * G * math.cos(tilt_rad),
     }
-    passed = rec[f"{name}.passed_mass_kg"][window]
+    passed = passed_all[window]
     out["mass_flow_kg_h"] = float((passed[-1] - passed[0]) / (t1 - t0) * 3600.0) if t1 > t0 else 0.0
+    inflow = load.n > load.n_fill
+    loop = None if inflow else continuity_flow(load.total_mass, out["transport_velocity_mm_s"] * 1e-3, load.length,
+                                               load.p["hopper_length_m"], load.p["feed"])
+    out.update(steadiness(means[first:], flows[first:], reached, out["mass_flow_kg_h"] / 3600.0, loop,
+                          round((t1 - t0) / period)))
     out.update(_particle_figures(load, t0, t1, period))
     if trough_normal is not None:
         out.update(throw_number(trough_normal[window], dt, frequency_hz, tilt_rad))

@@ -91,6 +91,9 @@ def _format_load(load: dict) -> list[str]:
         f"  throw number {fmt('throw_number', '', '.3f')}, airborne {fmt('airborne_fraction', '', '.2f')}, "
         f"normal force on the bottom {fmt('normal_force_n', ' N')} (load weight x cos(tilt) {fmt('load_weight_normal_n', ' N')})",
     ]
+    if load.get("transport_steady") is False:
+        what = "mass flow" if load.get("transport_velocity_steady") else "transport velocity and mass flow"
+        lines.append(f"  WARNING: {what} NOT steady: {load.get('transport_unsteady_reason')}")
     profile = load.get("velocity_profile")
     if profile:
         lines.append("  profile over bed height: " + ", ".join(

@@ -50,7 +50,9 @@
     <text name="vibro.load.feed" data="recirculate"/>
 
     <text name="vibro.machine.exciter" data="drive"/>
-    <numeric name="vibro.sim.duration_s" data="1"/>
+    <!-- 6 s: the bed, poured over the first 100 mm, takes about 4 s to reach the mass-flow section and
+         spread round the loop (the steady window then starts at 3.9 s: load.transport_steady) -->
+    <numeric name="vibro.sim.duration_s" data="6"/>
   </custom>
 
   <asset>

@@ -54,7 +54,9 @@
     <text name="vibro.load.feed" data="recirculate"/>
 
     <text name="vibro.machine.exciter" data="drive"/>
-    <numeric name="vibro.sim.duration_s" data="1"/>
+    <!-- 4 s: the bed, poured over the first 100 mm, takes about 2.7 s to reach the mass-flow section and
+         spread round the loop (the steady window then starts at 2.7 s: load.transport_steady) -->
+    <numeric name="vibro.sim.duration_s" data="4"/>
   </custom>
 
   <worldbody>

@@ -217,10 +217,11 @@ def test_a_hump_of_material_passing_the_section_is_not_steady():
 
 def test_a_bed_that_has_not_reached_the_section_is_not_steady():
     # Reference: nothing crosses the section (the made-up bed poured upstream of it): the mass
-    # flow is 0 and the reason names the section; a flow that only starts late is held against
+    # flow is 0, the reason names the section, and the velocity (of a bed still spreading) is
+    # not taken as steady either; a flow that only starts late is held against
     # continuity (M v / lap) and its window starts after the bed reached the section.
     figures = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.zeros_like(t))
-    assert figures["transport_steady"] is False and figures["transport_velocity_steady"] is True
+    assert figures["transport_steady"] is False and figures["transport_velocity_steady"] is False
     assert figures["transport_unsteady_reasons"] == ["section_not_reached"]
     assert figures["mass_flow_kg_h"] == 0.0 and figures["section_reached_s"] is None
     late = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.where(t > 3.0, _continuity(0.07), 0.0))

@@ -169,7 +169,8 @@ def steadiness(means: np.ndarray, flows: np.ndarray, reached: int | None, flow_k
     values = {"min_periods": MIN_BLOCKS * BLOCK_PERIODS, "velocity_drift": velocity_change * 1e3,
               "flow_drift": flow_change * 3600.0, "continuity": (continuity_kg_s or 0.0) * 3600.0}
     return {"transport_steady": not reasons,
-            "transport_velocity_steady": not {"window_too_short", "velocity_drift"} & set(reasons),
+            # a bed that has not reached the section is still spreading: its velocity is not the steady one
+            "transport_velocity_steady": not {"section_not_reached", "window_too_short", "velocity_drift"} & set(reasons),
             "transport_unsteady_reasons": reasons,
             "transport_unsteady_reason": "; ".join(REASONS[r].format(**values) for r in reasons) or None,
             "transport_periods": periods,

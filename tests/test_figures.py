@@ -61,6 +61,32 @@ def test_every_registered_figure_is_written_as_a_png_with_its_provenance(written
         assert all(s.startswith("bench/results/") and (ROOT / s).is_file() for s in sources), (name, sources)
 
 
+def test_the_committed_figures_are_drawn_from_the_committed_results(registered):
+    # each PNG in docs/figures names the SHA-256 of every results file it was drawn from (its
+    # "Data" text); a results file re-measured without redrawing its figures fails here
+    import hashlib
+
+    stale = []
+    for name, reads in registered.items():
+        with Image.open(DOCS / "figures" / f"{name}.png") as image:
+            data = dict(image.text).get("Data", "")
+        drawn = dict(entry.rsplit(" ", 1) for entry in data.split(", ") if entry)
+        assert sorted(drawn) == sorted(reads), f"{name}.png: drawn from {sorted(drawn)}, its source reads {reads}"
+        for label, sha in drawn.items():
+            if hashlib.sha256((ROOT / label).read_bytes()).hexdigest() != sha:
+                stale.append(f"{name}.png is older than {label}")
+    assert not stale, "; ".join(stale) + " (redraw: python -m bench run figures)"
+
+
+def test_the_written_figures_name_the_digest_of_their_data(written, registered):
+    import hashlib
+
+    for name, reads in registered.items():
+        with Image.open(written / f"{name}.png") as image:
+            drawn = dict(entry.rsplit(" ", 1) for entry in dict(image.text)["Data"].split(", "))
+        assert drawn == {label: hashlib.sha256((ROOT / label).read_bytes()).hexdigest() for label in reads}, name
+
+
 def test_every_figure_keeps_the_house_style():
     # units on every axis, no offset notation, a legend naming a reference's source beside vibro's
     # line, exactly the results files declared; the check first shows that it catches a made-up

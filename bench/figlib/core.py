@@ -6,6 +6,7 @@ from __future__ import annotations
 import ast
 import csv
 import functools
+import hashlib
 import inspect
 import json
 import math
@@ -141,6 +142,7 @@ class Context:
 
     results: Path = RESULTS
     sources: list[str] = field(default_factory=list)
+    digests: dict[str, str] = field(default_factory=dict)   # label -> SHA-256 of the bytes read
 
     def _path(self, name: str) -> Path:
         path = self.results / name
@@ -149,6 +151,7 @@ class Context:
             self.sources.append(label)
         if not path.is_file():
             raise ResultsError(path, "", "missing (run the case that writes it: python -m bench --list)")
+        self.digests[label] = digest(path)
         return path
 
     def json(self, name: str) -> Node:
@@ -273,8 +276,17 @@ def software() -> str:
     return f"vibro {vibro.__version__}, mujoco {mujoco.__version__}"
 
 
-def save(fig, path: Path, sources: list[str]) -> Path:
+def digest(path: Path) -> str:
+    """SHA-256 of a results file's bytes, as a PNG's ``Data`` names it."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def save(fig, path: Path, sources: list[str], digests: dict[str, str]) -> Path:
+    """The PNG with its provenance: the software, the results files it was drawn from
+    (``Source``) and the SHA-256 of each as read (``Data``: "file sha256, ..."), so that a figure
+    older than its data can be found (tests/test_figures.py)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=150, metadata={"Software": software(), "Source": ", ".join(sources)})
+    data = ", ".join(f"{label} {digests[label]}" for label in sources)
+    fig.savefig(path, dpi=150, metadata={"Software": software(), "Source": ", ".join(sources), "Data": data})
     plt.close(fig)
     return path

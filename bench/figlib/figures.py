@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
             found += check.problems(name, fig, sources, FIGURES[name].reads)
             plt.close(fig)
             continue
-        path = save(fig, Path(args.out) / f"{name}.png", sources)
+        path = save(fig, Path(args.out) / f"{name}.png", sources, ctx.digests)
         print(f"{path} ({', '.join(sources)})")
     if args.check:
         return _report(found, len(names))

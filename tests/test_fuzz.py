@@ -127,3 +127,90 @@ def test_random_command_lines(tmp_path, monkeypatch):
         assert "Traceback" not in err.getvalue(), argv
         codes[code] = codes.get(code, 0) + 1
     assert codes.get(2, 0) > 300, codes
+
+
+# pieces of study files: each line is drawn from its list, the first a good one (None: left out)
+STUDY_LINES = {
+    "scene": [f'"{FEEDER}"', '"nowhere.xml"', "3", '""', f'"{ROOT / "README.md"}"', f'"{ROOT}"', None],
+    "duration_s": ["0.02", "0.05", "-1", "0", '"abc"', "true", "nan", "inf", None],
+    "set": ["[]", '["magnet.voltage_v=200"]', '["magnet.voltge_v=200"]', '["x"]', '"magnet.voltage_v=200"', "[1]",
+            '["magnet.gap_m=-1"]', '["=3"]', None],
+    "seeds": ["0", "2", "-1", "true", "1.5", '"3"', None, None],
+    "seed_param": ['"magnet.phase_deg"', '"nothing"', "4", '"load.seed"', None, None],
+    "collect": ['["double_amplitude_mm"]', '["throw_number", "current_rms_a"]', '["nope"]', '["load.throw_number"]',
+                '"double_amplitude_mm"', "[1]", "[]", '["impacts", "impacts"]', '[""]', '["steady_state", "impacts"]',
+                None],
+    "save_summary": ["true", "false", '"yes"', "1", None, None],
+    "colour": [None, "1", None, None, None, None],
+    "grid": [None, "3", None, None, None, None, None],
+}
+GRID_ENTRIES = ['"magnet.voltage_v" = [150.0, 200.0]', '"magnet.frequency_hz" = [50.0]', '"magnet.voltage_v" = "150:200:50"',
+                '"magnet.frequency_hz" = [50.0, 1000.0]',   # good, but at 1000 Hz the time step is refused when it runs
+                '"magnet.voltage_v" = "200:100:10"',
+                '"magnet.voltage_v" = []', '"magnet.voltage_v" = ["a"]', '"magnet.voltage_v" = [nan]',
+                '"magnet.voltage_v" = "x"', '"magnet.voltage_v" = 5', '"magnet.voltage_v" = [true]',
+                '"magnet.voltge_v" = [1.0]', '"magnet.gap_m" = [0.002, -1.0]', '"voltage" = [1.0]',
+                '"magnet.frequency_hz" = [49.0, 1e9]', '"mjcf.body.trough.mass" = [3.0]',
+                '"mjcf.joint.nothing.stiffness" = [1.0]', '"magnet.supply" = [1.0]']
+POINT_ENTRIES = ['"magnet.voltage_v" = 180', '"magnet.voltage_v" = "x"', '"magnet.voltage_v" = -5', '"nothing.a" = 1',
+                 '"magnet.frequency_hz" = 51.0', '"magnet.frequency_hz" = [1]']
+#: collected keys whose value is never empty on the feeder: a study that ends well has them in every row
+ALWAYS_THERE = {"double_amplitude_mm", "throw_number", "current_rms_a", "impacts", "steady_state"}
+
+
+def _study_text(rng: random.Random) -> str:
+    """A random study file; one in two mostly good (each piece the good one nine times in ten)."""
+    good = rng.random() < 0.5
+
+    def pick(values: list, good_ones: int = 1):
+        return rng.choice(values[:good_ones]) if good and rng.random() < 0.9 else rng.choice(values)
+
+    lines = [f"{key} = {value}" for key, values in STUDY_LINES.items() if (value := pick(values)) is not None]
+    if rng.random() < 0.7:
+        lines.append("[grid]")
+        lines += [pick(GRID_ENTRIES, 4 if rng.random() < 0.5 else 1) for _ in range(rng.randrange(1 if good else 0, 3))]
+    for _ in range(rng.choice([0, 0, 1, 2])):
+        lines.append("[[points]]")
+        lines += [pick(POINT_ENTRIES) for _ in range(rng.randrange(1 if good else 0, 3))]
+    text = "\n".join(lines) + "\n"
+    if rng.random() < 0.1:   # malformed TOML: a piece cut, a bracket or a quote in a random place
+        i = rng.randrange(len(text))
+        text = text[:i] + rng.choice(["[", "]", '"', "=", "", "\n[grid]\n"]) + text[i + rng.randrange(4):]
+    return text
+
+
+def test_random_study_files(tmp_path):
+    """No traceback; refused (2) means nothing ran; 0 means every run is in results.csv, once, with
+    every collected key; 3 means the failed runs are in its error column."""
+    from vibro.experiments.study import spec
+
+    rng = random.Random(4)
+    codes: dict[int, int] = {}
+    for case in range(150):
+        path = tmp_path / f"study{case}.toml"
+        path.write_text(_study_text(rng))
+        out = tmp_path / f"out{case}"
+        err = io.StringIO()
+        with redirect_stderr(err), redirect_stdout(io.StringIO()):
+            code = main(["study", str(path), "--out", str(out), "--workers", "1"])
+        said = f"{path.read_text()}\n{err.getvalue()[-800:]}"
+        assert code in (0, 2, 3), said
+        assert "Traceback" not in err.getvalue(), said
+        codes[code] = codes.get(code, 0) + 1
+        if code == 2:
+            assert not out.exists() and err.getvalue().startswith("vibro: "), said   # refused before any run
+            continue
+        study = spec.read(path)
+        lines = (out / "results.csv").read_text().splitlines()
+        header = lines[0].split(",")
+        assert len(set(header)) == len(header), said
+        import csv
+
+        table = list(csv.DictReader(lines))
+        assert len(table) == len(study.tasks()) == len({r["key"] for r in table}), said
+        if code == 0:
+            assert not any(r["error"] for r in table), said
+            assert all(r[key] != "" for r in table for key in set(study.collect) & ALWAYS_THERE), said
+        else:
+            assert any(r["error"] for r in table) and "failed" in err.getvalue(), said
+    assert codes.get(2, 0) > 60 and codes.get(0, 0) >= 3 and codes.get(3, 0) >= 1, codes   # every path was taken

@@ -146,17 +146,19 @@ def declaration(classes: dict, instance: str, name: str, where: str, path: Path)
     return param
 
 
-def apply_overrides(spec: mujoco.MjSpec, path: Path, classes: dict, assignments: list[str]) -> dict[str, str]:
-    """Write ``--set NAME=VALUE`` assignments into the spec, checking each against the declarations."""
+def apply_overrides(spec: mujoco.MjSpec, path: Path, classes: dict, assignments: list[str],
+                    source: str = "--set") -> dict[str, str]:
+    """Write ``--set NAME=VALUE`` assignments into the spec, checking each against the declarations
+    (``source`` begins the messages: ``--set``, or a study file's key)."""
     applied = {}
     for text in assignments:
         instance, name, value = params.parse_assignment(text)
         if instance == mjcf_values.NAMESPACE:
-            mjcf_values.set_in_spec(spec, name, value, f"--set {text}: {path}")
+            mjcf_values.set_in_spec(spec, name, value, f"{source} {text}: {path}")
             applied[f"{instance}.{name}"] = value
             continue
-        param = declaration(classes, instance, name, f"--set {text}", path)
-        params.write(spec, instance, param, param.check(value, f"--set {text}: {path}"))
+        param = declaration(classes, instance, name, f"{source} {text}", path)
+        params.write(spec, instance, param, param.check(value, f"{source} {text}: {path}"))
         applied[f"{instance}.{name}"] = value
     return applied
 

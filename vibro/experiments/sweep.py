@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -54,10 +55,27 @@ def parse_range(text: str) -> tuple[str, str, np.ndarray]:
 
 
 def curves(scene: str, assignments: list[str], text: str, direction: str, **options) -> list[Curve]:
+    """The up and/or down curves of ``--param`` ``text``, its name and every value checked first."""
     instance, field, values = parse_range(text)
+    check_param(scene, assignments, instance, field, values)
     directions = ("up", "down") if direction == "both" else (direction,)
     return [Curve(scene, tuple(assignments), instance, field,
                   tuple(values if d == "up" else values[::-1]), d, **options) for d in directions]
+
+
+def check_param(scene: str, assignments: list[str], instance: str, field: str, values) -> None:
+    """Refuse, before any run, a swept name the scene lacks or a value out of its declared range,
+    as ``--set`` refuses them (``vibro.core.scene.apply_overrides``), naming the known names."""
+    from vibro.core.scene import BUILTIN, apply_overrides, declared, read_spec
+
+    if instance in BUILTIN:
+        raise VibroError(f"--param {instance}.{field}: {instance}.* is set once per run (--set); a sweep varies a "
+                         f"force model's parameter or an MJCF number ({mjcf_values.NAMESPACE}.<element>.<name>.<attribute>)")
+    path = Path(scene)
+    spec = read_spec(path)
+    classes = declared(spec, path)
+    apply_overrides(spec, path, classes, list(assignments))
+    apply_overrides(spec, path, classes, [f"{instance}.{field}={float(v)!r}" for v in values], "--param")
 
 
 def run_curve(curve: Curve, progress: bool = False) -> list[dict]:

@@ -1,7 +1,8 @@
 """The distributed engine studies and sweeps run on: Dask distributed.
 
 Without an address a ``LocalCluster`` of single-threaded worker processes, one per core (or
-``workers``), or for one worker the same in this process. With ``cluster="tcp://host:8786"`` an
+``workers``); for one worker no cluster: the tasks run one after the other in this process, so
+Ctrl-C stops the running one at once. With ``cluster="tcp://host:8786"`` an
 existing scheduler and its workers (started with ``dask scheduler`` / ``dask worker``, or on a
 batch system with dask-jobqueue). Each task is a module-level function with plain arguments, so
 workers rebuild everything from the installed vibro.
@@ -19,7 +20,12 @@ from vibro.errors import VibroError
 
 @contextmanager
 def client(cluster: str | None = None, workers: int | None = None):
-    """A dask.distributed Client, closed (and its local cluster stopped) on leaving."""
+    """A dask.distributed Client, closed (and its local cluster stopped) on leaving; None for one
+    local worker (``run`` then runs the tasks here)."""
+    count = workers or os.cpu_count() or 1
+    if not cluster and count == 1:
+        yield None
+        return
     from distributed import Client, LocalCluster
 
     for name in ("distributed", "distributed.worker", "distributed.scheduler", "distributed.nanny"):
@@ -34,8 +40,8 @@ def client(cluster: str | None = None, workers: int | None = None):
         finally:
             connection.close()
         return
-    count = workers or os.cpu_count() or 1
-    local = LocalCluster(n_workers=count, threads_per_worker=1, processes=count > 1, dashboard_address=":0")
+    with _deaf_to_ctrl_c():
+        local = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0")
     connection = Client(local)
     try:
         yield connection
@@ -44,10 +50,43 @@ def client(cluster: str | None = None, workers: int | None = None):
         local.close()
 
 
+@contextmanager
+def _deaf_to_ctrl_c():
+    """Worker processes started in here ignore SIGINT (a process keeps an ignored signal across
+    exec, and Python then installs no KeyboardInterrupt handler): Ctrl-C reaches the whole process
+    group, and only this process should answer it, cancelling the tasks, instead of every worker
+    printing its traceback. Their logging is quiet too (DASK_LOGGING__DISTRIBUTED)."""
+    import signal
+    import threading
+
+    main = threading.current_thread() is threading.main_thread()
+    before = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    level = os.environ.get("DASK_LOGGING__DISTRIBUTED")
+    os.environ["DASK_LOGGING__DISTRIBUTED"] = "error"
+    try:
+        yield
+    finally:
+        if level is None:
+            os.environ.pop("DASK_LOGGING__DISTRIBUTED", None)
+        else:
+            os.environ["DASK_LOGGING__DISTRIBUTED"] = level
+        if main:
+            signal.signal(signal.SIGINT, before)
+
+
 def run(connection, calls: list[tuple[str, object, tuple]], on_done) -> None:
     """Submit ``calls`` (key, function, arguments) and hand each result to ``on_done(key, result,
     error)`` as it finishes (error: the exception of a task that raised or whose worker died).
-    Ctrl-C cancels what is left and re-raises KeyboardInterrupt."""
+    Ctrl-C cancels what is left and re-raises KeyboardInterrupt. ``connection`` None: the calls
+    one after the other in this process."""
+    if connection is None:
+        for key, fn, args in calls:
+            try:
+                result, error = fn(*args), None
+            except Exception as exc:
+                result, error = None, exc
+            on_done(key, result, error)
+        return
     from distributed import as_completed
 
     batch = uuid.uuid4().hex[:8]   # task keys are the scheduler's, shared by every client of it

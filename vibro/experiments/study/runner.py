@@ -9,23 +9,30 @@ from pathlib import Path
 
 from vibro.errors import VibroError
 from vibro.experiments.study import engine, plots
-from vibro.experiments.study.spec import Study
+from vibro.experiments.study.spec import Study, check_parameters
 from vibro.experiments.study.store import JOURNAL, Store
-from vibro.experiments.study.task import run_point
+from vibro.experiments.study.task import check_collect, run_point
 
 
 class StudyInterrupted(Exception):
-    def __init__(self, done: int, total: int):
-        super().__init__(f"study interrupted: {done} of {total} runs done; --resume goes on")
+    """Ctrl-C: the tasks left were cancelled; the finished runs are in the folder's tables."""
+
+    def __init__(self, done: int, total: int, folder: Path):
+        super().__init__(f"study interrupted: {done} of {total} runs done, kept in {folder / 'results.csv'} "
+                         f"(and {JOURNAL}); --resume goes on")
         self.done, self.total = done, total
 
 
 def run(study: Study, out: str | Path, resume: bool = False, cluster: str | None = None,
-        workers: int | None = None, progress: bool = True) -> Store:
+        workers: int | None = None, progress: bool = True, check: bool = True) -> Store:
+    """Run the runs ``out`` lacks. ``check``: first refuse what check_study refuses (False: the
+    caller has)."""
     folder = Path(out)
     if (folder / JOURNAL).exists() and not resume:
         raise VibroError(f"--out {folder}: holds a study already ({JOURNAL}); give --resume to complete it, or "
                          "another folder")
+    if check:
+        check_study(study)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "study.toml").write_text(study.text)
     tasks = study.tasks()
@@ -54,13 +61,19 @@ def run(study: Study, out: str | Path, resume: bool = False, cluster: str | None
             with engine.client(cluster, workers) as connection:
                 engine.run(connection, calls, done)
     except KeyboardInterrupt:
-        raise StudyInterrupted(len(store.rows), len(tasks)) from None
+        raise StudyInterrupted(len(store.rows), len(tasks), folder) from None
     finally:
         if bar is not None:
             bar.close()
         store.write_tables(order)
         plots.draw(folder, study, store)
     return store
+
+
+def check_study(study: Study) -> None:
+    """Before the first run: names and values the scene refuses, collected keys no run has."""
+    check_parameters(study)
+    check_collect(study)
 
 
 def _bar(total: int, done: int, progress: bool):

@@ -98,6 +98,8 @@ def parse(text: str, path: Path) -> Study:
         raise VibroError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(sorted(KNOWN))}")
     if "scene" not in data:
         raise VibroError(f"{path}: needs scene = \"path/to/scene.xml\" (relative to the study file)")
+    if not isinstance(data["scene"], str) or not data["scene"].strip():
+        raise VibroError(f"{path}: scene = {data['scene']!r}: expected the scene file's path as a string")
     scene = (path.parent / data["scene"]).resolve()
     if not scene.is_file():
         raise VibroError(f"{path}: scene = {data['scene']!r}: no such file ({scene})")
@@ -105,23 +107,74 @@ def parse(text: str, path: Path) -> Study:
     fixed = data.get("set", [])
     if not isinstance(fixed, list) or not all(isinstance(s, str) and "=" in s for s in fixed):
         raise VibroError(f"{path}: set = {fixed!r}: expected a list of \"NAME=VALUE\" strings")
-    grid = {name: _values(path, name, spec) for name, spec in data.get("grid", {}).items()}
+    for assignment in fixed:
+        _name(path, "set", assignment.partition("=")[0].strip())
+    grid = data.get("grid", {})
+    if not isinstance(grid, dict):
+        raise VibroError(f"{path}: grid = {grid!r}: expected a [grid] table of NAME = [numbers] or \"start:stop:step\"")
+    grid = {_name(path, "grid", name): _values(path, name, spec) for name, spec in grid.items()}
     points = data.get("points", [])
     if not isinstance(points, list) or not all(isinstance(p, dict) and p for p in points):
         raise VibroError(f"{path}: points: expected [[points]] tables of NAME = number")
-    points = [{name: _number(path, f"points[{i}].{name}", value) for name, value in p.items()}
-              for i, p in enumerate(points)]
+    points = [{_name(path, f"points[{i}]", name): _number(path, f"points[{i}].{name}", value)
+               for name, value in p.items()} for i, p in enumerate(points)]
     if not grid and not points:
         raise VibroError(f"{path}: nothing to run: give a [grid] and/or [[points]]")
     seeds = data.get("seeds", 0)
-    if not isinstance(seeds, int) or seeds < 0:
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 0:
         raise VibroError(f"{path}: seeds = {seeds!r}: expected a whole number >= 0")
+    seed_param = _name(path, "seed_param", data.get("seed_param", "load.seed"))
     collect = data.get("collect", [])
     if not isinstance(collect, list) or not all(isinstance(c, str) and c for c in collect):
         raise VibroError(f"{path}: collect = {collect!r}: expected a list of summary keys such as "
                          "\"load.transport_velocity_mm_s\"")
-    return Study(path, text, scene, duration, list(fixed), grid, points, seeds, str(data.get("seed_param", "load.seed")),
-                 list(collect), bool(data.get("save_summary", False)), bool(data.get("save_rrd", False)))
+    twice = sorted({c for c in collect if collect.count(c) > 1})
+    if twice:
+        raise VibroError(f"{path}: collect = {collect!r}: {', '.join(twice)} given twice")
+    flags = {}
+    for flag in ("save_summary", "save_rrd"):
+        flags[flag] = data.get(flag, False)
+        if not isinstance(flags[flag], bool):
+            raise VibroError(f"{path}: {flag} = {flags[flag]!r}: expected true or false")
+    study = Study(path, text, scene, duration, list(fixed), grid, points, seeds, seed_param, list(collect),
+                  flags["save_summary"], flags["save_rrd"])
+    seen = set()
+    for key, params, _ in study.tasks():
+        if key in seen:
+            point = ", ".join(f"{n}={v:g}" for n, v in params.items())
+            raise VibroError(f"{path}: the point {point} is given twice (in [grid] or [[points]]); each runs once")
+        seen.add(key)
+    return study
+
+
+def check_parameters(study: Study) -> None:
+    """Refuse, before any run, a fixed value, a grid or point value or the seed parameter that the
+    scene does not have or takes out of its declared range: each is checked as ``--set`` checks it
+    (``vibro.core.scene.apply_overrides``), the message naming the study file, the key and the value."""
+    from vibro.core.scene import apply_overrides, declared, read_spec
+
+    spec = read_spec(study.scene)
+    classes = declared(spec, study.scene)
+
+    def check(source: str, names_values) -> None:
+        apply_overrides(spec, study.scene, classes, [f"{n}={v!r}" for n, v in names_values], f"{study.path}: {source}")
+
+    apply_overrides(spec, study.scene, classes, study.fixed, f"{study.path}: set")
+    for name, values in study.grid.items():
+        check("[grid]", [(name, v) for v in values])
+    for i, point in enumerate(study.points):
+        check(f"[[points]] {i + 1}:", point.items())
+    if study.seeds:
+        check(f"seeds = {study.seeds} (seed_param):", [(study.seed_param, s) for s in (1, study.seeds)])
+
+
+def _name(path: Path, where: str, name) -> str:
+    """A parameter's name, INSTANCE.FIELD as --set takes it (magnet.voltage_v, mjcf.joint.x.stiffness)."""
+    instance, dot, field = name.partition(".") if isinstance(name, str) else ("", "", "")
+    if not dot or not instance.strip() or not field.strip() or "=" in name or name != name.strip():
+        raise VibroError(f"{path}: {where}: {name!r} is not a parameter name; expected INSTANCE.FIELD as --set "
+                         "takes it, e.g. \"magnet.voltage_v\"")
+    return name
 
 
 def _number(path: Path, key: str, value, positive: bool = False) -> float:

@@ -39,7 +39,9 @@ class Store:
 
     @property
     def columns(self) -> list[str]:
-        return ["key", *self.parameters, "seed", *self.collect, "steady_state", "wall_s", "host", "worker", "error"]
+        """Each once: a collected key that is also a fixed column (steady_state) stands where collect puts it."""
+        names = ["key", *self.parameters, "seed", *self.collect, "steady_state", "wall_s", "host", "worker", "error"]
+        return list(dict.fromkeys(names))
 
     def add(self, row: dict) -> None:
         if row["key"] in self.rows:

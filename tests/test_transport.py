@@ -218,16 +218,19 @@ def test_a_hump_of_material_passing_the_section_is_not_steady():
 def test_a_bed_that_has_not_reached_the_section_is_not_steady():
     # Reference: nothing crosses the section (the made-up bed poured upstream of it): the mass
     # flow is 0, the reason names the section, and the velocity (of a bed still spreading) is
-    # not taken as steady either; a flow that only starts late is held against
-    # continuity (M v / lap) and its window starts after the bed reached the section.
+    # not taken as steady either. A flow that starts at 2.5 s of 4 s: the window starts after
+    # the block it arrived in; at 3.5 s, too late for 10 blocks after it: the reason says so.
     figures = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.zeros_like(t))
     assert figures["transport_steady"] is False and figures["transport_velocity_steady"] is False
     assert figures["transport_unsteady_reasons"] == ["section_not_reached"]
     assert figures["mass_flow_kg_h"] == 0.0 and figures["section_reached_s"] is None
-    late = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.where(t > 3.0, _continuity(0.07), 0.0))
-    assert late["section_reached_s"] == pytest.approx(3.0)
-    assert late["transport_window_s"][0] > 3.0
-    assert "window_too_short" in late["transport_unsteady_reasons"]
+    arriving = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.where(t > 2.5, _continuity(0.07), 0.0))
+    assert arriving["section_reached_s"] == pytest.approx(2.5)
+    assert arriving["transport_window_s"][0] == pytest.approx(2.6)      # after the block it arrived in
+    assert arriving["transport_steady"] is True
+    late = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.where(t > 3.5, _continuity(0.07), 0.0))
+    assert late["transport_window_s"][0] < 3.5      # 10 blocks after it do not fit: the window keeps its start
+    assert "section_reached_late" in late["transport_unsteady_reasons"] and late["transport_velocity_steady"] is False
 
 
 def test_a_short_run_whose_bed_has_not_reached_the_section_warns():

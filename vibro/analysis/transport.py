@@ -3,15 +3,16 @@
 Everything is taken over whole vibration periods of the steady part of the run: the run is
 cut into blocks of ``BLOCK_PERIODS`` periods; the steady part starts at the first block
 after which every block's mean transport velocity stays within ``STEADY_TOL`` (relative,
-with a floor of ``STEADY_FLOOR``) of the mean of the last half of the blocks, after the bed
-has reached the mass-flow section, and where neither the blocks' velocity nor their mass flow
-drifts (:func:`drift`).
+with a floor of ``STEADY_FLOOR``) of the mean of the last half of the blocks, or later: after
+the bed has reached the mass-flow section, where neither the blocks' velocity drifts
+(:func:`drift`) nor their mass flow varies slowly (:func:`flow_varies`).
 
 Whether the figures are steady (``transport_steady``, the reasons in
-``transport_unsteady_reasons``): no material crossed the section (the bed has not reached it),
-the window holds fewer than ``MIN_BLOCKS`` blocks, the velocity or the mass flow drifts over
-the window, or (a recirculating or periodic feed) the mass flow differs from what continuity
-gives for the load's mass and velocity, M v / lap (the bed has not spread along the trough).
+``transport_unsteady_reasons``): no material crossed the section, or it first did inside the
+window (the bed has not reached it, or was still arriving), the window holds fewer than
+``MIN_BLOCKS`` blocks, the velocity drifts or the mass flow varies over the window, or (a
+recirculating or periodic feed) the mass flow differs from what continuity gives for the load's
+mass and velocity, M v / lap (the bed has not spread round the loop).
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ CONTINUITY_TOL = 0.05
 REASONS = {
     "section_not_reached": "no material crossed the mass-flow section: the bed has not reached it "
                            "(lengthen the run, or fill up to the discharge end)",
+    "section_reached_late": "material first crossed the mass-flow section at {reached_s:.3g} s, inside the "
+                            "window: the bed was still arriving (lengthen the run)",
     "window_too_short": "the steady window holds fewer than {min_periods} periods (lengthen the run)",
     "velocity_drift": "the transport velocity still drifts ({velocity_drift:+.3g} mm/s across the window)",
     "mass_flow_drift": "the mass flow still varies slowly over the window (trend {flow_drift:+.3g} kg/h across it)",
@@ -122,10 +125,13 @@ def steady_window(means: np.ndarray, flows: np.ndarray, first: int) -> tuple[int
     later: after the block in which the bed reached the section, at the first block from which on
     neither the blocks' velocity ``means`` drift nor (the bed at the section) their mass ``flows``
     vary (:func:`flow_varies`), with ``MIN_BLOCKS`` left; where there is no such block, at that
-    lower bound."""
+    lower bound. A bed that reaches the section too late to leave ``MIN_BLOCKS`` after it (a single
+    grain crossing once) does not move the window."""
     crossed = np.flatnonzero(flows != 0)
     reached = int(crossed[0]) if crossed.size else None
-    lower = max(first, reached + 1) if reached else first      # block 0 flowing: from the record's start
+    lower = first
+    if reached and max(first, reached + 1) <= len(means) - MIN_BLOCKS:   # block 0 flowing: the record's start
+        lower = max(first, reached + 1)
     lower = min(lower, max(len(means) - 1, 0))
     for start in range(lower, len(means) - MIN_BLOCKS + 1):
         if not drift(means[start:], DRIFT_FLOOR)[1] and (
@@ -144,18 +150,21 @@ def continuity_flow(mass_kg: float, velocity_m_s: float, length_m: float, hopper
 
 
 def steadiness(means: np.ndarray, flows: np.ndarray, reached: int | None, flow_kg_s: float,
-               continuity_kg_s: float | None, periods: int) -> dict:
+               continuity_kg_s: float | None, periods: int, reached_late_s: float | None = None) -> dict:
     """Whether the window's figures are steady, and why not: ``means`` and ``flows`` are the
     window's blocks (velocity [m/s], mass flow [kg/s]), ``reached`` the block in
     which material first crossed the section (None: never), ``flow_kg_s`` the window's mass flow,
     ``continuity_kg_s`` its value by :func:`continuity_flow` (None: not a loop), ``periods`` the
-    window's whole periods. Continuity holds within ``CONTINUITY_TOL`` plus three standard errors
-    of the window's flow (the blocks' scatter)."""
+    window's whole periods, ``reached_late_s`` when material first crossed the section if that is
+    inside the window (None: before it, or at the record's start). Continuity holds within
+    ``CONTINUITY_TOL`` plus three standard errors of the window's flow (the blocks' scatter)."""
     velocity_change, velocity_drifts = drift(means, DRIFT_FLOOR)
     flow_change = drift(flows)[0] if reached is not None else 0.0
     reasons = []
     if reached is None:
         reasons.append("section_not_reached")
+    elif reached_late_s is not None:
+        reasons.append("section_reached_late")
     if len(means) < MIN_BLOCKS:
         reasons.append("window_too_short")
     if velocity_drifts:
@@ -166,11 +175,12 @@ def steadiness(means: np.ndarray, flows: np.ndarray, reached: int | None, flow_k
         error = float(np.std(flows, ddof=1)) / math.sqrt(len(flows))
         if abs(flow_kg_s - continuity_kg_s) > CONTINUITY_TOL * abs(continuity_kg_s) + 3.0 * error:
             reasons.append("flow_continuity")
-    values = {"min_periods": MIN_BLOCKS * BLOCK_PERIODS, "velocity_drift": velocity_change * 1e3,
-              "flow_drift": flow_change * 3600.0, "continuity": (continuity_kg_s or 0.0) * 3600.0}
+    values = {"min_periods": MIN_BLOCKS * BLOCK_PERIODS, "reached_s": reached_late_s,
+              "velocity_drift": velocity_change * 1e3, "flow_drift": flow_change * 3600.0, "continuity": (continuity_kg_s or 0.0) * 3600.0}
     return {"transport_steady": not reasons,
             # a bed that has not reached the section is still spreading: its velocity is not the steady one
-            "transport_velocity_steady": not {"section_not_reached", "window_too_short", "velocity_drift"} & set(reasons),
+            "transport_velocity_steady": not {"section_not_reached", "section_reached_late", "window_too_short",
+                                              "velocity_drift"} & set(reasons),
             "transport_unsteady_reasons": reasons,
             "transport_unsteady_reason": "; ".join(REASONS[r].format(**values) for r in reasons) or None,
             "transport_periods": periods,
@@ -213,8 +223,9 @@ def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_
     inflow = load.n > load.n_fill
     loop = None if inflow else continuity_flow(load.total_mass, out["transport_velocity_mm_s"] * 1e-3, load.length,
                                                load.p["hopper_length_m"], load.p["feed"])
+    late = out["section_reached_s"] if reached and reached >= first else None   # inside the window
     out.update(steadiness(means[first:], flows[first:], reached, out["mass_flow_kg_h"] / 3600.0, loop,
-                          round((t1 - t0) / period)))
+                          round((t1 - t0) / period), late))
     out.update(_particle_figures(load, t0, t1, period))
     if trough_normal is not None:
         out.update(throw_number(trough_normal[window], dt, frequency_hz, tilt_rad))

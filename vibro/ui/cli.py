@@ -3,7 +3,8 @@
 Units on the command line are the scene's SI units (``--set magnet.gap_m=0.003``);
 ``--duration`` is in seconds. Exit codes: 0 ok, 1 a validation row failed, 2 bad input (a
 message naming the option or file, the value and what is accepted; never a traceback),
-3 diverged or physically nonsense, 130 interrupted (Ctrl-C; what was simulated is summarized).
+3 diverged or physically nonsense (a study: some of its runs failed), 130 interrupted (Ctrl-C;
+what was simulated is summarized).
 
 Each command is a module of ``vibro.ui.commands`` holding its sub-parser (``add_parser``) and
 its ``cmd_...`` function; this module lists them and turns their errors into exit codes.

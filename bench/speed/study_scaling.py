@@ -31,7 +31,7 @@ from vibro.experiments.study import runner, spec
 STUDY = """scene = "{scene}"
 duration_s = {seconds}
 seeds = 4
-collect = ["load.transport_velocity_mm_s", "throw_number"]
+collect = ["load.transport_velocity_mm_s", "load.throw_number"]
 
 [grid]
 "drive.amplitude_m" = [0.00016, 0.0002, 0.0003, 0.0004]

@@ -18,6 +18,19 @@ SETTLE_VERSION = 4        # part of the settled-bed cache key: raise it when the
 TOUCH_STEPS = 10          # a flight: a gap in contact longer than this many steps ...
 FLIGHT_RISE = 0.01        # ... in which the particle rose more than this many radii (a soft contact chatters)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough
+#: particle-steps of a settle that takes about 2 s or more on the 2-core VM (dem 0.15-0.4 us a
+#: particle-step, MuJoCo's contacts 12 us): from there it shows a progress bar on a terminal
+SETTLE_BAR_WORK = {"dem": 1e7, "mujoco": 2e5}
+
+
+def settle_bar(engine: str, steps: int, count: int, dt: float):
+    """A progress bar for a settle of at most ``steps`` steps of ``count`` particles expected to
+    take some seconds, on a terminal; None otherwise."""
+    if steps * count < SETTLE_BAR_WORK[engine]:
+        return None
+    from vibro.core.simulation import progress_bar
+
+    return progress_bar(steps, f"settling {count} particles (at most {steps * dt:.3g} s)")
 
 
 class Bed(Protocol):

@@ -56,7 +56,7 @@ from vibro.core.force_model import ForceModel
 from vibro.core import params
 from vibro.core.params import Param
 from vibro.errors import SceneError
-from vibro.plugins.load import grain_shapes
+from vibro.plugins.load import bed_limits, grain_shapes
 from vibro.plugins.load.bed import FELL_OFF, Bed
 from vibro.plugins.load.dem_bed import DemBed, declared_engine
 from vibro.plugins.load.engine_schema import SETTINGS
@@ -159,6 +159,8 @@ class BulkLoad(ForceModel):
         if self.engine != "dem" and meshes and not (bottom.contype or bottom.conaffinity):
             raise SceneError(f"{self.source}: {self.name!r}: bottom={p['bottom']!r} does not collide (the frame of a "
                              "mesh trough): that needs engine=dem (MuJoCo collides a mesh as its convex hull)")
+        bed_limits.check_memory(self, spec, bottom, self.engine, SNAPSHOT_BUDGET_BYTES)   # before any particle exists
+        bed_limits.check_height(self, spec, bottom)
         self.bed: Bed = BEDS[self.engine](self)
         self.cache_key = self.bed.configure(spec, bottom, timestep)
 

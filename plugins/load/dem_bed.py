@@ -13,7 +13,7 @@ import numpy as np
 from vibro.errors import SceneError
 from vibro.plugins.load import dem, grain_shapes
 from vibro.plugins.load.engine_schema import SETTINGS
-from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS
+from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
 from vibro.plugins.load.trough_frame import bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
 
 PROBES = ("probe_velocity", "probe_outside", "probe_passed", "probe_flight", "probe_wraps")
@@ -171,12 +171,20 @@ class DemBed:
         data.qvel[:] = 0.0
         steps = int(self.load.p["settle_s"] / model.opt.timestep)
         check = max(1, int(0.01 / model.opt.timestep))
-        for i in range(steps):
-            mujoco.mj_step(model, data)
-            data.qpos[:] = machine
-            data.qvel[:] = 0.0
-            if (i + 1) % check == 0 and (i + 1) * model.opt.timestep > 0.1 and np.abs(bed.vel).max() < SETTLED_SPEED:
-                break
+        bar = settle_bar(self.engine, steps, self.load.n, model.opt.timestep)
+        try:
+            for i in range(steps):
+                mujoco.mj_step(model, data)
+                data.qpos[:] = machine
+                data.qvel[:] = 0.0
+                if (i + 1) % check == 0:
+                    if bar is not None:
+                        bar.update(check)
+                    if (i + 1) * model.opt.timestep > 0.1 and np.abs(bed.vel).max() < SETTLED_SPEED:
+                        break
+        finally:
+            if bar is not None:
+                bar.close()
         return {"pos": bed.pos.copy(), "quat": bed.quat.copy()}
 
     def _start_flags(self) -> np.ndarray:

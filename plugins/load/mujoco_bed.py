@@ -12,7 +12,7 @@ import numpy as np
 
 from vibro.errors import SceneError
 from vibro.plugins.load import contact_law, grain_shapes
-from vibro.plugins.load.bed import FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS
+from vibro.plugins.load.bed import FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
 from vibro.plugins.load.trough_frame import bottom_frame, cache_dir, trough_body_of
 
 ARENA_BASE = 16 << 20        # [bytes] mjData arena: base ...
@@ -185,13 +185,20 @@ class MujocoBed:
         check = max(1, int(0.01 / model.opt.timestep))
         q0, v0 = int(self.qadr[0]), int(self.vadr[0])
         machine = data.qpos[:q0].copy()
-        for i in range(steps):
-            data.qpos[:q0] = machine
-            data.qvel[:v0] = 0.0
-            mujoco.mj_step(model, data)
-            if i % check == check - 1 and i * model.opt.timestep > 0.1:
-                if np.abs(self.qvel[:, :3]).max() < SETTLED_SPEED:
-                    break
+        bar = settle_bar(self.engine, steps, self.load.n, model.opt.timestep)
+        try:
+            for i in range(steps):
+                data.qpos[:q0] = machine
+                data.qvel[:v0] = 0.0
+                mujoco.mj_step(model, data)
+                if bar is not None and i % check == check - 1:
+                    bar.update(check)
+                if i % check == check - 1 and i * model.opt.timestep > 0.1:
+                    if np.abs(self.qvel[:, :3]).max() < SETTLED_SPEED:
+                        break
+        finally:
+            if bar is not None:
+                bar.close()
         return data.qpos.copy()
 
     def start(self, x: np.ndarray) -> None:

@@ -372,11 +372,16 @@ def _sampler(forces):
 
 def _progress_bar(steps: int, dt: float):
     """A tqdm bar on a terminal for runs expected to take more than ~2 s, else None."""
+    return progress_bar(steps, f"simulating {steps * dt:.3g} s") if steps >= 100_000 else None
+
+
+def progress_bar(total: int, desc: str, unit: str = "step"):
+    """A tqdm bar of ``total`` units on a terminal (stderr), gone when closed; None elsewhere."""
     import sys
 
-    if not sys.stderr.isatty() or steps < 100_000:
+    if not sys.stderr.isatty():
         return None
     from tqdm import tqdm
 
-    return tqdm(total=steps, unit="step", desc=f"simulating {steps * dt:.3g} s", leave=False)
+    return tqdm(total=total, unit=unit, desc=desc, leave=False)
 

@@ -9,7 +9,9 @@ natural frequency of the working mode with the load's mass lumped rigidly onto t
 (``vibro modes`` of the machine with that mass added), the amplitude of the machine carrying
 that rigid mass instead of particles (the lumped load of seed 000), and the material-point
 theory's transport velocity (vibro.references.point_theory, the scene's mu and e) at the
-motion of the bottom under the bed (its amplitude and vibration angle, from the summary).
+motion of the bottom under the bed (its amplitude and vibration angle, from the summary), and
+one sphere of the bed's material on the kinematic trough of scenes/trough_dem.xml moved with
+that motion (the same engine, no bed around it: what the bed adds to one particle).
 
     python -m bench run loaded_feeder [--seconds 3] [--counts 0 400 800 1600 3200] [--seeds 3]
 
@@ -33,6 +35,7 @@ from vibro.experiments.run import simulate
 from vibro.references.point_theory import simulate_point
 
 LOADED = ROOT / "scenes" / "em_feeder_50hz_loaded.xml"
+KINEMATIC = ROOT / "scenes" / "trough_dem.xml"
 BARE = ROOT / "scenes" / "em_feeder_50hz.xml"
 SHIPPED = 1600
 AXIS = np.array([np.cos(np.radians(20.0)), 0.0, np.sin(np.radians(20.0))])
@@ -54,13 +57,26 @@ def working_mode_hz(spec: mujoco.MjSpec) -> float:
     return float(along[0].frequency_hz if along else np.nan)
 
 
-def point_theory_mm_s(load: dict, frequency_hz: float, mu: float, e: float) -> dict:
+def point_theory_mm_s(figures: dict, frequency_hz: float, mu: float, e: float) -> dict:
     """The material point's transport at the bed point's motion (amplitude, vibration angle)."""
-    amplitude = load["bed_point_amplitude_mm"] * 1e-3
-    beta = math.radians(load["bed_point_vibration_angle_deg"])
+    amplitude = figures["bed_point_amplitude_mm"] * 1e-3
+    beta = math.radians(figures["bed_point_vibration_angle_deg"])
     point = simulate_point(amplitude, frequency_hz, beta, 0.0, mu, e=e, periods=40, settle_periods=20)
     return {"point_theory_velocity_mm_s": point.mean_velocity * 1e3, "point_theory_flight": point.flight_fraction,
             "point_theory_throw_number": point.throw_number}
+
+
+def one_sphere_mm_s(figures: dict, p: dict, seconds: float) -> float:
+    """Transport of one sphere of the bed's material on the kinematic trough at the bed point's
+    motion (native engine)."""
+    material = [f"load.{k}={p[k]}" for k in ("radius_m", "density_kg_m3", "friction", "wall_friction",
+                                                "restitution", "wall_restitution", "rolling_friction",
+                                                "youngs_modulus_pa", "poisson_ratio")]
+    scene = load(KINEMATIC, material + ["load.count=1", "load.radius_spread=0", "drive.frequency_hz=50",
+                                        f"drive.amplitude_m={figures['bed_point_amplitude_mm'] * 1e-3}",
+                                        f"drive.angle_deg={figures['bed_point_vibration_angle_deg']}"])
+    summary, _ = simulate(scene, seconds)
+    return summary["load"]["transport_velocity_mm_s"]
 
 
 def loaded_row(count: int, seed: int, seconds: float) -> dict:
@@ -78,6 +94,7 @@ def loaded_row(count: int, seed: int, seconds: float) -> dict:
                                             "mass_flow_kg_h", "bed_height_mm", "bed_point_amplitude_mm",
                                             "bed_point_vibration_angle_deg")})
     row.update(point_theory_mm_s(figures, 50.0, p["friction"], p["restitution"]))
+    row["one_sphere_velocity_mm_s"] = one_sphere_mm_s(figures, p, seconds)
     return row
 
 

@@ -2,7 +2,9 @@
 
 1. scenes/em_feeder_controlled.xml, 3 s, a 3 kg load (20 % of the trough) put on at 1 s:
    controlled and open loop (controller.enabled=0: 50 Hz, 230 V). The trough's double amplitude
-   along the exciter axis before (0.7-1.0 s) and after (2.0-3.0 s) the step, fitted to the recorded
+   along the exciter axis before the step (from the controlled run's reported settling after the
+   lock, about 0.89 s on the redesigned machine, to 1.0 s, as tests/test_controller.py; the old
+   window 0.7-1.0 s began before the amplitude had settled) and after it (2.0-3.0 s), fitted to the recorded
    motion at the supply frequency (not the controller's own estimate); the frequencies tracked
    against the working mode of the machine as loaded (vibro modes); settling times.
 2. A setpoint the gap cannot give (3 mm, 800 V allowed): the limit that acts, impacts.
@@ -55,15 +57,21 @@ def run(path: Path, seconds: float, assignments: list[str]) -> tuple[dict, objec
 
 def load_step() -> dict:
     out = {}
+    window = BEFORE
     for label, assignments in (("controlled", []), ("fixed mains", ["controller.enabled=0"])):
         summary, record, scene = run(LUMPED, 3.0, assignments)
         c = summary["controller"]
         axis = scene.force("controller").axis
-        before_f, after_f = (window_frequency(record, BEFORE), window_frequency(record, AFTER)) if label == "controlled" \
+        if label == "controlled":   # the window before the step: from the controller's settling after the lock
+            first = c["after_changes"][0]
+            if first.get("settling_time_s") is not None and first["from_s"] + first["settling_time_s"] < BEFORE[1] - 0.08:
+                window = (first["from_s"] + first["settling_time_s"], BEFORE[1])
+        before_f, after_f = (window_frequency(record, window), window_frequency(record, AFTER)) if label == "controlled" \
             else (50.0, 50.0)
-        before = control.trough_double_amplitude_mm(scene, record, axis, BEFORE, before_f)
+        before = control.trough_double_amplitude_mm(scene, record, axis, window, before_f)
         after = control.trough_double_amplitude_mm(scene, record, axis, AFTER, after_f)
-        out[label] = {"double_amplitude_before_mm": before, "double_amplitude_after_mm": after,
+        out[label] = {"before_window_s": list(window), "double_amplitude_before_mm": before,
+                      "double_amplitude_after_mm": after,
                       "change_pct": (after / before - 1) * 100, "frequency_before_hz": before_f,
                       "frequency_after_hz": after_f, "resonance_after_hz": c["resonance_hz"],
                       "settling_times_s": [a["settling_time_s"] for a in c["after_changes"]],

@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 import psutil
 
+from vibro.core.simulation import RECORD_BUDGET_BYTES
 from vibro.errors import SceneError
 from vibro.plugins.load import engine_schema
 from vibro.plugins.load.dem_bed import declared_engine
@@ -27,9 +28,10 @@ MEMORY_SHARE = 0.8
 #: scratch (forces, neighbour list, cells: native/scratch.c), the rest the pour's and the probes'
 #: arrays; a settled bed's contacts add 0.4 kB a sphere (neighbour lists, pairs: 112 against 104 MB
 #: at 20 000 spheres settled 0.6 s), in the figure below.
-#: mujoco: 2 000 and 8 000 spheres -> per free body (mjModel, mjData, MjSpec and the compiler's
-#: copies; the arena's contacts of a dense bed).
-BED_BYTES = {"dem": (30e6, 4200.0), "mujoco": (60e6, 26000.0)}
+#: mujoco: 41 MB at 2 000 spheres, 139 MB at 8 000 unsettled -> 16.3 kB a free body (mjModel,
+#: mjData, the MjSpec and the compiler's copies), taken as 26 kB with the contacts and constraint
+#: rows of a settled bed (the arena reserves 16 kB a particle for them: mujoco_bed.ARENA_PER_PARTICLE).
+BED_BYTES = {"dem": (30e6, 4200.0), "mujoco": (10e6, 26000.0)}
 #: A snapshot keeps 32 bytes a particle (bulk_load.snapshot), at least 100 of them; the summary's
 #: float64 copies of the analysed ones add 1.4 times the store (20 000 spheres: 357 MB over 256 MB).
 SNAPSHOT_BYTES, SNAPSHOTS_KEPT, SUMMARY_COPIES = 32, 100, 1.4
@@ -39,11 +41,12 @@ STATE_LIMIT = 2**31 - 1   # numbers in a MuJoCo plugin's state (an int)
 
 
 def memory_bytes(engine: str, count: int, snapshot_budget: float) -> float:
-    """Estimated peak memory [bytes] of a run with ``count`` particles on ``engine``, its
-    snapshots (``snapshot_budget`` bytes, or 100 snapshots if more) and summary included."""
+    """Estimated peak memory [bytes] of a run with ``count`` particles on ``engine``: the bed, the
+    per-step record's budget, the snapshots (``snapshot_budget`` bytes, or 100 snapshots if more)
+    and the summary's copies of them."""
     fixed, per_particle = BED_BYTES[engine]
     snapshots = max(snapshot_budget, SNAPSHOTS_KEPT * SNAPSHOT_BYTES * count)
-    return fixed + per_particle * count + (1.0 + SUMMARY_COPIES) * snapshots
+    return fixed + RECORD_BUDGET_BYTES + per_particle * count + (1.0 + SUMMARY_COPIES) * snapshots
 
 
 def largest_count(engine: str, budget: float, snapshot_budget: float, limit: int) -> int:

@@ -1,7 +1,7 @@
 """Loaded machines on both particle engines: the same figures from MuJoCo's contacts and vibro.dem.
 
-The 50 Hz electromagnetic feeder carrying 400 spheres (scenes/em_feeder_50hz_loaded.xml, r = 5 mm)
-and the inertial conveyor of seed 001 carrying 1000 (scenes/inertial_conveyor_loaded.xml,
+The 50 Hz electromagnetic feeder carrying 400 spheres (scenes/em_feeder_50hz_loaded.xml, r = 5 mm,
+the bed pinned below: FEEDER_BED) and the inertial conveyor of seed 001 carrying 1000 (scenes/inertial_conveyor_loaded.xml,
 r = 7 mm, 10 s), each with ``load.engine=mujoco`` (the scene's settings) and ``load.engine=dem``
 (E = 1e7 Pa, nu = 0.3, the same e and mu; a step under half the Rayleigh time), the latter with
 its own Coulomb cap and with LIGGGHTS's (``load.tangential_cap=spring``, the law of the peer's
@@ -16,7 +16,8 @@ within the seeds' spread.
 
     python -m bench run dem_machines [--machines feeder conveyor] [--seeds 1 2 3]
 
-Writes bench/results/dem_machines.json (about 11 minutes; the runs one after another).
+Writes bench/results/dem_machines.json (about 11 minutes; the runs one after another). With
+--machines naming some of them, the others' results stay as they were in the file.
 """
 
 from __future__ import annotations
@@ -30,17 +31,26 @@ import mujoco
 import numpy as np
 
 from bench import suite
-from bench.suite import ROOT, write_results
+from bench.suite import ROOT, results_path, write_results
 from vibro.analysis.apparent_mass import apparent_mass, first_harmonic, machine_model
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
 
+# The feeder's bed, pinned to what both engines model alike: the loaded scene's default bed
+# (1600 spheres over the whole bottom, rolling resistance 0.5) is not, because
+# load.rolling_friction means different things on the two: vibro.dem's is LIGGGHTS's cdt torque
+# mu_r |Fn| R* (R* = r/2 between two equal spheres, none about the normal), MuJoCo's contacts'
+# a rolling and a torsional friction of length mu_r r inside the soft friction cone
+# (plugins/load/contact_law.py). So: 400 spheres poured over the first 200 mm, no rolling
+# resistance (the scene's bed before the feeder's redesign).
+FEEDER_BED = ["load.count=400", "load.rolling_friction=0", "load.fill_length_m=0.2"]
 # the scenes run on the native engine; MuJoCo's contacts at the settings of their own tables
 # (the scenes' comments): 0.2 ms on the feeder, 0.4 ms on the conveyor
 MACHINES = {
     "feeder": (ROOT / "scenes" / "em_feeder_50hz_loaded.xml", 1.5,
-               {"mujoco": ["load.engine=mujoco", "sim.timestep_s=2e-4"], "dem": ["sim.timestep_s=1e-4"]}),
+               {"mujoco": FEEDER_BED + ["load.engine=mujoco", "sim.timestep_s=2e-4"],
+                "dem": FEEDER_BED + ["sim.timestep_s=1e-4"]}),
     # the conveyor's settled bed takes about 5 s to reach its transport velocity: 10 s, the
     # summary over the last 5
     "conveyor": (ROOT / "scenes" / "inertial_conveyor_loaded.xml", 10.0,
@@ -131,15 +141,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     parser.add_argument("--out", help="the results file (default bench/results/dem_machines.json)")
     args = parser.parse_args(argv)
-    out = {"machines": {}}
+    path = Path(args.out) if args.out else results_path("dem_machines")
+    kept = json.loads(path.read_text()).get("machines", {}) if path.exists() else {}
+    out = {"machines": {k: v for k, v in kept.items() if k not in args.machines}}
     for machine in args.machines:
-        path, seconds, settings = MACHINES[machine]
+        scene, seconds, settings = MACHINES[machine]
         rows = {engine: [] for engine in ENGINES}
         for engine, law in ENGINES.items():
             for seed in args.seeds:
                 assignments = [f"load.seed={seed}"] + settings["mujoco" if engine == "mujoco" else "dem"] + law
                 start = time.perf_counter()
-                summary, record, mass = run(path, seconds, assignments)
+                summary, record, mass = run(scene, seconds, assignments)
                 row = dict(figures(summary, record), seed=seed, wall_s=time.perf_counter() - start,
                            apparent_mass=mass, apparent_mass_drive_re=mass["drive"][0],
                            apparent_mass_drive_im=mass["drive"][1],
@@ -147,7 +159,8 @@ def main(argv: list[str] | None = None) -> int:
                 rows[engine].append(row)
                 print(f"{machine} {engine:16} seed {seed}: {json.dumps({k: v for k, v in row.items() if k != 'seed'})}",
                       flush=True)
-        out["machines"][machine] = {"scene": str(path.relative_to(ROOT)), "seconds": seconds, "runs": rows,
+        out["machines"][machine] = {"scene": str(scene.relative_to(ROOT)), "seconds": seconds,
+                                    "settings": settings, "runs": rows,
                                     "comparison": compare(rows), "model": machine_model(machine, rows)}
     write_results("dem_machines", out, args.out)
     return 0

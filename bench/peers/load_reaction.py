@@ -62,6 +62,11 @@ ENGINES = {"vibro.dem": DEM, "vibro.dem, LIGGGHTS's cap": DEM + ["load.tangentia
 # bench/results/dem_machines.json). The steps are the machine runs' (bench/checks/dem_machines.py):
 # vibro.dem and LIGGGHTS 0.1 ms (a quarter of the Rayleigh time), MuJoCo's contacts 0.2 ms
 # with their collisions of 10 steps.
+# These are the motion of the feeder before its redesign (the trough pitched, so the bed's
+# centre moved along the bottom). The redesigned feeder moves it at 16.8 deg to the bottom,
+# drive direction (0.957, 0, 0.289), with 0.392 mm (bench/results/dem_machines.json): the
+# feeder case has not been re-run with that motion (it needs LIGGGHTS;
+# docs/validation/loaded_machines.md says so).
 FEEDER_AMPLITUDE_M = 0.381e-3
 FEEDER_BED = ["load.count=400", "load.feed=periodic", "trough.back_wall=0", "trough.length_m=0.2",
               "trough.width_m=0.2", "load.fill_length_m=0", "load.radius_m=0.005", "load.restitution=0.3",

@@ -23,9 +23,10 @@ import math
 import numpy as np
 
 # the machines without their load (the validation table, scenes' comments): the feeder's working
-# mode (`vibro modes scenes/em_feeder_50hz.xml`) and masses; the conveyor's moving mass (trough
-# and both vibrators, `vibro info scenes/inertial_conveyor_loaded.xml`)
-FEEDER_MODE_HZ, FEEDER_MODE_ZETA, FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG = 52.0172, 0.034, 15.0, 35.0
+# mode (`vibro modes scenes/em_feeder_50hz.xml`, the redesigned machine; 52.0172 Hz before) and
+# masses; the conveyor's moving mass (trough and both vibrators, `vibro info
+# scenes/inertial_conveyor_loaded.xml`)
+FEEDER_MODE_HZ, FEEDER_MODE_ZETA, FEEDER_TROUGH_KG, FEEDER_REACTIVE_KG = 52.0193, 0.034, 15.0, 35.0
 CONVEYOR_MOVING_KG = 50.92 + 2 * 4.0
 
 

@@ -8,21 +8,24 @@
   poured over the first 100 mm of the bottom (bed about 3 diameters deep) and
   recirculated: what leaves the discharge end re-enters at the inlet.
 
-  Engine: MuJoCo's own contacts (load.engine=mujoco), the reference of the MuJoCo-contact bed;
-  scenes/trough_dem.xml is the same study on the native engine.
+  Engine: the native one (vibro.dem, Hertz-Mindlin with E = 1e7 Pa, nu = 0.3, added by vibro:
+  scenes/trough_dem.xml is the same study with the engine declared in the MJCF, for MuJoCo's own
+  tools), at 1/13500 s steps (48 % of the Rayleigh time of the smallest sphere, where the
+  transport agrees with LIGGGHTS: docs/validation/liggghts.md).
 
-  Run settings (docs/validation/mujoco_contacts.md, "A bed on the kinematic trough: convergence", and docs/validation/speed.md):
-  binary collisions of 1 ms (load.contact_time_s) resolved in 4 steps of 0.25 ms, where the
-  transport velocity is converged in the step for sliding and hopping beds; Euler integration
-  (nothing in the scene needs implicit damping); midphase off (the trough is one body with
-  three geoms, each tested directly against each particle); CG with 10 iterations.
+  MuJoCo's own contacts with one --set, load.engine=mujoco: binary collisions of 1 ms
+  (load.contact_time_s) at this step. Their reference figures (docs/validation/mujoco_contacts.md,
+  "A bed on the kinematic trough: convergence") were taken at 4 Euler steps of 0.25 ms a
+  collision, where the transport velocity is converged in the step: add --set
+  sim.timestep_s=0.00025 for those (3.4 times fewer steps). Euler integration (nothing here needs
+  implicit damping); midphase off (the trough is one body with three geoms); CG with 10 iterations.
 
   The particles and the trough's geoms are written by vibro when the scene is loaded
   (plugins bulk_load and open_trough); the trough body here carries the default geometry.
 -->
 <mujoco model="trough_kinematic">
   <compiler angle="degree" autolimits="true"/>
-  <option timestep="0.00025" integrator="Euler" solver="CG" iterations="10" tolerance="1e-6" gravity="0 0 -9.81" cone="elliptic">
+  <option timestep="7.4074074074e-05" integrator="Euler" solver="CG" iterations="10" tolerance="1e-6" gravity="0 0 -9.81" cone="elliptic">
     <flag midphase="disable"/>
   </option>
   <include file="../mjcf/feeder_defaults.xml"/>
@@ -50,13 +53,16 @@
     <numeric name="vibro.load.wall_restitution" data="0.5"/>
     <numeric name="vibro.load.fill_length_m" data="0.1"/>
     <numeric name="vibro.load.contact_time_s" data="0.001"/>
-    <text name="vibro.load.engine" data="mujoco"/>
+    <text name="vibro.load.engine" data="dem"/>
+    <numeric name="vibro.load.youngs_modulus_pa" data="1e7"/>
+    <numeric name="vibro.load.poisson_ratio" data="0.3"/>
     <text name="vibro.load.feed" data="recirculate"/>
 
     <text name="vibro.machine.exciter" data="drive"/>
-    <!-- 4 s: the bed, poured over the first 100 mm, takes about 2.7 s to reach the mass-flow section and
-         spread round the loop (the steady window then starts at 2.7 s: load.transport_steady) -->
-    <numeric name="vibro.sim.duration_s" data="4"/>
+    <!-- 6 s: the bed, poured over the first 100 mm, takes about 3.5 s to reach the mass-flow section and
+         spread round the loop (the steady window then starts at 3.6 s: load.transport_steady; on
+         MuJoCo's contacts at 0.25 ms steps from 2.7 s) -->
+    <numeric name="vibro.sim.duration_s" data="6"/>
   </custom>
 
   <worldbody>

@@ -21,10 +21,12 @@ import pytest
 
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
+from vibro.validation import KINEMATIC_MUJOCO
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ["load.count=120", "load.settle_s=0.05"]
-AT_END = ["load.fill_start_m=0.2"]   # the bed at the discharge end: the feed acts within the run
+AT_END = ["load.fill_start_m=0.2"]
+MUJOCO = list(KINEMATIC_MUJOCO)      # the kinematic trough's MuJoCo-contact reference   # the bed at the discharge end: the feed acts within the run
 
 # name: (scene, --set assignments, simulated seconds after the settling)
 CASES = {
@@ -36,9 +38,9 @@ CASES = {
     "trough_dem_clump": ("trough_dem.xml", SMALL + ["load.shape=clump", "sim.timestep_s=5e-05"], 0.04),
     "trough_dem_inflow": ("trough_dem.xml", SMALL + ["load.inflow_count=40", "load.inflow_per_s=2000"], 0.04),
     "trough_dem_mesh": ("trough_dem_mesh.xml", SMALL, 0.04),
-    "trough_kinematic_mujoco": ("trough_kinematic.xml", SMALL, 0.04),
-    "trough_kinematic_periodic": ("trough_kinematic.xml", SMALL + AT_END + ["load.feed=periodic"], 0.1),
-    "trough_kinematic_box": ("trough_kinematic.xml", SMALL + ["load.shape=box"], 0.04),
+    "trough_kinematic_mujoco": ("trough_kinematic.xml", MUJOCO + SMALL, 0.04),
+    "trough_kinematic_periodic": ("trough_kinematic.xml", MUJOCO + SMALL + AT_END + ["load.feed=periodic"], 0.1),
+    "trough_kinematic_box": ("trough_kinematic.xml", MUJOCO + SMALL + ["load.shape=box"], 0.04),
     "em_feeder_50hz_loaded": ("em_feeder_50hz_loaded.xml", ["load.count=60", "load.settle_s=0.05"], 0.04),
     "inertial_conveyor_loaded": ("inertial_conveyor_loaded.xml", ["load.count=60", "load.settle_s=0.05"], 0.04),
 }

@@ -8,12 +8,13 @@ import pytest
 from vibro.errors import SceneError
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
+from vibro.validation import KINEMATIC_MUJOCO
 from vibro.experiments.run import simulate
 
 from conftest import ROOT
 
 KINEMATIC = ROOT / "scenes" / "trough_kinematic.xml"
-SMALL = ["load.count=40", "load.fill_length_m=0.04", "trough.length_m=0.1", "load.settle_s=0.2"]
+SMALL = [*KINEMATIC_MUJOCO, "load.count=40", "load.fill_length_m=0.04", "trough.length_m=0.1", "load.settle_s=0.2"]
 
 
 @pytest.mark.parametrize("shape", ["clump", "grain", "box"])

@@ -17,6 +17,7 @@ import pytest
 from vibro.plugins.load import contact_law
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
+from vibro.validation import KINEMATIC_MUJOCO
 
 from conftest import ROOT
 
@@ -79,7 +80,7 @@ def test_plastic_contact_does_not_bounce():
 def slide_on_tilted_plate(tilt_deg: float, friction: float = 0.5, seconds: float = 0.5) -> float:
     """Travel [m] of one cube (cannot roll) along the kinematic trough tilted by tilt_deg, no vibration."""
     scene = load(ROOT / "scenes" / "trough_kinematic.xml", [
-        "load.count=1", "load.shape=box", "load.radius_spread=0", f"load.wall_friction={friction}",
+        *KINEMATIC_MUJOCO, "load.count=1", "load.shape=box", "load.radius_spread=0", f"load.wall_friction={friction}",
         "load.restitution=0", "load.wall_restitution=0", "load.settle_s=0.1", "load.feed=batch",
         "load.fill_start_m=0.05", "load.fill_length_m=0.02", "drive.amplitude_m=0", f"drive.tilt_deg={tilt_deg}",
         # e = 0 needs 10 steps per collision (the contact's time constant must span two steps)

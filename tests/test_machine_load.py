@@ -13,13 +13,14 @@ from vibro.analysis import apparent_mass
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
+from vibro.validation import KINEMATIC_MUJOCO
 
 from conftest import ROOT
 
 KINEMATIC = ROOT / "scenes" / "trough_kinematic.xml"
 STILL = ["drive.amplitude_m=0", "load.count=60", "load.fill_length_m=0.05", "trough.length_m=0.08",
          "load.settle_s=0.2"]
-ENGINES = {"mujoco": [], "dem": ["load.engine=dem", "sim.timestep_s=7.4074074e-5"]}
+ENGINES = {"mujoco": list(KINEMATIC_MUJOCO), "dem": ["load.engine=dem", "sim.timestep_s=7.4074074e-5"]}
 
 
 @pytest.fixture(autouse=True)

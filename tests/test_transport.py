@@ -17,7 +17,7 @@ import pytest
 from vibro.references import point_theory
 from vibro.core.scene import load
 from vibro.experiments.run import simulate
-from vibro.validation import single_particle
+from vibro.validation import KINEMATIC_MUJOCO, single_particle
 
 from conftest import ROOT
 
@@ -57,7 +57,7 @@ def test_a_free_sphere_is_not_a_material_point():
 
 @pytest.fixture(scope="module")
 def bed():
-    scene = load(KINEMATIC, ["load.count=150", "load.fill_length_m=0.05", "trough.length_m=0.12",
+    scene = load(KINEMATIC, [*KINEMATIC_MUJOCO, "load.count=150", "load.fill_length_m=0.05", "trough.length_m=0.12",
                              "load.hopper_length_m=0.03"])
     summary, record = simulate(scene, 0.8)
     return scene, summary["load"], record

@@ -293,6 +293,12 @@ def table2_sync_torque() -> list[dict]:
     return rows
 
 
+#: scenes/trough_kinematic.xml on MuJoCo's contacts at the settings of its reference figures
+#: (docs/validation/mujoco_contacts.md: the scene's 1 ms collisions in 4 Euler steps of 0.25 ms);
+#: the scene itself runs on the native engine
+KINEMATIC_MUJOCO = ("load.engine=mujoco", "sim.timestep_s=0.00025")
+
+
 def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seconds: float = 1.0,
                     extra: list[str] | None = None) -> dict:
     """Load figures of one particle (e = 0.1) on the kinematic trough at throw number gamma
@@ -302,7 +308,7 @@ def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seco
     from vibro.references import point_theory
 
     amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA)
-    scene = load(SCENES / "trough_kinematic.xml", [
+    scene = load(SCENES / "trough_kinematic.xml", [*KINEMATIC_MUJOCO,
         "load.count=1", f"load.shape={shape}", "load.radius_spread=0", f"load.rolling_friction={rolling}",
         "load.restitution=0.1", "load.wall_restitution=0.1", "load.fill_start_m=0.02", "load.fill_length_m=0.02",
         "load.feed=periodic", "load.settle_s=0.1", f"drive.amplitude_m={amplitude}",

@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 from bench.suite import ROOT
+from vibro.validation import KINEMATIC_MUJOCO
 
 SCENE = ROOT / "scenes" / "trough_kinematic.xml"
 RADIUS, SPREAD, DENSITY, YOUNGS, POISSON = 0.002, 0.1, 2500.0, 1e7, 0.3
@@ -28,10 +29,11 @@ DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"
 
 def bed(count: int, extra: list[str] | None = None) -> list[str]:
     """scenes/trough_kinematic.xml's assignments for the peer's bed of ``count`` spheres, periodic
-    along the trough, hopping (``extra`` after them: another drive amplitude, engine, step)."""
+    along the trough, hopping, on MuJoCo's contacts at the scene's reference settings (``extra``
+    after them: another drive amplitude, engine, step)."""
     length = 0.1 * max(1.0, count / 1000.0)
     amplitude = GAMMA * 9.81 / (0.5 * (2 * 3.141592653589793 * 50.0) ** 2)
-    return [f"load.count={count}", "load.feed=periodic", "trough.back_wall=0", f"trough.length_m={length}",
+    return [*KINEMATIC_MUJOCO, f"load.count={count}", "load.feed=periodic", "trough.back_wall=0", f"trough.length_m={length}",
             "load.fill_length_m=0", f"drive.amplitude_m={amplitude}", "load.restitution=0.5",
             "load.wall_restitution=0.5"] + (extra or [])
 

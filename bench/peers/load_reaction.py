@@ -45,6 +45,7 @@ import numpy as np
 
 from bench.peers import liggghts_peer
 from bench.peers.bed import CASES, DEM, SCENE, bed, timestep
+from vibro.validation import KINEMATIC_MUJOCO
 from bench import suite
 from bench.suite import write_results
 from vibro.analysis.apparent_mass import bed_reaction
@@ -113,7 +114,7 @@ def run_vibro(case: Bed, seconds: float, seed: int, engine: str) -> dict:
     from vibro.core.machine import bulk_load
 
     step = case.dem_step if engine.startswith("vibro.dem") else case.mujoco_step
-    extra = list(case.vibro) + [f"drive.angle_deg={case.beta_deg}", f"load.seed={seed}"] + ENGINES[engine]
+    extra = [*KINEMATIC_MUJOCO, *case.vibro, f"drive.angle_deg={case.beta_deg}", f"load.seed={seed}"] + ENGINES[engine]
     extra += [f"sim.timestep_s={step}"] if step else []
     scene = load(SCENE, extra)
     sim = Simulation(scene, frame_rate_hz=0)

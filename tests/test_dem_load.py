@@ -142,3 +142,17 @@ def test_an_inflow_brings_its_particles_in_at_its_rate_and_weighs_on_the_bottom(
 def test_an_inflow_on_mujoco_contacts_is_refused():
     with pytest.raises(SceneError, match=r"inflow_count=10 needs engine=dem"):
         load(KINEMATIC, ["load.engine=mujoco", "load.count=20", "load.inflow_count=10"])
+
+
+def test_the_run_starts_with_every_particle_in_the_trough():
+    # trough_dem.xml's shipped pour: one sphere bounces off the heap while it settles and rolls
+    # off the discharge end (nothing stops a free sphere on a flat bottom); the run starts with it
+    # back in the trough as the feed puts it (recirculate: at the inlet, on the bed), not hanging
+    # past the end, and nothing counted as re-entered
+    scene = load(ROOT / "scenes" / "trough_dem.xml")
+    sim = Simulation(scene, frame_rate_hz=0)
+    bulk = scene.force("load")
+    x, _, _ = bulk.relative(sim.data)
+    assert not bulk.outside(x).any()
+    assert x[:, 0].max() <= bulk.length and x[:, 0].min() >= 0.0
+    assert bulk.reentered == 0 and not bulk.offset.any()

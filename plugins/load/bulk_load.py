@@ -265,6 +265,12 @@ class BulkLoad(ForceModel):
         self.snap_time, self.snap_x, self.snap_z, self.snap_local, self.snap_vz = [], [], [], [], []
         self.frames: list[tuple[float, np.ndarray, np.ndarray]] = []
         x, _, frame = self.relative(data)
+        left = ~self.parked & self.outside(x)
+        if left.any():   # left the trough while settling (a sphere rolling off the discharge end):
+            self.reenter(np.flatnonzero(left), x, frame, data)   # in as the feed puts it, before t = 0
+            self.offset[:], self.reentered = 0.0, 0
+            mujoco.mj_forward(self.model, data)
+            x, _, frame = self.relative(data)
         self.initial_frame = (frame[0].copy(), frame[1].copy())
         self.values = (0.0, 0.0, 0.0, 0.0, 0.0)
         self.velocity = 0.0

@@ -248,3 +248,21 @@ def test_a_short_run_whose_bed_has_not_reached_the_section_warns():
     assert figures["mass_flow_kg_h"] == 0.0
     warning = [line for line in format_summary(summary).splitlines() if "WARNING" in line]
     assert len(warning) == 1 and "NOT steady" in warning[0] and "has not reached" in warning[0]
+
+
+def test_throw_height_of_a_lifted_particle_and_the_warning_over_the_walls():
+    # Reference: the point theory's lift-off (sin phi = 1/Gamma) at the bottom's normal velocity
+    # (g/omega) sqrt(Gamma^2 - 1): h = g (Gamma^2 - 1) / (2 omega^2); Gamma = 50 at 50 Hz: 124.2 mm
+    from vibro.analysis.transport import throw_height
+    from vibro.ui.commands.run_summary import format_summary
+
+    omega = 2 * math.pi * 50.0
+    high = throw_height(50.0, 50.0, 0.05)
+    assert high["throw_height_mm"] == pytest.approx(9.81 * (50.0**2 - 1) / (2 * omega**2) * 1e3, rel=1e-12)
+    assert high["throw_height_mm"] == pytest.approx(124.2, abs=0.1) and high["wall_height_mm"] == pytest.approx(50.0)
+    assert throw_height(0.8, 50.0, 0.05)["throw_height_mm"] == 0.0
+    assert throw_height(None, 50.0, None) == {"wall_height_mm": None}
+    base = {"load_count": 10, "throw_number": 50.0, "transport_window_s": [0.0, 1.0]}
+    assert "flies about 124 mm high, above the trough's 50 mm walls" in format_summary({"scene": "s.xml", "load": {**base, **high}})
+    low = {**base, "throw_number": 2.0, **throw_height(2.0, 50.0, 0.05)}
+    assert "flies" not in format_summary({"scene": "s.xml", "load": low})

@@ -134,6 +134,7 @@ def check_height(load, spec: mujoco.MjSpec, bottom) -> None:
     """Refuse a poured bed that would settle higher than the trough's walls over its fill region."""
     p = load.p
     length, width, walls = trough_walls(spec, bottom)
+    load.wall_height_m = None if walls is None else walls[0]
     start = p["fill_start_m"]
     span = p["fill_length_m"] or length - start
     if span <= 0 or start + span > length + 1e-12:

@@ -141,6 +141,7 @@ class BulkLoad(ForceModel):
                ("passed_mass_kg", "kg"), ("reentered", "-"))
     SETS_INITIAL_STATE = True
     OBSERVES = True
+    wall_height_m: float | None = None   # the trough's lowest wall above the bottom (bed_limits.trough_walls)
 
     # -- scene -------------------------------------------------------------------------------
     def configure(self, spec: mujoco.MjSpec) -> None:

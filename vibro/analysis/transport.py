@@ -238,6 +238,19 @@ def _airborne(flight_steps: np.ndarray, count: int) -> float:
     return float((flight_steps[-1] - flight_steps[0]) / (count * steps)) if steps > 0 else 0.0
 
 
+def throw_height(gamma: float | None, frequency_hz: float, wall_height_m: float | None) -> dict:
+    """How high a particle leaving the bottom flies [mm], beside the trough's walls: the material
+    point lifts off where sin(phi) = 1 / Gamma with the bottom's normal velocity
+    (g / omega) sqrt(Gamma^2 - 1) (the point theory's lift-off, vibro.references.point_theory),
+    so it rises h = g (Gamma^2 - 1) / (2 omega^2) above where it left; 0 below lift-off."""
+    out = {"wall_height_mm": None if wall_height_m is None else wall_height_m * 1e3}
+    if gamma is None or not math.isfinite(gamma):
+        return out
+    omega = 2 * math.pi * frequency_hz
+    out["throw_height_mm"] = G * max(gamma * gamma - 1.0, 0.0) / (2 * omega * omega) * 1e3
+    return out
+
+
 def throw_number(normal: np.ndarray, dt: float, frequency_hz: float, tilt_rad: float) -> dict:
     """Gamma = A_n w^2 / (g cos alpha) from the trough's simulated motion normal to its bottom
     (A_n = A sin beta, the fundamental's amplitude by a least-squares harmonic fit)."""

@@ -91,6 +91,11 @@ def _format_load(load: dict) -> list[str]:
         f"  throw number {fmt('throw_number', '', '.3f')}, airborne {fmt('airborne_fraction', '', '.2f')}, "
         f"normal force on the bottom {fmt('normal_force_n', ' N')} (load weight x cos(tilt) {fmt('load_weight_normal_n', ' N')})",
     ]
+    thrown, wall = load.get("throw_height_mm"), load.get("wall_height_mm")
+    if thrown is not None and wall is not None and thrown > wall:
+        lines.append(f"  WARNING: throw number {load['throw_number']:.3g}: a particle leaving the bottom flies about "
+                     f"{thrown:.0f} mm high, above the trough's {wall:.0f} mm walls: the bed leaves the trough over "
+                     "them (lower the amplitude, or raise trough.wall_height_m)")
     if load.get("transport_steady") is False:
         what = "mass flow" if load.get("transport_velocity_steady") else "transport velocity and mass flow"
         lines.append(f"  WARNING: {what} NOT steady: {load.get('transport_unsteady_reason')}")

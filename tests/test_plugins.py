@@ -34,8 +34,8 @@ class ConstantPull(ForceModel):
 def test_user_module_drives_the_feeder(tmp_path):
     # Reference: a constant pull F on the two-mass machine deflects the main springs
     # statically by (F + m1 g sin(beta)) / k (the trough's weight loads them too), with
-    # k = 4 x 255 kN/m, m1 = 15 kg, beta = 20 deg. Tolerance 5 % (the springs' line is off
-    # the centres of mass, so the bodies also tilt a little).
+    # k = 4 x 280 kN/m, m1 = 15 kg, beta = 20 deg. Tolerance 5 % (the two bodies, free in six
+    # directions on their suspension and joint springs, are not the one-axis model: 2.5 % here).
     path = scene_copy(tmp_path)
     text = re.sub(r'<(numeric|text) name="vibro\.magnet\.(?!plugin)[^"]*" data="[^"]*"/>', "", path.read_text())
     text = text.replace('data="electromagnet"', 'data="my_exciters.py:ConstantPull"')
@@ -52,7 +52,7 @@ def test_user_module_drives_the_feeder(tmp_path):
     assert type(magnet).__name__ == "ConstantPull"
     gap = sim.data.actuator_length[magnet.aid]
     sag = 15.0 * 9.81 * np.sin(np.radians(20.0))
-    assert 2.5e-3 - gap == pytest.approx((100.0 + sag) / 1.02e6, rel=0.05)
+    assert 2.5e-3 - gap == pytest.approx((100.0 + sag) / 1.12e6, rel=0.05)
     assert np.all(record["magnet.force_n"] == 100.0)
 
 

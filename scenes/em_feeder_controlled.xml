@@ -6,7 +6,7 @@
   axis at 0.8 mm with a PI loop on the voltage, from an accelerometer at the trough's origin
   (the point whose motion vibro's summary reports). Halfway through the 2 s run a 3 kg load
   (20 % of the 15 kg trough) is put on the trough (plugins/load/added_mass.py); the working mode
-  falls from 52.0 to 49.1 Hz, and the controller follows. Run it longer to see the loaded machine
+  falls from 52.0 to 48.9 Hz, and the controller follows. Run it longer to see the loaded machine
   settle: --set sim.duration_s=3.
 
     vibro run scenes/em_feeder_controlled.xml                          # the controlled machine

@@ -7,10 +7,10 @@
     vibro run scenes/em_feeder_spatial_loaded.xml --set errors.phi0_rad=0.1
 
   Design numbers (a 50 Hz bench feeder built to transport; where each comes from):
-    trough m1 = 15 kg (800 x 200 mm, as em_feeder_50hz.xml), reactive mass m2 = 35 kg; both
+    trough m1 = 15 kg (800 x 200 mm, as mjcf/em_feeder_50hz.xml), reactive mass m2 = 35 kg; both
       centres of mass lie on the line of the magnet's pull and the four main springs' resultant
       passes through the trough's centre of mass, so that without errors the trough translates
-      along the exciter axis (the book's ideal machine; em_feeder_50hz.xml pitches instead);
+      along the exciter axis (the book's ideal machine, as mjcf/em_feeder_50hz.xml is too);
     vibration angle beta = 20 deg (exciter axis to horizontal), trough tilt 0;
     main springs 4 x 285.6 kN/m along the exciter axis: f0 = sqrt(k / mu) / (2 pi) = 52.5 Hz
       with mu = m1 m2 / (m1 + m2) = 10.5 kg (sub-resonant tuning: the load's mass lowers f0

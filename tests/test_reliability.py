@@ -225,7 +225,10 @@ def test_a_long_runs_particle_snapshots_keep_their_last_part(monkeypatch):
 
 def test_a_sweep_that_fails_at_a_point_keeps_the_points_before(tmp_path):
     out = tmp_path / "afc.csv"
-    code, err = cli("sweep", FEEDER, "--param", "magnet.gap_m=-0.0005:0.0025:0.001", "--direction", "down",
+    # a value refused by its declaration stops the sweep before any point (tests/test_study.py); a
+    # point that diverges when it runs (spring1 at 6e9 N/m: omega dt past the integrator's limit)
+    # stops it there, with its own error and exit code, the points before written
+    code, err = cli("sweep", FEEDER, "--param", "mjcf.tendon.spring1.stiffness=280000:9e9:3e9", "--direction", "up",
                     "--chunk", "0.2", "--max-point-time", "0.4", "--out", str(out))
-    assert code == 2 and "gap_m=-0.0005 must be > 0" in err and "stopped after 3 points" in err
-    assert len(out.read_text().splitlines()) == 1 + 3
+    assert code == 3 and "simulation diverged" in err and "stopped after 2 points" in err
+    assert len(out.read_text().splitlines()) == 1 + 2

@@ -14,7 +14,7 @@ from vibro.core.simulation import RECORD_BUDGET_BYTES
 from vibro.errors import SceneError
 from vibro.plugins.load import engine_schema
 from vibro.plugins.load.dem_bed import declared_engine
-from vibro.plugins.load.trough_frame import trough_body_of
+from vibro.plugins.load.trough_frame import initial_pose, trough_body_of
 
 #: Share of the memory available now (psutil.virtual_memory().available) that a run's estimate may
 #: take: the rest is left to the system, other programs and the estimate's scatter.
@@ -99,12 +99,7 @@ def trough_walls(spec: mujoco.MjSpec, bottom) -> tuple[float, float, tuple[float
     """The bottom's length and width [m], and the lowest top above its top face among the trough
     body's colliding boxes, planes (of finite size) and meshes other than the bottom, with that
     geom's name (None without walls), at the scene's initial pose."""
-    model = spec.copy().compile()
-    data = mujoco.MjData(model)
-    if model.nkey:
-        mujoco.mj_resetDataKeyframe(model, data, 0)
-    mujoco.mj_kinematics(model, data)
-    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, bottom.name)
+    model, data, gid = initial_pose(spec, bottom)
     axes = data.geom_xmat[gid].reshape(3, 3)
     top_face = data.geom_xpos[gid] + axes[:, 2] * model.geom_size[gid][2]
     corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)

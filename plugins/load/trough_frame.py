@@ -34,15 +34,21 @@ def trough_body_of(spec: mujoco.MjSpec, geom) -> mujoco.MjsBody:
     raise SceneError(f"no body holds geom {geom.name!r}")
 
 
-def bottom_frame(spec: mujoco.MjSpec, bottom) -> tuple[np.ndarray, np.ndarray, float, float]:
-    """World origin (inlet end of the top face) and axes of the trough frame at the initial pose,
-    and the bottom's length and width, from a compiled copy of the scene."""
+def initial_pose(spec: mujoco.MjSpec, bottom) -> tuple[mujoco.MjModel, mujoco.MjData, int]:
+    """A compiled copy of the scene at its initial pose (its first keyframe, if any), positions
+    computed, and the bottom geom's id."""
     model = spec.copy().compile()
     data = mujoco.MjData(model)
     if model.nkey:
         mujoco.mj_resetDataKeyframe(model, data, 0)
     mujoco.mj_kinematics(model, data)
-    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, bottom.name)
+    return model, data, mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, bottom.name)
+
+
+def bottom_frame(spec: mujoco.MjSpec, bottom) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """World origin (inlet end of the top face) and axes of the trough frame at the initial pose,
+    and the bottom's length and width, from a compiled copy of the scene."""
+    model, data, gid = initial_pose(spec, bottom)
     axes = data.geom_xmat[gid].reshape(3, 3).copy()
     sx, sy, sz = model.geom_size[gid]
     origin = data.geom_xpos[gid] + axes @ np.array([-sx, 0.0, sz])

@@ -8,7 +8,10 @@ deck does). Both codes run at 48 % of the Rayleigh time of the smallest sphere, 
 largest converged step (docs/validation/liggghts.md).
 
 Each N runs in its own process (its peak memory is its own): pour on a lattice, settle 0.2 s
-undriven (not timed), then `seconds` of driven bed in one mj_step(nstep) call, timed. LIGGGHTS
+undriven (not timed), then `seconds` of driven bed (the same window for every N: the bed's first
+hop after settling has about an eighth of its contacts, so a shorter window for the large beds
+would time a lighter step), in mj_step(nstep) calls of a period each, timed; the contacts a
+particle are averaged over the timed window (sampled after every period). LIGGGHTS
 runs the same bed in the same invocation where it is installed (skipped with a message where
 not). For N <= 5000 the two codes run in turn `--repeats` times and the best of each counts:
 this machine's slow spells (up to 1.6 times the time) then hit both. Also written: the median of
@@ -83,11 +86,17 @@ def run_one(count: int, seconds: float, threads: int = 1) -> dict:
     # the trough's frame: inertial field +A w^2 sin(w (t - t0)) d
     bed.frame_acceleration(amplitude=amplitude * omega**2 * direction, omega=omega, phase=-omega * data.time)
     steps = round(seconds / dt)
+    period = max(1, round(1.0 / (FREQUENCY * dt)))
     rebuilds0 = bed.value("rebuilds")
-    start_cpu, start = time.process_time(), time.perf_counter()
-    mujoco.mj_step(model, data, nstep=steps)
-    wall = time.perf_counter() - start
-    cpu = time.process_time() - start_cpu
+    contacts, wall, cpu, done = [], 0.0, 0.0, 0
+    while done < steps:   # a period a call: the contacts sampled between calls, outside the timing
+        chunk = min(period, steps - done)
+        start_cpu, start = time.process_time(), time.perf_counter()
+        mujoco.mj_step(model, data, nstep=chunk)
+        wall += time.perf_counter() - start
+        cpu += time.process_time() - start_cpu
+        done += chunk
+        contacts.append(float(bed.value("contacts")) / count)
     return {
         "n": count, "threads": threads, "timestep_s": dt, "timestep_over_rayleigh": dt / dem.rayleigh_time(RADIUS * (1 - SPREAD), DENSITY,
                                                                                       YOUNGS, POISSON),
@@ -95,7 +104,8 @@ def run_one(count: int, seconds: float, threads: int = 1) -> dict:
         "sim_s_per_wall_s": steps * dt / wall, "particle_steps_per_s": count * steps / wall,
         "us_per_step": wall / steps * 1e6, "settle_wall_s": settle_wall,
         "neighbour_rebuilds_per_step": (bed.value("rebuilds") - rebuilds0) / steps,
-        "contacts_per_particle": float(bed.value("contacts")) / count,
+        "contacts_per_particle": float(np.mean(contacts)),    # over the timed window
+        "contacts_per_particle_at_end": contacts[-1],
         "history_overflows": float(bed.value("overflow")), "largest_overlap_over_radius": float(bed.value("max_overlap")),
         "plugin_state_mb": model.npluginstate * 8 / 1e6,
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
@@ -129,8 +139,7 @@ def mujoco_contacts_before() -> dict:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--counts", type=int, nargs="+", default=[1000, 5000, 20000, 100000])
-    parser.add_argument("--seconds", type=float, default=0.2, help="driven time timed for N <= 5000 [s]")
-    parser.add_argument("--large-seconds", type=float, default=0.04, help="driven time timed for N > 5000 [s]")
+    parser.add_argument("--seconds", type=float, default=0.2, help="driven time timed, the same for every N [s]")
     parser.add_argument("--no-peer", action="store_true")
     parser.add_argument("--repeats", type=int, default=9, help="runs of each code in turn for N <= 5000 (best taken)")
     parser.add_argument("--threads", type=int, default=2, help="also time this many threads at --thread-count")
@@ -176,7 +185,7 @@ def time_counts(args, measure) -> tuple[list[dict], list[dict]]:
     """vibro.dem at each N, and LIGGGHTS beside it for N <= 5000: (rows, peers)."""
     rows, peers = [], []
     for count in args.counts:
-        seconds = args.seconds if count <= 5000 else args.large_seconds
+        seconds = args.seconds
         # the two codes in turn, `repeats` times each: the machine's slow spells hit both, and the
         # best of each is the figure (the run's own speed, less what the machine took from it)
         tries, peer_tries = [], []
@@ -189,7 +198,8 @@ def time_counts(args, measure) -> tuple[list[dict], list[dict]]:
         row = best(tries)
         rows.append(row)
         print(f"vibro.dem n={count}: {row['sim_s_per_wall_s']:.3f} sim s / wall s, {row['particle_steps_per_s']:.3g} "
-              f"particle-steps/s, {row['us_per_step']:.0f} us/step, peak {row['peak_rss_mb']:.0f} MB "
+              f"particle-steps/s, {row['us_per_step']:.0f} us/step, {row['contacts_per_particle']:.2f} contacts a "
+              f"particle, peak {row['peak_rss_mb']:.0f} MB "
               f"(best of {row['tries_sim_s_per_wall_s']})", flush=True)
         if peer_tries:
             peer = best(peer_tries)
@@ -204,7 +214,7 @@ def time_counts(args, measure) -> tuple[list[dict], list[dict]]:
 
 def time_threads(args, measure) -> list[dict]:
     """One thread against ``args.threads`` at ``args.thread_count``, in turn: [one, many]."""
-    seconds = args.seconds if args.thread_count <= 5000 else args.large_seconds
+    seconds = args.seconds
     ones, manys = [], []
     for _ in range(args.repeats):   # in turn, the best of each
         ones.append(measure(args.thread_count, seconds))

@@ -10,6 +10,7 @@ import hashlib
 import mujoco
 import numpy as np
 
+from vibro.core import interruptible
 from vibro.errors import SceneError
 from vibro.plugins.load import contact_law, grain_shapes
 from vibro.plugins.load.bed import FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
@@ -66,7 +67,8 @@ class MujocoBed:
         self._extend_keyframes(spec, world)
         if spec.memory < 0:   # contacts and constraint rows, plus the broadphase's ngeom^2 scratch
             spec.memory = ARENA_BASE + ARENA_PER_PARTICLE * load.n + 4 * (load.n + 64) ** 2
-        return hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}".encode()).hexdigest()
+        xml = interruptible.call(spec.to_xml)   # seconds at thousands of bodies: Ctrl-C answered meanwhile
+        return hashlib.sha1(f"{xml}{mujoco.__version__}/{SETTLE_VERSION}".encode()).hexdigest()
 
     def _add_particles(self, spec, world: np.ndarray, law) -> None:
         p = self.load.p

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import mujoco
 
-from vibro.core import mjcf_values, params, registry
+from vibro.core import interruptible, mjcf_values, params, registry
 from vibro.core.damping import apply_psi
 from vibro.errors import SceneError
 from vibro.core.params import Param
@@ -199,7 +199,7 @@ def from_spec(spec: mujoco.MjSpec, path: str | Path, assignments: list[str] | No
             raise SceneError(f"{path}: {force.name!r}: cannot set up the scene: {exc}") from None
     apply_psi(spec, machine, path)
     try:
-        model = spec.compile()
+        model = interruptible.call(spec.compile)   # seconds for a bed of thousands of bodies: Ctrl-C answered
     except Exception as exc:
         raise SceneError(f"{path}: MuJoCo cannot compile the scene: {exc}") from None
     if sim["timestep_s"] > 0:

@@ -19,6 +19,7 @@ from vibro.ui.headless import prefer_egl
 
 prefer_egl()   # before MuJoCo's import: pictures and videos render headless
 
+from vibro.core import interruptible  # noqa: E402
 from vibro.errors import DivergenceError, VibroError  # noqa: E402
 from vibro.ui.commands import (cmd_calibrate, cmd_frame, cmd_info, cmd_modes, cmd_picture,  # noqa: E402
                                cmd_run, cmd_study, cmd_sweep, cmd_validate)
@@ -42,6 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except KeyboardInterrupt:
         print("vibro: interrupted", file=sys.stderr)
+        interruptible.exit_if_busy(INTERRUPTED)   # a scene's compile still running: not through the shutdown
         return INTERRUPTED
     except MemoryError:
         print("vibro: out of memory; shorten --duration or lower the scene's size", file=sys.stderr)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -86,8 +87,13 @@ def viewer_hash(scene_file: str, steps: int = 400) -> str:
     from vibro.plugins.load import dem
 
     dem.register_engine()
-    model = mujoco.MjModel.from_xml_path(str(ROOT / "scenes" / scene_file))
-    data = mujoco.MjData(model)
+    cores = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(cores)})   # one core: the engine's default (threads 0) takes one thread,
+    try:                                     # as these hashes were taken; on any machine the same
+        model = mujoco.MjModel.from_xml_path(str(ROOT / "scenes" / scene_file))
+        data = mujoco.MjData(model)          # the engine's init (its configure) runs here
+    finally:
+        os.sched_setaffinity(0, cores)
     mujoco.mj_step(model, data, steps)
     return state_hash(model, data)
 

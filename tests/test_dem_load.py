@@ -156,3 +156,21 @@ def test_the_run_starts_with_every_particle_in_the_trough():
     assert not bulk.outside(x).any()
     assert x[:, 0].max() <= bulk.length and x[:, 0].min() >= 0.0
     assert bulk.reentered == 0 and not bulk.offset.any()
+
+
+def test_threads_default_to_the_cores_this_process_may_use_at_most_one_a_500_particles():
+    # the rule of native/cores.c (engine_schema THREAD_PARTICLES), asked through ctypes: the
+    # count asked is kept; 0 takes the CPU affinity's cores, at most one a 500 particles
+    import os
+
+    from vibro.plugins.load import engine_schema
+
+    cores = len(os.sched_getaffinity(0))
+    share = engine_schema.THREAD_PARTICLES
+    assert dem.threads_for(3, 10) == 3
+    assert dem.threads_for(0, 10) == 1
+    assert dem.threads_for(0, 100 * share) == min(cores, 100, engine_schema.MAX_THREADS)
+    scene = load(KINEMATIC, DEM)          # 150 spheres: one thread on any machine
+    assert scene.force("load").bed.threads == 1
+    summary, _ = simulate(scene, 0.05)
+    assert summary["load"]["load_threads"] == 1

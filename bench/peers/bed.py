@@ -24,7 +24,8 @@ RAYLEIGH_FRACTION = 0.48      # LIGGGHTS's largest converged step, as a fraction
 #: the two regimes: throw number Gamma
 CASES = {"hopping": 2.0, "sliding": 0.8}
 #: the native engine on the peer's material (the scene's load otherwise)
-DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3"]
+DEM = ["load.engine=dem", "load.youngs_modulus_pa=1e7", "load.poisson_ratio=0.3",
+       "load.threads=1"]   # one core, as LIGGGHTS runs beside it
 
 
 def bed(count: int, extra: list[str] | None = None) -> list[str]:

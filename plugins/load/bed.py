@@ -42,6 +42,7 @@ class Bed(Protocol):
     mass: np.ndarray            # (n,) [kg]
     first_body: int | None      # the first particle's body id, None where the particles are no bodies
     force_lag_steps: int        # steps by which force_on_trough lags the state it is read with
+    threads: int                # threads of a step (the summary's load_threads)
 
     def configure(self, spec: mujoco.MjSpec, bottom, timestep: float) -> str:
         """Put the bed into the scene (the load's radii, length and width set); the settled

@@ -106,6 +106,13 @@ def built_schema_digest() -> str:
     return fn().decode()
 
 
+def threads_for(requested: int, count: int) -> int:
+    """The threads a step of ``count`` particles takes for config ``threads = requested`` (0: the
+    cores this process may use, at most one a THREAD_PARTICLES particles), as the engine decides
+    it (native/cores.c)."""
+    return int(_library().vibro_dem_threads(int(requested), int(count)))
+
+
 def built_layout(n: int, k: int, nwall: int) -> dict[str, int]:
     """The state's block offsets as the compiled engine lays them out (a cross-check of
     ``engine_schema.state_offsets``): each block's start by name, and ``total``."""

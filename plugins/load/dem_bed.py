@@ -54,10 +54,11 @@ class DemBed:
         self.periodic = p["feed"] == "periodic" and body.name != "world" and is_static(spec, body)
         instance = self._instance(spec, body)
         instance.config = {**instance.config, **self._config(bottom.name, shape)}
+        self.threads = dem.threads_for(int(p["threads"]), load.n)   # as the engine resolves 0
         if self.periodic:
             instance.config = dict(instance.config, periodic=" ".join(
                 repr(float(v)) for v in [*origin, *frame[:, 0], load.length]))
-        return hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/"
+        return hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/{self.threads} threads/"
                             f"{self.poured.tobytes().hex()}{load.radii.tobytes().hex()}".encode()).hexdigest()
 
     def _grain(self) -> tuple[dict, float]:

@@ -132,6 +132,8 @@ CONSTANTS = (
     Constant("RAYLEIGH_SHARE", 0.5, "largest step / Rayleigh time of the smallest sphere (LIGGGHTS converges at "
              "48 % of it on the vibrating bed: docs/validation/liggghts.md)"),
     Constant("MAX_THREADS", 64, "most threads of a step (config threads)"),
+    Constant("THREAD_PARTICLES", 500, "fewest particles a thread takes when config threads is 0 (at N = 1000, 2 "
+             "threads gave 1.3-1.5 times one on the 2-core VM; smaller shares not measured)"),
     Constant("MAX_MEMBERS", 8, "most spheres of a clump (config clump)"),
     Constant("MAX_CONTACTS", 64, "most history slots per particle (config max_contacts)"),
     Constant("HISTORY_BANKS", 2, "banks of contact history: compute reads the current one and writes the other"),
@@ -139,6 +141,7 @@ CONSTANTS = (
 _C = {c.name: c.value for c in CONSTANTS}
 RAYLEIGH_SHARE = _C["RAYLEIGH_SHARE"]
 MAX_THREADS = int(_C["MAX_THREADS"])
+THREAD_PARTICLES = int(_C["THREAD_PARTICLES"])
 MAX_MEMBERS = int(_C["MAX_MEMBERS"])
 HISTORY_BANKS = int(_C["HISTORY_BANKS"])
 
@@ -193,8 +196,9 @@ SETTINGS: tuple[Setting, ...] = (
             choices=("total", "spring")),
     Setting("periodic", "vector", "m", "periodic along one axis: origin (3), axis (3), length > 0, world frame "
             "(absent: not periodic)", size=7),
-    Setting("threads", "int", "-", "OpenMP threads of a step (a run repeats bit for bit for a given count)",
-            param="threads", default=1.0, minimum=1.0, maximum=_C["MAX_THREADS"]),
+    Setting("threads", "int", "-", "OpenMP threads of a step; 0: the cores this process may use, at most one a "
+            "THREAD_PARTICLES particles (a run repeats bit for bit for a given count)",
+            param="threads", default=0.0, minimum=0.0, maximum=_C["MAX_THREADS"]),
     Setting("probe_geom", "text", "-", "box geom whose top face is the trough bottom: the transport probes' frame "
             "(absent: no probes)"),
     Setting("probe", "vector", "-", "the probes: section [m from the inlet], fell-off margin [m], steps without "

@@ -25,6 +25,7 @@ class MujocoBed:
 
     engine = "mujoco"
     force_lag_steps = 1    # the constraint forces read after a step are those of its solve, one step back
+    threads = 1            # MuJoCo's step, one thread
 
     def __init__(self, load):
         self.load = load

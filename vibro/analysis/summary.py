@@ -88,6 +88,7 @@ def summarize_load(scene: Scene, load, rec: Record, frequency_hz: float | None =
         normal = local[:, 2] if local is not None else None
     out = transport.summarize_transport(load, rec, dt, frequency, tilt, normal)
     out["trough_tilt_deg"] = math.degrees(tilt)
+    out["load_threads"] = load.bed.threads
     out.update(transport.throw_height(out.get("throw_number"), frequency, load.wall_height_m))
     if local is not None:
         out.update(transport.local_vibration(local[:, [0, 2]], dt, frequency))

@@ -60,15 +60,11 @@ static int read_switches(Dem* s, const mjModel* m, int instance) {
          setting_choice(m, instance, S_LIMIT_FORCE, &s->limit_force) ? -1 : 0;
 }
 
-// the threads of a step (one where the engine was built without OpenMP)
+// the threads of a step (0: as many as the cores and the bed allow, vibro_dem_threads)
 static int read_threads(Dem* s, const mjModel* m, int instance) {
   int threads;
   if (setting_int(m, instance, S_THREADS, &threads)) return -1;
-#ifdef _OPENMP
-  s->threads = threads;
-#else
-  s->threads = 1;  // compiled without OpenMP
-#endif
+  s->threads = vibro_dem_threads(threads, s->n);
   return 0;
 }
 

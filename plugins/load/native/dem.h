@@ -250,6 +250,9 @@ void pair_pass(const Pass* c, int i0, int i1, double* restrict force, double* re
 void wall_pass(const Pass* c, int i0, int i1, double* restrict force, double* restrict torque,
                double* restrict touching, Tally* tally);
 
+// cores.c: the threads of a step for a requested count (0: the cores and the bed's size)
+DEM_EXPORT int vibro_dem_threads(int requested, int count);
+
 // threads.c: a compute's contacts on the instance's threads
 void run_shares(Dem* s, const Pass* pass, double* contacts, double* count_new, const double* flag,
                 const double* count_old, Tally* tally);

@@ -40,7 +40,7 @@ def client(cluster: str | None = None, workers: int | None = None):
         finally:
             connection.close()
         return
-    with _deaf_to_ctrl_c():
+    with _deaf_to_ctrl_c(), _threads_each(count):
         local = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0")
     connection = Client(local)
     try:
@@ -48,6 +48,22 @@ def client(cluster: str | None = None, workers: int | None = None):
     finally:
         connection.close()
         local.close()
+
+
+@contextmanager
+def _threads_each(workers: int):
+    """Worker processes started in here share the cores: OMP_NUM_THREADS = cores / workers, which
+    the particle engine's default thread count (load.threads = 0) keeps to."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    before = os.environ.get("OMP_NUM_THREADS")
+    os.environ["OMP_NUM_THREADS"] = str(max(1, cores // workers))
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop("OMP_NUM_THREADS", None)
+        else:
+            os.environ["OMP_NUM_THREADS"] = before
 
 
 @contextmanager

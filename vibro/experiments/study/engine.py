@@ -51,19 +51,25 @@ def client(cluster: str | None = None, workers: int | None = None):
 
 
 @contextmanager
-def _threads_each(workers: int):
-    """Worker processes started in here share the cores: OMP_NUM_THREADS = cores / workers, which
-    the particle engine's default thread count (load.threads = 0) keeps to."""
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    before = os.environ.get("OMP_NUM_THREADS")
-    os.environ["OMP_NUM_THREADS"] = str(max(1, cores // workers))
+def _environment(name: str, value: str):
+    """``name`` set to ``value`` in this process's environment (so in the processes it starts),
+    as it was on leaving."""
+    before = os.environ.get(name)
+    os.environ[name] = value
     try:
         yield
     finally:
         if before is None:
-            os.environ.pop("OMP_NUM_THREADS", None)
+            os.environ.pop(name, None)
         else:
-            os.environ["OMP_NUM_THREADS"] = before
+            os.environ[name] = before
+
+
+def _threads_each(workers: int):
+    """Worker processes started in here share the cores: OMP_NUM_THREADS = cores / workers, which
+    the particle engine's default thread count (load.threads = 0) keeps to."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return _environment("OMP_NUM_THREADS", str(max(1, cores // workers)))
 
 
 @contextmanager
@@ -77,15 +83,10 @@ def _deaf_to_ctrl_c():
 
     main = threading.current_thread() is threading.main_thread()
     before = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-    level = os.environ.get("DASK_LOGGING__DISTRIBUTED")
-    os.environ["DASK_LOGGING__DISTRIBUTED"] = "error"
     try:
-        yield
+        with _environment("DASK_LOGGING__DISTRIBUTED", "error"):
+            yield
     finally:
-        if level is None:
-            os.environ.pop("DASK_LOGGING__DISTRIBUTED", None)
-        else:
-            os.environ["DASK_LOGGING__DISTRIBUTED"] = level
         if main:
             signal.signal(signal.SIGINT, before)
 

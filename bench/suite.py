@@ -44,6 +44,8 @@ RECORDS = {
                                   "the split was checked against)",
     "validate_split_comparison.json": "vibro validate --json after that split, row by row against "
                                       "validate_before_split.json",
+    "dem_speed_million.json": "one dem_speed try at a million particles (python -m bench run dem_speed --one "
+                              "1000000 --seconds 0.02: its JSON line), written with the machine block by hand",
 }
 #: the keys of the block that write_results puts before a case's figures
 BLOCK = ("command", "machine", "versions")

@@ -58,8 +58,8 @@ def cmd_run(args) -> int:
     payload = _checkpoint_payload(args)
     scene = load(args.scene, args.assignments)
     duration = _duration(args, scene, payload)
-    record, axis, history = _simulate(args, scene, payload, duration, size)
-    summary, problem = _summary(args, scene, record, axis, history)
+    record, axis, history, changes = _simulate(args, scene, payload, duration, size)
+    summary, problem = _summary(args, scene, record, axis, history, changes)
     return _report(args, scene, record, axis, summary, problem)
 
 
@@ -126,9 +126,9 @@ def _simulate(args, scene: Scene, payload: dict | None, duration: float, size):
     made = checkpoint.made_of(sim) if payload or args.checkpoint else None
     dt = float(scene.model.opt.timestep)
     axis = exciter_axis(scene, sim.model, sim.data)   # at rest, as the uninterrupted run takes it
-    history, remaining = None, duration
+    history, remaining, changes = None, duration, []
     if payload:
-        _compare(args, payload, made, sim)
+        changes = _compare(args, payload, made, sim)
         checkpoint.restore(sim, payload, args.resume, retune=args.resume_with_changes)
         history = payload["record"]
         remaining = duration - history.total_steps * dt
@@ -156,19 +156,18 @@ def _simulate(args, scene: Scene, payload: dict | None, duration: float, size):
     if recorder is not None:
         print(f"vibro: {args.video}: {recorder.written} frames at {args.video_fps:g} fps, "
               f"{recorder.speed:.4g} simulated s per video s", file=sys.stderr)
-    return record, axis, history
+    return record, axis, history, changes
 
 
-def _compare(args, payload: dict, made: dict, sim) -> None:
+def _compare(args, payload: dict, made: dict, sim) -> list[tuple]:
     """Refuse a resume whose scene values differ from the checkpoint's, listing them; with
-    --resume-with-changes, print them and keep them for the summary."""
+    --resume-with-changes, print them and return them (name, checkpoint's, now) for the summary."""
     from vibro.core import checkpoint
 
     checkpoint.check_fit(sim, payload, args.resume)
     rows = checkpoint.differences(payload["made_of"], made, sim.model)
-    args.resume_changes = rows
     if not rows:
-        return
+        return rows
     listed = "\n".join(f"  {name}: {old} in the checkpoint, {new} now" if old or new else f"  {name}"
                        for name, old, new in rows[:RESUME_LINES])
     if len(rows) > RESUME_LINES:
@@ -179,9 +178,10 @@ def _compare(args, payload: dict, made: dict, sim) -> None:
                          "give --resume-with-changes to continue with the values now, or restore the scene")
     print(f"vibro: --resume {args.resume}: continuing with the values now (--resume-with-changes); the part "
           f"before the checkpoint ran with the checkpoint's:\n{listed}", file=sys.stderr)
+    return rows
 
 
-def _summary(args, scene: Scene, record, axis, history) -> tuple[dict, str | None]:
+def _summary(args, scene: Scene, record, axis, history, changes: list[tuple]) -> tuple[dict, str | None]:
     """The run's summary (--measure figures and versions included) and what is physically
     nonsense about it (None if nothing)."""
     from vibro.analysis import sanity
@@ -192,9 +192,9 @@ def _summary(args, scene: Scene, record, axis, history) -> tuple[dict, str | Non
     summary["interrupted"] = record.meta.get("interrupted", False)
     if history is not None:
         summary["resumed_from_s"] = history.total_steps * float(scene.model.opt.timestep)
-        if getattr(args, "resume_changes", None):
+        if changes:
             summary["resumed_with_changes"] = [{"name": name, "checkpoint": old, "now": new}
-                                               for name, old, new in args.resume_changes]
+                                               for name, old, new in changes]
     problem = sanity.nonsense(scene, summary)
     if problem:
         summary["diverged"] = problem

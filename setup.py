@@ -26,8 +26,8 @@ vibro: the native particle engine (plugins/load/native/) could not be compiled:
 
 It needs a C compiler (gcc or clang) and the headers of the `mujoco` package. On Debian or
 Ubuntu: `apt-get install build-essential`; on macOS: `xcode-select --install`. Then run the
-install again. To install without it (the bulk load then runs on MuJoCo's contacts only,
-load.engine=mujoco), set VIBRO_NO_NATIVE=1.
+install again. To install without it (the machines then run, a bulk load does not: its
+pour is the engine's), set VIBRO_NO_NATIVE=1.
 """
 
 

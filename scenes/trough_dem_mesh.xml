@@ -29,7 +29,7 @@
         <config key="friction" value="0.5"/>
         <config key="wall_restitution" value="0.5"/>
         <config key="wall_friction" value="0.5"/>
-        <config key="fill" value="0.002 -0.023 0.002 0.1 0.023 0.04"/>
+        <config key="fill" value="0 -0.025 0 0.1 0.025 0.05"/>
       </instance>
     </plugin>
   </extension>
@@ -42,10 +42,10 @@
     <numeric name="vibro.drive.angle_deg" data="30"/>
     <numeric name="vibro.drive.tilt_deg" data="0"/>
 
-    <!-- the bed (count, radii, materials) is the engine instance's config above, read by vibro
-         and by MuJoCo's own tools alike; here what only vibro does with it: pour, feed, measure -->
+    <!-- the bed (count, radii, materials, and the pour's region: the fill box, the first 100 mm of
+         the bottom) is the engine instance's config above, read by vibro and by MuJoCo's own tools
+         alike; here what only vibro does with it: settle, feed, measure -->
     <text name="vibro.load.plugin" data="bulk_load"/>
-    <numeric name="vibro.load.fill_length_m" data="0.1"/>
     <text name="vibro.load.engine" data="dem"/>
     <text name="vibro.load.feed" data="recirculate"/>
 

@@ -40,14 +40,11 @@ def test_mujocos_viewer_and_vibro_run_the_same_bed(path):
     assert {"count", "radius", "radius_spread", "density", "friction", "restitution"} <= set(compared)
     for key in compared:
         assert _value(ours[key]) == _value(viewer[key]), key
-    # the radii the viewer's engine draws and vibro's pour lie in the same declared band
+    # the radii: one pour (native/pour.c) draws them for the viewer's engine and for vibro
     model = mujoco.MjModel.from_xml_path(str(path))
     plain = dem.engine(model, mujoco.MjData(model))
-    r, spread = float(viewer["radius"]), float(viewer["radius_spread"])
-    bed = scene.force("load")
-    for radii in (plain.radius, bed.radii):
-        assert len(radii) == int(viewer["count"])
-        assert r * (1 - spread) <= radii.min() and radii.max() <= r * (1 + spread)
+    assert len(plain.radius) == int(viewer["count"])
+    assert np.array_equal(plain.radius, scene.force("load").radii)
 
 
 def _value(text: str):

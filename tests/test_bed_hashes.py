@@ -5,6 +5,12 @@ native engine's plugin state included) after the settling and after the run.
 The hashes were taken before the bulk load and the native engine were split into modules
 (issue "One path for the bulk material"); a change that moves code must leave them as they are.
 A change that means to alter the physics updates them in the same commit and says why.
+
+Changed since, and why: when the engine's own start became vibro's pour (native/pour.c), the
+states of ``inertial_conveyor_loaded`` and ``trough_dem_clump`` changed in history slots no
+contact uses (the engine's old lattice overlapped there, and its contacts' histories stayed in
+the state beyond each particle's count); their records and summaries, the third hash, did not.
+The plain-MuJoCo hashes of trough_dem.xml and trough_dem_mesh.xml changed with that start.
 Regenerate with ``python tests/test_bed_hashes.py``.
 """
 
@@ -48,10 +54,10 @@ CASES = {
 
 EXPECTED = {
     "em_feeder_50hz_loaded": ("d95b673c18e5f0d9", "30557bc64e6980e2", "5ca411d87b7ca65f"),
-    "inertial_conveyor_loaded": ("0a6522d0392e3800", "0ad22f80d2315c18", "11e7b6de471c31a1"),
+    "inertial_conveyor_loaded": ("2077c52e757f34ac", "1ce1c2a60e89cdc1", "11e7b6de471c31a1"),
     "trough_dem": ("85c855b3bd081925", "ea8c3fce6a6cae51", "b2b4ae965879acb3"),
     "trough_dem_batch": ("04281ab552bc3c12", "957cb9e7646039cc", "fdc373150354a0f4"),
-    "trough_dem_clump": ("307abb09c8afffd4", "b2632304d04a77e2", "59af1bb20f1fa2de"),
+    "trough_dem_clump": ("b4109f89e2eb7d66", "ab9922f858711455", "59af1bb20f1fa2de"),
     "trough_dem_inflow": ("96053dc5aa7bb586", "f0a8b87b9484a0bb", "c57067225e659c49"),
     "trough_dem_mesh": ("7b0bf8b547f76736", "db2ef7a90915bb80", "714ac3e7108fd264"),
     "trough_dem_periodic": ("04281ab552bc3c12", "3a927601cc445ed8", "0553f24cf9f92635"),
@@ -101,8 +107,8 @@ def viewer_hash(scene_file: str, steps: int = 400) -> str:
 VIEWER_EXPECTED = {
     "em_feeder_50hz_loaded.xml": "3d727d5bd9d5232d",
     "inertial_conveyor_loaded.xml": "47cf40fc18323974",
-    "trough_dem.xml": "cbcb1a2914b72f6f",
-    "trough_dem_mesh.xml": "e5f00939ffa78ac7",
+    "trough_dem.xml": "1d9f8a382061bb92",
+    "trough_dem_mesh.xml": "281ed3dc13bc0851",
 }
 
 

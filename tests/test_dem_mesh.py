@@ -117,7 +117,7 @@ def test_a_bed_rests_with_its_weight_on_an_open_mesh_trough():
     length, width = 0.04, 0.03
     model = model_with(150, trough_mesh("trough", length, width, 0.03), '<geom type="mesh" mesh="trough"/>',
                        {"restitution": 0.3, "friction": 0.5, "rolling_friction": 0.05, "wall_rolling_friction": 0.05,
-                        "fill": f"{-0.45 * length} {-0.45 * width} 0.003 {0.45 * length} {0.45 * width} 0.025"},
+                        "fill": f"{-0.45 * length} {-0.45 * width} 0.003 {0.45 * length} {0.45 * width} 0.03"},
                        timestep=5e-5)
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)

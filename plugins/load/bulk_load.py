@@ -56,18 +56,17 @@ from vibro.core.force_model import ForceModel
 from vibro.core import params
 from vibro.core.params import Param
 from vibro.errors import SceneError
-from vibro.plugins.load import bed_limits, grain_shapes
+from vibro.plugins.load import bed_limits, dem, grain_shapes
 from vibro.plugins.load.bed import FELL_OFF, Bed
 from vibro.plugins.load.dem_bed import DemBed, declared_engine
 from vibro.plugins.load.engine_schema import SETTINGS
 from vibro.plugins.load.mujoco_bed import MujocoBed
-from vibro.plugins.load.trough_frame import moving_wall_geoms, trough_body_of
+from vibro.plugins.load.trough_frame import bottom_in_body, moving_wall_geoms, trough_body_of
 
 SHAPES = ("sphere", "box", "clump", "grain")
 BEDS = {"dem": DemBed, "mujoco": MujocoBed}   # load.engine -> its bed
 ENGINES = ("auto", *BEDS)
 FEEDS = ("recirculate", "periodic", "batch")
-LATTICE_FILL = 0.6        # share of the pour lattice's sites that hold a particle
 PARK_DISTANCE = 100.0     # [m] where batch-mode particles go when they leave
 SNAPSHOT_BUDGET_BYTES = 256e6   # the 200 Hz snapshots a run keeps, its last ones (1000 particles: 40 s)
 
@@ -150,7 +149,7 @@ class BulkLoad(ForceModel):
         if bottom is None or bottom.type != mujoco.mjtGeom.mjGEOM_BOX:
             raise SceneError(f"{self.source}: {self.name!r}: bottom={p['bottom']!r} must name a box geom "
                              "(the trough bottom)")
-        self._take_declared_bed(spec, trough_body_of(spec, bottom))
+        self._take_declared_bed(spec, bottom)
         self.n_fill = int(p["count"])
         self.n = self.n_fill + int(p["inflow_count"])
         timestep = float(spec.option.timestep)   # sim.timestep_s is written there before configure
@@ -165,73 +164,94 @@ class BulkLoad(ForceModel):
         self.bed: Bed = BEDS[self.engine](self)
         self.cache_key = self.bed.configure(spec, bottom, timestep)
 
-    def _take_declared_bed(self, spec: mujoco.MjSpec, body) -> None:
+    def _take_declared_bed(self, spec: mujoco.MjSpec, bottom) -> None:
         """A scene that declares the engine on the trough (``<plugin instance=...>``, as MuJoCo's own
         tools read it) declares its bed there: each of the instance's config keys that is a bulk-load
         parameter (``engine_schema.SETTINGS``' ``param``) gives that parameter, unless the command
         line set it. The same setting also under ``vibro.<load>.<param>`` with another value is refused."""
-        instance = declared_engine(spec, body)
+        instance = declared_engine(spec, trough_body_of(spec, bottom))
         if instance is None:
             return
-        table = {param.name: param for param in self.PARAMS}
         file_values = params.scene_entries(spec)
         for setting in SETTINGS:
-            if setting.param is None or setting.key not in instance.config or setting.param in self.assigned:
-                continue
-            where = f'{self.source}: <config key="{setting.key}"> of engine instance {instance.name!r}'
-            value = table[setting.param].check(instance.config[setting.key], where)
-            name = params.custom_name(self.name, setting.param)
-            if name in file_values and file_values[name][1] != value:
-                raise SceneError(
-                    f'{self.source}: the bed\'s {setting.key} is declared twice with two values: <config key='
-                    f'"{setting.key}" value="{instance.config[setting.key]}"> of engine instance {instance.name!r} '
-                    f'and {name}={file_values[name][1]!r}: keep one (the engine\'s config is what MuJoCo\'s own '
-                    "tools read)")
-            self.p[setting.param] = value
+            if setting.param is not None and setting.key in instance.config:
+                self._take_declared(instance, setting.key, setting.param, instance.config[setting.key], file_values)
+        if "fill" in instance.config:
+            for param, value in self._declared_fill(instance, bottom).items():
+                self._take_declared(instance, "fill", param, value, file_values)
+            # the bed's own box (DemBed) replaces it: the count set here may need more height
+            instance.config = {key: value for key, value in instance.config.items() if key != "fill"}
+
+    def _take_declared(self, instance, key: str, param: str, text, file_values: dict) -> None:
+        """One parameter from the engine's ``<config key=...>``, unless the command line set it;
+        refused when the scene also gives it under ``vibro.<load>.<param>`` with another value."""
+        if param in self.assigned:
+            return
+        where = f'{self.source}: <config key="{key}" value="{instance.config[key]}"> of engine instance {instance.name!r}'
+        value = {p.name: p for p in self.PARAMS}[param].check(text, where)
+        name = params.custom_name(self.name, param)
+        if name in file_values and file_values[name][1] != value:
+            raise SceneError(
+                f'{self.source}: the bed\'s {param} is declared twice with two values: <config key='
+                f'"{key}" value="{instance.config[key]}"> of engine instance {instance.name!r} '
+                f'and {name}={file_values[name][1]!r}: keep one (the engine\'s config is what MuJoCo\'s own '
+                "tools read)")
+        self.p[param] = value
+
+    def _declared_fill(self, instance, bottom) -> dict[str, float]:
+        """The pour's region from the engine's fill box (body frame): x0..x1 gives fill_start_m and
+        fill_length_m. vibro pours across the bottom's whole width from its top face (the box's
+        y0..y1 and z0..z1 are for MuJoCo's own tools; the shipped scenes give the bottom's)."""
+        text = instance.config["fill"]
+        where = f'{self.source}: <config key="fill" value="{text}"> of engine instance {instance.name!r}'
+        try:
+            x0, _, _, x1, _, _ = (float(v) for v in text.split())
+        except ValueError:
+            raise SceneError(f"{where}: six numbers x0 y0 z0 x1 y1 z1 expected") from None
+        origin, aligned = bottom_in_body(bottom)
+        if not aligned:
+            raise SceneError(f"{where}: the bottom {bottom.name!r} is turned in its body, so a box in the body's frame "
+                             "is no region of it: give the region as vibro.load.fill_start_m / fill_length_m")
+        return {"fill_start_m": x0 - origin[0], "fill_length_m": x1 - x0}
 
     def draw_radii(self) -> np.ndarray:
-        """Every particle's equal-volume radius, drawn uniform within the spread from ``seed``."""
-        rng = np.random.default_rng(int(self.p["seed"]))
-        spread = self.p["radius_spread"]
-        return self.p["radius_m"] * (1.0 + rng.uniform(-spread, spread, self.n))
+        """Every particle's equal-volume radius, uniform within the spread from ``seed`` (the
+        engine's pour, native/pour.c: the bed MuJoCo's own tools open too)."""
+        dem.require_engine(f"{self.source}: {self.name!r}", " (its pour, native/pour.c, pours the bed on either engine)")
+        return dem.pour_radii(self.n, self.p["seed"], self.p["radius_m"], self.p["radius_spread"])
 
-    def _bounding_radius(self) -> np.ndarray:
-        """Radius of the sphere around each particle (for the pour lattice)."""
+    def bounding_radius(self, radii: np.ndarray | None = None) -> np.ndarray:
+        """Radius of the sphere around each particle of equal-volume ``radii`` (default: the bed's;
+        for the pour lattice)."""
+        radii = self.radii if radii is None else radii
         shape, aspect = self.p["shape"], self.p["aspect"]
         if shape == "box":
-            return self.radii * grain_shapes.BOX_HALF * math.sqrt(3.0)
+            return radii * grain_shapes.BOX_HALF * math.sqrt(3.0)
         if shape in ("clump", "grain"):
-            return self.radii * grain_shapes.elongation(aspect)
-        return self.radii
+            return radii * grain_shapes.elongation(aspect)
+        return radii
 
     def pour(self) -> np.ndarray:
-        """Centres in trough axes: a jittered lattice, ``LATTICE_FILL`` of its sites taken at random
-        (the one pour of both beds)."""
+        """Centres in trough axes over the region ``fill_start_m``..+``fill_length_m``: the
+        engine's pour (native/pour.c), a jittered lattice of which a share of the sites is taken
+        at random, the one pour of both beds and of MuJoCo's own tools."""
         p = self.p
         length, width = self.length, self.width
-        rng = np.random.default_rng(int(p["seed"]) + 7919)
-        bound = float(self._bounding_radius().max())
-        pitch = 2.2 * bound
+        bound = float(self.bounding_radius().max())
         start = p["fill_start_m"]
         span = (p["fill_length_m"] or length - start)
-        if start + span > length + 1e-12 or span < pitch or width < pitch:
+        centres = None if start + span > length + 1e-12 else dem.pour_centres(self.n_fill, p["seed"], bound, start,
+                                                                                span, width)
+        if centres is None:
             raise SceneError(f"{self.source}: {self.name!r}: fill region {start:g}..{start + span:g} m does not "
                              f"fit the bottom ({length:g} x {width:g} m) for particles of {2 * bound:g} m")
-        nx, ny = int(span // pitch), int(width // pitch)
-        sites_needed = math.ceil(self.n_fill / LATTICE_FILL)
-        nz = math.ceil(sites_needed / (nx * ny))
-        ix, iy, iz = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
-        sites = np.column_stack([start + (ix.ravel() + 0.5) * pitch + (span - nx * pitch) / 2,
-                                 -width / 2 + (iy.ravel() + 0.5) * pitch + (width - ny * pitch) / 2,
-                                 bound * 1.05 + iz.ravel() * pitch])
-        chosen = sites[np.sort(rng.choice(len(sites), self.n_fill, replace=False))]
-        chosen += rng.uniform(-0.05, 0.05, chosen.shape) * bound  # gaps stay >= 0.02 r
-        return chosen
+        self.fill_region = (start, span)
+        return centres
 
     def parking(self, first: int, end: int) -> np.ndarray:
         """Places far from the trough, apart, for the inflow's particles first..end-1 (out of the
         engine until they enter)."""
-        spacing = 3 * float(self._bounding_radius().max())
+        spacing = 3 * float(self.bounding_radius().max())
         return np.array([[PARK_DISTANCE + spacing * i, PARK_DISTANCE, PARK_DISTANCE]
                          for i in range(first, end)]).reshape(end - first, 3)
 

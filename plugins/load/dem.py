@@ -63,18 +63,19 @@ def register_engine() -> bool:
     return True
 
 
-def require_engine(where: str) -> None:
-    """Make sure the engine is registered and matches the running MuJoCo; a clear error if not."""
+def require_engine(where: str, instead: str = ", or use load.engine=mujoco") -> None:
+    """Make sure the engine is registered and matches the running MuJoCo; a clear error if not
+    (``instead``: what the user may do without it)."""
     from vibro.errors import SceneError
 
     rebuild = "rebuild it with `python -m pip install -e . --no-deps --force-reinstall`"
     if not register_engine():
         if _load_error:
             raise SceneError(f"{where}: the native particle engine ({library_path()}) does not load with this "
-                             f"MuJoCo ({_load_error}): {rebuild}, or use load.engine=mujoco")
+                             f"MuJoCo ({_load_error}): {rebuild}{instead}")
         raise SceneError(
             f"{where}: the native particle engine ({PLUGIN}) is not built: reinstall with a C compiler "
-            "(`python -m pip install -e .`; it was skipped if VIBRO_NO_NATIVE was set), or use load.engine=mujoco")
+            f"(`python -m pip install -e .`; it was skipped if VIBRO_NO_NATIVE was set){instead}")
     import mujoco
 
     digest = built_schema_digest()
@@ -87,11 +88,22 @@ def require_engine(where: str) -> None:
                          f"{mujoco.mj_version()} is running: {rebuild}")
 
 
+_DOUBLES = ctypes.POINTER(ctypes.c_double)
+
+
 @functools.lru_cache(maxsize=1)
 def _library() -> ctypes.CDLL:
+    import mujoco   # noqa: F401  (the engine links the libmujoco that importing mujoco loads)
+
     lib = ctypes.CDLL(str(library_path()))
     lib.vibro_dem_layout.argtypes = (ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.POINTER(ctypes.c_int))
     lib.vibro_dem_layout.restype = ctypes.c_int
+    lib.vibro_dem_radii.argtypes = (ctypes.c_int, ctypes.c_double, ctypes.c_double, ctypes.c_double, _DOUBLES)
+    lib.vibro_dem_radii.restype = None
+    lib.vibro_dem_pour.argtypes = (ctypes.c_int, *[ctypes.c_double] * 5, _DOUBLES)
+    lib.vibro_dem_pour.restype = ctypes.c_int
+    lib.vibro_dem_pour_height.argtypes = (ctypes.c_int, *[ctypes.c_double] * 3)
+    lib.vibro_dem_pour_height.restype = ctypes.c_double
     return lib
 
 
@@ -111,6 +123,30 @@ def threads_for(requested: int, count: int) -> int:
     cores this process may use, at most one a THREAD_PARTICLES particles), as the engine decides
     it (native/cores.c)."""
     return int(_library().vibro_dem_threads(int(requested), int(count)))
+
+
+def pour_radii(n: int, seed: float, radius: float, spread: float) -> np.ndarray:
+    """The pour's radii (native/pour.c): ``radius (1 + u)``, u uniform in +-spread, drawn as
+    ``numpy.random.default_rng(int(seed)).uniform(-spread, spread, n)`` draws it."""
+    out = np.empty(n)
+    _library().vibro_dem_radii(int(n), float(seed), float(radius), float(spread), out.ctypes.data_as(_DOUBLES))
+    return out
+
+
+def pour_centres(n: int, seed: float, bound: float, start: float, span: float, width: float) -> np.ndarray | None:
+    """The pour's centres (native/pour.c) for ``n`` particles of largest bounding radius ``bound``
+    over ``start..start + span`` along and ``width`` across (centred), layers from height 0 up;
+    None when the region does not hold one lattice site."""
+    out = np.empty((n, 3))
+    done = _library().vibro_dem_pour(int(n), float(seed), float(bound), float(start), float(span), float(width),
+                                     out.ctypes.data_as(_DOUBLES))
+    return out if done == 0 else None
+
+
+def pour_height(n: int, bound: float, span: float, width: float) -> float:
+    """Height of the pour's lattice (its top particle's top) for ``n`` particles of bounding
+    radius ``bound`` over span x width; -1 when the region does not hold one site."""
+    return float(_library().vibro_dem_pour_height(int(n), float(bound), float(span), float(width)))
 
 
 def built_layout(n: int, k: int, nwall: int) -> dict[str, int]:

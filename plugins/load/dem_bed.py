@@ -14,7 +14,7 @@ from vibro.errors import SceneError
 from vibro.plugins.load import dem, grain_shapes
 from vibro.plugins.load.engine_schema import SETTINGS
 from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
-from vibro.plugins.load.trough_frame import bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
+from vibro.plugins.load.trough_frame import bottom_in_body, bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
 
 PROBES = ("probe_velocity", "probe_outside", "probe_passed", "probe_flight", "probe_wraps")
 
@@ -53,13 +53,26 @@ class DemBed:
         # along the trough (contacts across the seam, as LIGGGHTS's), no re-feeding in Python
         self.periodic = p["feed"] == "periodic" and body.name != "world" and is_static(spec, body)
         instance = self._instance(spec, body)
-        instance.config = {**instance.config, **self._config(bottom.name, shape)}
+        instance.config = {**instance.config, **self._config(bottom.name, shape), "fill": self._fill_box(bottom)}
         self.threads = dem.threads_for(int(p["threads"]), load.n)   # as the engine resolves 0
         if self.periodic:
             instance.config = dict(instance.config, periodic=" ".join(
                 repr(float(v)) for v in [*origin, *frame[:, 0], load.length]))
         return hashlib.sha1(f"{spec.to_xml()}{mujoco.__version__}/{SETTLE_VERSION}/{self.threads} threads/"
                             f"{self.poured.tobytes().hex()}{load.radii.tobytes().hex()}".encode()).hexdigest()
+
+    def _fill_box(self, bottom) -> str:
+        """The pour's region as the engine's fill box in the body's frame, where MuJoCo's own tools
+        pour the bed: along the region, across the bottom, from its top face to the top of the
+        lattice of particles as large as the spread allows."""
+        load, p = self.load, self.load.p
+        origin, _ = bottom_in_body(bottom)
+        start, span = load.fill_region
+        largest = float(load.bounding_radius(np.array([p["radius_m"] * (1.0 + p["radius_spread"])]))[0])
+        height = dem.pour_height(load.n, largest, span, load.width) + largest
+        low = origin + [start, -load.width / 2, 0.0]
+        high = origin + [start + span, load.width / 2, height]
+        return " ".join(repr(float(v)) for v in [*low, *high])
 
     def _grain(self) -> tuple[dict, float]:
         """The engine's shape config (empty for spheres) and its smallest sphere per unit radius."""

@@ -137,6 +137,11 @@ CONSTANTS = (
     Constant("MAX_MEMBERS", 8, "most spheres of a clump (config clump)"),
     Constant("MAX_CONTACTS", 64, "most history slots per particle (config max_contacts)"),
     Constant("HISTORY_BANKS", 2, "banks of contact history: compute reads the current one and writes the other"),
+    Constant("POUR_PITCH", 2.2, "the pour's lattice pitch / the largest bounding radius (native/pour.c)"),
+    Constant("POUR_LIFT", 1.05, "the pour's first layer of centres above the bottom / that radius"),
+    Constant("POUR_JITTER", 0.05, "largest move of a poured centre along an axis / that radius (gaps >= 0.02 of it)"),
+    Constant("POUR_SITES_FILLED", 0.6, "share of the pour's lattice sites that hold a particle, taken at random"),
+    Constant("POUR_SEED_OFFSET", 7919, "the pour draws its radii from seed, its sites and jitter from seed + this"),
 )
 _C = {c.name: c.value for c in CONSTANTS}
 RAYLEIGH_SHARE = _C["RAYLEIGH_SHARE"]
@@ -186,9 +191,13 @@ SETTINGS: tuple[Setting, ...] = (
     Setting("max_contacts", "int", "-", "contact history slots per particle (a contact without a free slot "
             "starts with no spring; header overflow counts them)", default=16.0, minimum=1.0,
             maximum=_C["MAX_CONTACTS"]),
-    Setting("fill", "vector", "m", "box of the starting lattice, x0 y0 z0 x1 y1 z1 (body frame at qpos0)",
+    Setting("fill", "vector", "m", "box the starting bed is poured into, x0 y0 z0 x1 y1 z1 (body frame at qpos0): the "
+            "pour's lattice along x0..x1, centred across y0..y1, its layers from z0 up, no higher than z1 (a box "
+            "given that does not hold the count is refused; the default takes any count); vibro's bulk load reads "
+            "x0..x1 as its region (it pours across the bottom's width from its top face)",
             default=(-0.05, -0.02, 0.0, 0.05, 0.02, 0.05), size=6),
-    Setting("seed", "double", "-", "seed of the starting bed's radii", param="seed", default=1.0, minimum=0.0,
+    Setting("seed", "double", "-", "seed of the pour: numpy.random.default_rng(seed) draws the radii, "
+            f"default_rng(seed + {int(_C['POUR_SEED_OFFSET'])}) the lattice sites and the jitter (native/pour.c)", param="seed", default=1.0, minimum=0.0,
             maximum=1e9),
     Setting("color", "vector", "-", "rgba of the particles in the viewer", default=(0.85, 0.7, 0.4, 1.0), size=4),
     Setting("tangential_cap", "choice", "-", "the Coulomb limit caps the whole tangential force (total) or its "

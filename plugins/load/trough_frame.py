@@ -55,5 +55,18 @@ def bottom_frame(spec: mujoco.MjSpec, bottom) -> tuple[np.ndarray, np.ndarray, f
     return origin, axes, 2.0 * float(sx), 2.0 * float(sy)
 
 
+def bottom_in_body(bottom) -> tuple[np.ndarray, bool]:
+    """The trough frame's origin (inlet end of the bottom's top face) in the frame of the body
+    that holds the bottom, and whether the bottom's axes are that body's (the scene's values)."""
+    quat = np.asarray(bottom.quat, dtype=float)
+    sx, _, sz = (float(v) for v in bottom.size[:3])
+    pos = np.asarray(bottom.pos, dtype=float)
+    if np.array_equal(quat / np.linalg.norm(quat), [1.0, 0.0, 0.0, 0.0]):
+        return pos + np.array([-sx, 0.0, sz]), True
+    axes = np.empty(9)
+    mujoco.mju_quat2Mat(axes, quat / np.linalg.norm(quat))
+    return pos + axes.reshape(3, 3) @ np.array([-sx, 0.0, sz]), False
+
+
 def cache_dir() -> Path:
     return Path(os.environ.get("VIBRO_CACHE", Path.home() / ".cache" / "vibro"))

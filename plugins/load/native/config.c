@@ -53,7 +53,8 @@ static int read_materials(Dem* s, const mjModel* m, int instance) {
 // the starting lattice's box, the viewer's colour, the law's and the motion's switches
 static int read_switches(Dem* s, const mjModel* m, int instance) {
   double color[4];
-  if (setting_vector(m, instance, S_FILL, s->fill) < 0 || setting_vector(m, instance, S_COLOR, color) < 0) return -1;
+  s->fill_given = setting_vector(m, instance, S_FILL, s->fill);
+  if (s->fill_given < 0 || setting_vector(m, instance, S_COLOR, color) < 0) return -1;
   for (int i = 0; i < 4; i++) s->color[i] = (float)color[i];
   return setting_choice(m, instance, S_TANGENTIAL_CAP, &s->cap_spring_only) ||
          setting_choice(m, instance, S_ROTATION, &s->rotation_locked) ||
@@ -86,6 +87,28 @@ static int check_timestep(const Dem* s, const mjModel* m) {
   return 0;
 }
 
+// the fill box holds the pour (pour.c) of the count: its lattice along x0..x1 and across y0..y1,
+// its layers from z0 no higher than z1 (-1 with a warning naming the box and what it lacks). The
+// default box takes any count, its layers as high as they go (a scene that writes its own bed).
+static int check_fill(const Dem* s, const mjModel* m, int instance) {
+  const double* f = s->fill;
+  double bound = pour_bound(s, s->radius * (1 + s->spread));
+  double height = vibro_dem_pour_height(s->n, bound, f[3] - f[0], f[4] - f[1]);
+  if (height < 0) {
+    setting_warning(m, instance, "fill box %g %g %g %g %g %g: %g x %g m does not hold one site of the pour's "
+                    "lattice for particles of bounding radius %g m", f[0], f[1], f[2], f[3], f[4], f[5],
+                    f[3] - f[0], f[4] - f[1], bound);
+    return -1;
+  }
+  if (s->fill_given && f[2] + height > f[5] + 1e-12) {
+    setting_warning(m, instance, "fill box %g %g %g %g %g %g: the pour of count=%d particles rises to z = %g m, above "
+                    "its top %g m: raise z1 or widen the box", f[0], f[1], f[2], f[3], f[4], f[5], s->n,
+                    f[2] + height, f[5]);
+    return -1;
+  }
+  return 0;
+}
+
 Dem* configure(const mjModel* m, int instance) {
   Dem* s = calloc(1, sizeof(Dem));
   if (!s) return NULL;
@@ -96,7 +119,7 @@ Dem* configure(const mjModel* m, int instance) {
     return NULL;
   }
   derive_law(s);
-  if (check_timestep(s, m) || prepare_meshes(s, m)) {
+  if (check_timestep(s, m) || check_fill(s, m, instance) || prepare_meshes(s, m)) {
     release(s);
     return NULL;
   }

@@ -88,6 +88,7 @@ typedef struct {
   int isotropic;
   Material particle, wall_mat;
   double fill[6];
+  int fill_given;                         // the config gave the fill box (else the default: no top)
   double seed;
   int periodic;                           // periodic along axis pbasis[0:3] through porigin, length plen
   double porigin[3], pbasis[9], plen;     // pbasis: three orthonormal axes (rows), the first the period's
@@ -219,7 +220,26 @@ int attached_body(const mjModel* m, int instance);
 int count_walls(const mjModel* m, int body, int* out);
 
 // bed.c: the starting bed
+double pour_bound(const Dem* s, double r);
 void reset_bed(const Dem* s, const mjModel* m, mjtNum* state);
+
+// numpy_random.c: numpy's default_rng(seed), the draws the pour makes, bit for bit
+typedef struct {
+  unsigned __int128 state, inc;  // PCG64
+  int has_word;                  // the upper half of the last 64-bit output, not yet used
+  uint32_t word;
+} NumpyRandom;
+void numpy_random_seed(NumpyRandom* g, uint64_t seed);
+uint64_t numpy_random_next64(NumpyRandom* g);
+double numpy_random_double(NumpyRandom* g);
+double numpy_random_uniform(NumpyRandom* g, double low, double high);
+int numpy_random_choice(NumpyRandom* g, int64_t population, int64_t size, int64_t* out);  // replace=False
+
+// pour.c: the pour (vibro's bulk load calls it through ctypes): radii, the lattice's height, centres
+DEM_EXPORT void vibro_dem_radii(int n, double seed, double radius, double spread, double* radii);
+DEM_EXPORT double vibro_dem_pour_height(int n, double bound, double span, double width);
+DEM_EXPORT int vibro_dem_pour(int n, double seed, double bound, double start, double span, double width,
+                              double* centres);
 
 // clumps.c, periodic.c, probes.c: their config, and what each does in a step
 int read_shape(Dem* s, const mjModel* m, int instance);

@@ -5,7 +5,7 @@ e = 0.5, 50 Hz, beta = 30 deg; sliding Gamma 0.8 and hopping Gamma 2) on a troug
 periodic along its 0.1 m length (the engine's own periodic boundary, as LIGGGHTS's `boundary p`),
 in the trough's frame (the drive as an inertial field). Its floor and side walls are either
 three box geoms or one open shell mesh of six triangles with the same inner faces, both longer
-than the period. The lattice of the fill is stirred by random velocities and settles for 0.4 s;
+than the period. The engine's pour (native/pour.c) is stirred by random velocities and settles for 0.4 s;
 three seeds of those; the transport velocity is the mean velocity of all
 spheres along the trough over the last 0.5 s of 1 s of drive, in whole periods. The box trough is
 the reference: it agrees with LIGGGHTS on this case (docs/validation/liggghts.md,
@@ -69,7 +69,7 @@ def run(kind: str, gamma: float, seed: int, seconds: float) -> dict:
       <worldbody><body name="trough"><plugin instance="load"/>{geoms}</body></worldbody></mujoco>""")
     data = mujoco.MjData(model)
     bed = dem.engine(model, data)
-    # the fill is a lattice, and a lattice settles into one on a level floor; random starting
+    # the pour is a jittered lattice, which on a level floor may settle in rows; random starting
     # velocities (0.1 m/s) make it a random packing, the same for both troughs at a seed
     bed.vel[:] = np.random.default_rng(seed).normal(0.0, 0.1, bed.vel.shape)
     mujoco.mj_step(model, data, nstep=round(0.4 / dt))                    # settle, undriven

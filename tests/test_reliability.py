@@ -174,7 +174,7 @@ def test_ctrl_c_on_a_sweep_keeps_the_finished_points(tmp_path):
 # --- checkpoints ---------------------------------------------------------------------------------
 def _summary_without_clock(path: Path) -> dict:
     summary = json.loads(path.read_text())
-    for key in ("wall_time_s", "versions"):
+    for key in ("wall_time_s", "versions", "stages_s"):
         summary.pop(key, None)
     return summary
 

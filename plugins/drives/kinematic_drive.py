@@ -58,6 +58,10 @@ class KinematicDrive(ForceModel):
             self.dofs = model.jnt_dofadr[free][:, None] + np.arange(3)      # translational dofs
         self.attached = any(_descends_from(model, int(model.jnt_bodyid[j]), tid) for j in range(model.njnt)
                             if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE)
+        # nothing to push (a bed on the native engine takes the field inside its step): the step
+        # loop then clears no applied forces for this model
+        self.pushes = bool(free.size) or self.attached
+        self.ADDS_APPLIED_FORCES = self.pushes
         self.attached_mass = float(model.body_subtreemass[tid])
         self._jac = np.zeros((3, model.nv))
         self.model = model
@@ -86,6 +90,8 @@ class KinematicDrive(ForceModel):
 
     def apply(self, data: mujoco.MjData) -> None:
         self.s = self.p["amplitude_m"] * math.sin(self.omega * data.time)
+        if not self.pushes:
+            return
         inertial = -self.acceleration(data.time) * self.direction           # -a(t) per unit mass
         if self.translations is not None:
             self.translations += self.masses * inertial

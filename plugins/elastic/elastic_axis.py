@@ -19,7 +19,6 @@ import math
 
 import mujoco
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
@@ -53,6 +52,8 @@ class ElasticAxis(ForceModel):
             raise SceneError(f"{where}: the two joints' axes must be perpendicular")
         normal /= np.linalg.norm(normal)
         alpha = math.radians(p["angle_deg"])
+        from scipy.spatial.transform import Rotation   # (0.4 s to import: only where a scene has this model)
+
         rotate = Rotation.from_rotvec(alpha * normal).as_matrix()
         joints[0].axis, joints[1].axis = rotate @ longitudinal, rotate @ transverse
         m1, m2 = body.mass, body.parent.mass

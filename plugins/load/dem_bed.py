@@ -140,6 +140,9 @@ class DemBed:
         self.positions, self.velocities = self.dem.pos, self.dem.vel
         self.mass = self.dem.mass_factor * load.radii**3 * load.p["density_kg_m3"]
         self.bottom_walls = np.flatnonzero(self.dem.walls == load.bottom)
+        # the header's slots a step reads (apply, observe), found once
+        self._header = self.dem.header
+        self._slot = {field: dem.HEADER_FIELDS[field] for field in PROBES}
 
     def settle(self, data: mujoco.MjData) -> None:
         """The poured positions and radii written into the engine's state, dropped with the machine
@@ -215,28 +218,30 @@ class DemBed:
 
     def apply(self, data: mujoco.MjData) -> None:
         """Feed back what the engine found outside, bring in the inflow, take a snapshot when due."""
-        load, bed = self.load, self.dem
-        if bed.value("probe_outside") > 0:
+        load, bed, header = self.load, self.dem, self._header
+        if header[self._slot["probe_outside"]] > 0:
             x, _, frame = load.relative(data)
             out = ~load.parked & load.outside(x)
             if out.any():
                 load.reenter(np.flatnonzero(out), x, frame, data)
         if load.released < load.n - load.n_fill:
             load.inflow(data)
-        load.velocity = float(bed.value("probe_velocity"))
+        load.velocity = float(header[self._slot["probe_velocity"]])
         if load.steps % load.snapshot_every == 0:
             x, v, _ = load.relative(data)
             load.snapshot(data, x, v, x[:, 0] + load.offset + bed.travel)
         load.steps += 1
 
     def observe(self, data: mujoco.MjData) -> tuple[float, ...]:
-        bed, load = self.dem, self.load
-        if len(self.bottom_walls):
+        bed, load, header, slot = self.dem, self.load, self._header, self._slot
+        if len(self.bottom_walls) == 1:
+            normal = float(bed.wall_normal[self.bottom_walls[0]])
+        elif len(self.bottom_walls):
             normal = float(bed.wall_normal[self.bottom_walls].sum())
         else:  # a frame-only bottom box (a mesh trough): the load's force along the bottom's normal
             normal = -float(bed.value("wall_force") @ data.geom_xmat[load.bottom].reshape(3, 3)[:, 2])
-        return (load.velocity, float(bed.value("probe_flight")), normal, float(bed.value("probe_passed")),
-                float(load.reentered + bed.value("probe_wraps")))
+        return (load.velocity, float(header[slot["probe_flight"]]), normal, float(header[slot["probe_passed"]]),
+                float(load.reentered + header[slot["probe_wraps"]]))
 
     def force_on_trough(self, data: mujoco.MjData) -> np.ndarray:
         """The engine's reaction on its walls [N]."""

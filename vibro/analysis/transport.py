@@ -20,7 +20,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import stats
 
 from vibro.analysis import periodic
 from vibro.core.simulation import Record
@@ -93,7 +92,9 @@ def drift(blocks: np.ndarray, floor: float = 0.0) -> tuple[float, bool]:
     r = min(max(float(np.dot(residual[1:], residual[:-1]) / scatter), 0.0), 0.9) if scatter > 0 else 0.0
     error = math.sqrt(scatter / (n - 3) / kk * (1 + r) / (1 - r))
     change = slope * n
-    significant = abs(slope) > stats.t.ppf(1 - DRIFT_LEVEL / 2, n - 3) * error
+    from scipy.special import stdtrit   # Student's t quantile (scipy.stats.t.ppf's; scipy.stats takes 0.7 s to import)
+
+    significant = abs(slope) > stdtrit(n - 3, 1 - DRIFT_LEVEL / 2) * error
     return change, bool(significant and abs(change) > max(DRIFT_TOL * abs(float(np.mean(y))), floor))
 
 
@@ -114,7 +115,9 @@ def flow_varies(flows: np.ndarray) -> bool:
         return False
     successive = float(np.sum(np.diff(y) ** 2))
     eta = successive / spread
-    limit = 2.0 - stats.norm.ppf(1 - DRIFT_LEVEL) * math.sqrt(4.0 * (n - 2) / (n * n - 1))
+    from scipy.special import ndtri     # the normal quantile (scipy.stats.norm.ppf's)
+
+    limit = 2.0 - ndtri(1 - DRIFT_LEVEL) * math.sqrt(4.0 * (n - 2) / (n * n - 1))
     slow = math.sqrt(max(spread / (n - 1) - successive / (2 * (n - 1)), 0.0))
     return bool(eta < limit and slow > DRIFT_TOL * abs(float(y.mean())))
 

@@ -158,6 +158,7 @@ class Simulation:
         keep, nframes, every, nbody, lo, hi = buffers.keep, buffers.nframes, buffers.every, buffers.nbody, \
             buffers.lo, buffers.hi
         xpos, xquat, wrap = d.xpos, d.xquat, d.wrap_xpos.reshape(-1, 3)[:buffers.nwrap]
+        recorded_pos, recorded_quat = xpos[lo:hi], xquat[lo:hi]      # views, read each step
         sample = _sampler(forces)
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         clear = any(f.ADDS_APPLIED_FORCES for f in forces)
@@ -174,8 +175,8 @@ class Simulation:
                 for force in forces:
                     force.apply(d)
                 signals[r] = sample()
-                positions[r] = xpos[lo:hi]
-                orientations[r] = xquat[lo:hi]
+                positions[r] = recorded_pos
+                orientations[r] = recorded_quat
                 times[r] = d.time
                 if every and i % every == 0:
                     f = frame % nframes
@@ -367,7 +368,14 @@ def _sampler(forces):
     """One call returning every force model's ``sample()`` as one tuple."""
     if len(forces) == 1:
         return forces[0].sample
-    return lambda: tuple(v for force in forces for v in force.sample())
+    samplers = [force.sample for force in forces]
+
+    def sample() -> tuple[float, ...]:
+        out = ()
+        for one in samplers:
+            out += tuple(one())
+        return out
+    return sample
 
 
 def _progress_bar(steps: int, dt: float):

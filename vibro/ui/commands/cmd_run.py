@@ -4,6 +4,7 @@ recording, video and checkpoints."""
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -54,13 +55,33 @@ def add_parser(sub) -> None:
 
 
 def cmd_run(args) -> int:
+    stages = Stages()
     size = _check_outputs(args)
     payload = _checkpoint_payload(args)
     scene = load(args.scene, args.assignments)
+    stages.lap("scene")
     duration = _duration(args, scene, payload)
-    record, axis, history, changes = _simulate(args, scene, payload, duration, size)
+    record, axis, history, changes = _simulate(args, scene, payload, duration, size, stages)
     summary, problem = _summary(args, scene, record, axis, history, changes)
+    stages.lap("summary")
+    summary["stages_s"] = stages.times
     return _report(args, scene, record, axis, summary, problem)
+
+
+class Stages:
+    """Wall time of the command's stages [s], as the summary's ``stages_s`` gives them: ``start``
+    (from the process's start to the command: Python, the imports), ``scene`` (read, force
+    models configured, the bed poured, compiled), ``setup`` (bound, the bed settled or taken from
+    the cache), ``loop`` (the steps), ``summary`` (the figures). Writing the outputs comes after."""
+
+    def __init__(self):
+        self.times = {"start": _process_age()}
+        self._last = time.perf_counter()
+
+    def lap(self, name: str) -> None:
+        now = time.perf_counter()
+        self.times[name] = now - self._last
+        self._last = now
 
 
 def _check_outputs(args) -> tuple[int, int] | None:
@@ -115,7 +136,20 @@ def _duration(args, scene: Scene, payload: dict | None) -> float:
     return duration
 
 
-def _simulate(args, scene: Scene, payload: dict | None, duration: float, size):
+def _process_age() -> float:
+    """Seconds since this process started: the kernel's clock on Linux (/proc, to 10 ms), else the
+    CPU time so far (the imports before a command are CPU-bound)."""
+    import os
+
+    try:
+        uptime = float(Path("/proc/uptime").read_text().split()[0])
+        started = int(Path("/proc/self/stat").read_text().rsplit(")", 1)[1].split()[19])
+        return max(0.0, uptime - started / os.sysconf("SC_CLK_TCK"))
+    except (OSError, ValueError, IndexError):
+        return time.process_time()
+
+
+def _simulate(args, scene: Scene, payload: dict | None, duration: float, size, stages: Stages):
     """Run the simulation (from the checkpoint when resuming): its record, the exciter axis at
     rest, and the record of the part before the checkpoint (None when not resuming)."""
     from vibro.core import checkpoint
@@ -147,12 +181,14 @@ def _simulate(args, scene: Scene, payload: dict | None, duration: float, size):
         save = lambda so_far: checkpoint.save(args.checkpoint, sim, so_far, args.assignments, duration,  # noqa: E731
                                               made)
     recorder = _video_recorder(args, scene, sim, size, remaining) if args.video else None
+    stages.lap("setup")
     try:
         record = sim.run(remaining, progress=True, checkpoint=save, checkpoint_steps=steps, history=history,
                          watch=(recorder.steps_per_frame, recorder) if recorder else None)
     finally:
         if recorder is not None:
             recorder.close()
+    stages.lap("loop")
     if recorder is not None:
         print(f"vibro: {args.video}: {recorder.written} frames at {args.video_fps:g} fps, "
               f"{recorder.speed:.4g} simulated s per video s", file=sys.stderr)

@@ -46,6 +46,9 @@ RECORDS = {
                                       "validate_before_split.json",
     "dem_speed_million.json": "one dem_speed try at a million particles (python -m bench run dem_speed --one "
                               "1000000 --seconds 0.02: its JSON line), written with the machine block by hand",
+    "run_million.json": "one `vibro run` of a million spheres, 0.02 s from a cold bed cache, under /usr/bin/time -v "
+                        "(its command inside), its summary's stages and load figures, written with the machine block "
+                        "by hand",
 }
 #: the keys of the block that write_results puts before a case's figures
 BLOCK = ("command", "machine", "versions")

@@ -12,6 +12,7 @@ import numpy as np
 
 from vibro.errors import SceneError
 from vibro.plugins.load import dem, grain_shapes
+from vibro.plugins.load import engine_schema as schema
 from vibro.plugins.load.engine_schema import SETTINGS
 from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
 from vibro.plugins.load.trough_frame import bottom_in_body, bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
@@ -151,9 +152,7 @@ class DemBed:
         model, bed, load = self.model, self.dem, self.load
         path = cache_dir() / f"settled-dem-{load.cache_key}-{model.opt.timestep:.3e}-{load.p['settle_s']:g}.npz"
         drive = bed.header[0:8].copy()                # the frame acceleration another model set
-        full = mujoco.mjtState.mjSTATE_INTEGRATION
-        keep = np.empty(mujoco.mj_stateSize(model, full))
-        mujoco.mj_getState(model, data, keep, full)
+        keep = self._state_before(data)
         saved = None
         if path.is_file():
             saved = np.load(path)
@@ -167,13 +166,43 @@ class DemBed:
             except OSError:
                 pass  # no cache is no error
         mujoco.mj_resetData(model, data)
-        mujoco.mj_setState(model, data, keep, full)
+        self._restore(data, keep)
         bed.radius[:] = load.radii
         bed.pos[:], bed.quat[:] = saved["pos"], saved["quat"]
         bed.vel[:] = bed.omega[:] = 0.0
         bed.flag[:] = self._start_flags()             # active, no contact history; the inflow parked
         bed.header[0:8] = drive
         mujoco.mj_forward(model, data)
+
+    def _history_slots(self) -> list[tuple[int, int]]:
+        """Where this engine's two banks of contact histories lie in ``MjData.plugin_state``."""
+        model, bed = self.model, self.dem
+        start = int(model.plugin_stateadr[bed.instance])
+        off = schema.state_offsets(bed.n, int(dem.config_number(model, bed.instance, "max_contacts")), len(bed.walls))
+        return [(start + off[name][0], start + off[name][1]) for name in ("slots0", "slots1")]
+
+    def _state_before(self, data: mujoco.MjData) -> tuple:
+        """The state the settling must not change, to put back after it: MuJoCo's, and every
+        plugin's but this engine's contact histories where they are empty (at the pour no two
+        particles touch; a million spheres' histories are 1 GB, most of a copy of the state)."""
+        machine = int(mujoco.mjtState.mjSTATE_INTEGRATION) & ~int(mujoco.mjtState.mjSTATE_PLUGIN)
+        kept = np.empty(mujoco.mj_stateSize(self.model, machine))
+        mujoco.mj_getState(self.model, data, kept, machine)
+        plugin = data.plugin_state
+        slots = self._history_slots()
+        if any(plugin[a:b].any() for a, b in slots):   # histories there: keep all, bit for bit
+            slots = []
+        bounds = [0] + [edge for pair in slots for edge in pair] + [len(plugin)]
+        parts = [(a, plugin[a:b].copy()) for a, b in zip(bounds[::2], bounds[1::2])]
+        return machine, kept, parts
+
+    def _restore(self, data: mujoco.MjData, keep: tuple) -> None:
+        """Put back what ``_state_before`` kept (the histories it left out stay as the reset left
+        them: empty, as they were)."""
+        machine, kept, parts = keep
+        mujoco.mj_setState(self.model, data, kept, machine)
+        for a, values in parts:
+            data.plugin_state[a:a + len(values)] = values
 
     def _settled(self, data: mujoco.MjData) -> dict[str, np.ndarray]:
         """Step the poured bed with the machine held at rest every step (a jolt would throw it)."""

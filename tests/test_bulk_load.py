@@ -144,7 +144,7 @@ print(json.dumps(dict(grew=peak() - before)))
 """)
     fixed, per_particle = bed_limits.BED_BYTES["dem"]
     estimate = fixed + per_particle * count   # the bed's part; a 14-step run keeps no snapshot store
-    # measured 135-172 MB against 144 MB estimated (2-core VM): the estimate within 1.5 times either way
+    # measured 138 MB against 120 MB estimated (2-core VM): the estimate within 1.5 times either way
     assert estimate / 1.5 < out["grew"] < estimate * 1.5
 
 

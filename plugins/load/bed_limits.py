@@ -28,13 +28,15 @@ MEMORY_SHARE = 0.8
 #: scratch (forces, neighbour list, cells: native/scratch.c), the rest the pour's and the probes'
 #: arrays; a settled bed's contacts add 0.4 kB a sphere (neighbour lists, pairs: 112 against 104 MB
 #: at 20 000 spheres settled 0.6 s), in the figure below. Measured again once the pour moved into the
-#: engine (tests/test_bulk_load.py's protocol: loaded, 135 steps, no settling): 160 MB at 20 000,
-#: 266 MB at 60 000, and a million through `vibro run` 4211 MB (bench/results/run_million.json):
-#: the slope holds, the fixed part is about 60 MB (the compiles' and the allocator's share).
+#: engine and the settling stopped copying the empty contact histories (two of the state's three
+#: copies above were whole; tests/test_bulk_load.py's protocol: loaded, 135 steps, no settling):
+#: 138 MB at 20 000, 201 MB at 60 000, and a million through `vibro run` 3254 MiB with its 4
+#: snapshots (bench/results/run_million.json): about 60 MB fixed (the compiles' and the
+#: allocator's share) and 3.0 kB a sphere (1.15, 0.84 and 1.0 times the estimate).
 #: mujoco: 41 MB at 2 000 spheres, 139 MB at 8 000 unsettled -> 16.3 kB a free body (mjModel,
 #: mjData, the MjSpec and the compiler's copies), taken as 26 kB with the contacts and constraint
 #: rows of a settled bed (the arena reserves 16 kB a particle for them: mujoco_bed.ARENA_PER_PARTICLE).
-BED_BYTES = {"dem": (60e6, 4200.0), "mujoco": (10e6, 26000.0)}
+BED_BYTES = {"dem": (60e6, 3000.0), "mujoco": (10e6, 26000.0)}
 #: A snapshot keeps 32 bytes a particle (bulk_load.snapshot), at least 100 of them; the summary's
 #: float64 copies of the analysed ones add 1.4 times the store (20 000 spheres: 357 MB over 256 MB).
 SNAPSHOT_BYTES, SNAPSHOTS_KEPT, SUMMARY_COPIES = 32, 100, 1.4

@@ -13,7 +13,6 @@ import numpy as np
 from vibro.errors import SceneError
 from vibro.plugins.load import dem, grain_shapes
 from vibro.plugins.load import engine_schema as schema
-from vibro.plugins.load.engine_schema import SETTINGS
 from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
 from vibro.plugins.load.trough_frame import bottom_in_body, bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
 
@@ -123,7 +122,7 @@ class DemBed:
         values = dict(p, count=load.n)
         _, _, values["wall_youngs_modulus_pa"], values["wall_poisson_ratio"] = self._materials()
         whole = {param.name for param in load.PARAMS if param.integer}
-        config = {s.key: _config_text(s, values[s.param], s.param in whole) for s in SETTINGS if s.param is not None}
+        config = {s.key: _config_text(s, values[s.param], s.param in whole) for s in schema.SETTINGS if s.param is not None}
         return {
             **config, "wall_rolling_friction": repr(p["rolling_friction"]),
             # the probes, computed by the engine: the bottom, the section, a flight

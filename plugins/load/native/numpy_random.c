@@ -143,26 +143,25 @@ int numpy_random_choice(NumpyRandom* g, int64_t population, int64_t size, int64_
     free(all);
     return 0;  // (in a random order already)
   }
-  {  // Floyd's algorithm with an open-addressing set of a power of two above 1.2 size
-    uint64_t mask = (uint64_t)(1.2 * (double)size);
-    for (int shift = 1; shift < 64; shift *= 2) mask |= mask >> shift;
-    uint64_t* set = malloc(sizeof(uint64_t) * (size_t)(mask + 1));
-    if (!set) return -1;
-    memset(set, 0xFF, sizeof(uint64_t) * (size_t)(mask + 1));
-    for (int64_t j = population - size; j < population; j++) {
-      uint64_t value = bounded(g, (uint64_t)j), loc = value & mask;
-      while (set[loc] != UINT64_MAX && set[loc] != value) loc = (loc + 1) & mask;
-      if (set[loc] == UINT64_MAX) {
-        set[loc] = value;
-      } else {  // taken before: j instead
-        value = (uint64_t)j;
-        for (loc = value & mask; set[loc] != UINT64_MAX;) loc = (loc + 1) & mask;
-        set[loc] = value;
-      }
-      out[j - population + size] = (int64_t)value;
+  // Floyd's algorithm with an open-addressing set of a power of two above 1.2 size
+  uint64_t mask = (uint64_t)(1.2 * (double)size);
+  for (int shift = 1; shift < 64; shift *= 2) mask |= mask >> shift;
+  uint64_t* set = malloc(sizeof(uint64_t) * (size_t)(mask + 1));
+  if (!set) return -1;
+  memset(set, 0xFF, sizeof(uint64_t) * (size_t)(mask + 1));
+  for (int64_t j = population - size; j < population; j++) {
+    uint64_t value = bounded(g, (uint64_t)j), loc = value & mask;
+    while (set[loc] != UINT64_MAX && set[loc] != value) loc = (loc + 1) & mask;
+    if (set[loc] == UINT64_MAX) {
+      set[loc] = value;
+    } else {  // taken before: j instead
+      value = (uint64_t)j;
+      for (loc = value & mask; set[loc] != UINT64_MAX;) loc = (loc + 1) & mask;
+      set[loc] = value;
     }
-    free(set);
+    out[j - population + size] = (int64_t)value;
   }
+  free(set);
   shuffle(g, size, 1, out);  // Floyd's draws come in an order of their own
   return 0;
 }

@@ -168,7 +168,8 @@ class Engine:
     wall_normal (nwall,) normal force on each wall geom [N]; walls: their geom ids; header: the
     raw header. The probes' per-particle state (config probe_geom): along (n,) position along
     the trough at the last step [m], travel (n,) length added by periodic wraps [m], last_touch
-    (n,) step of the last contact, rise (n,) and touch_height (n,) [m].
+    (n,) step of the last contact, rise (n,) and touch_height (n,) [m]. history_banks: where the
+    two banks of contact histories lie in ``MjData.plugin_state`` ((start, stop) each).
     """
 
     instance: int
@@ -189,6 +190,7 @@ class Engine:
     last_touch: np.ndarray
     rise: np.ndarray
     touch_height: np.ndarray
+    history_banks: tuple[tuple[int, int], ...] = ()
 
     mass_factor: float = 4.0 / 3.0 * math.pi
 
@@ -294,7 +296,8 @@ def engine(model, data, instance: int | None = None) -> Engine:
     total = off["total"][0]
     if total != model.plugin_statenum[instance]:
         raise RuntimeError(f"vibro.dem: state layout {total} != {model.plugin_statenum[instance]} slots")
-    state = data.plugin_state[model.plugin_stateadr[instance]:model.plugin_stateadr[instance] + total]
+    start = int(model.plugin_stateadr[instance])
+    state = data.plugin_state[start:start + total]
 
     def block(name: str, width: int = 1) -> np.ndarray:
         start, stop = off[name]
@@ -306,6 +309,7 @@ def engine(model, data, instance: int | None = None) -> Engine:
         radius=block("radius"), flag=block("flag"), contacts=block("contacts"), wall_normal=block("wall_normal"),
         header=block("header"), along=block("along"), travel=block("travel"), last_touch=block("last_touch"),
         rise=block("rise"), touch_height=block("touch_height"),
+        history_banks=tuple((start + off[bank][0], start + off[bank][1]) for bank in ("slots0", "slots1")),
         mass_factor=config_number(model, instance, "clump_mass", 4.0 / 3.0 * math.pi))
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from vibro.errors import SceneError
 from vibro.plugins.load import dem, grain_shapes
-from vibro.plugins.load import engine_schema as schema
+from vibro.plugins.load.engine_schema import SETTINGS
 from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
 from vibro.plugins.load.trough_frame import bottom_in_body, bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
 
@@ -122,7 +122,7 @@ class DemBed:
         values = dict(p, count=load.n)
         _, _, values["wall_youngs_modulus_pa"], values["wall_poisson_ratio"] = self._materials()
         whole = {param.name for param in load.PARAMS if param.integer}
-        config = {s.key: _config_text(s, values[s.param], s.param in whole) for s in schema.SETTINGS if s.param is not None}
+        config = {s.key: _config_text(s, values[s.param], s.param in whole) for s in SETTINGS if s.param is not None}
         return {
             **config, "wall_rolling_friction": repr(p["rolling_friction"]),
             # the probes, computed by the engine: the bottom, the section, a flight
@@ -173,13 +173,6 @@ class DemBed:
         bed.header[0:8] = drive
         mujoco.mj_forward(model, data)
 
-    def _history_slots(self) -> list[tuple[int, int]]:
-        """Where this engine's two banks of contact histories lie in ``MjData.plugin_state``."""
-        model, bed = self.model, self.dem
-        start = int(model.plugin_stateadr[bed.instance])
-        off = schema.state_offsets(bed.n, int(dem.config_number(model, bed.instance, "max_contacts")), len(bed.walls))
-        return [(start + off[name][0], start + off[name][1]) for name in ("slots0", "slots1")]
-
     def _state_before(self, data: mujoco.MjData) -> tuple:
         """The state the settling must not change, to put back after it: MuJoCo's, and every
         plugin's but this engine's contact histories where they are empty (at the pour no two
@@ -188,7 +181,7 @@ class DemBed:
         kept = np.empty(mujoco.mj_stateSize(self.model, machine))
         mujoco.mj_getState(self.model, data, kept, machine)
         plugin = data.plugin_state
-        slots = self._history_slots()
+        slots = list(self.dem.history_banks)
         if any(plugin[a:b].any() for a, b in slots):   # histories there: keep all, bit for bit
             slots = []
         bounds = [0] + [edge for pair in slots for edge in pair] + [len(plugin)]

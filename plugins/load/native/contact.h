@@ -67,6 +67,16 @@ static inline const double* find_slot(const double* count, const double* slots, 
   return NULL;
 }
 
+// particle i's histories (the first line of its slots in both banks) on their way to the cache
+// a few particles ahead of the pass that reads and writes them: a particle's slots lie
+// 4 k doubles apart, a stride the hardware's prefetch does not follow across pages
+#define HISTORY_AHEAD 8
+static inline void prefetch_history(const Pass* c, int i) {
+  size_t at = 4 * (size_t)c->s->k * i;
+  __builtin_prefetch(c->slots_old + at, 0, 3);
+  __builtin_prefetch(c->slots_new + at, 1, 3);
+}
+
 // store a contact's new history in the next bank; 0: stored, 1: no free slot
 static inline int keep_history(int k, double* count, double* slots, int i, double p, const double* shear) {
   int used = (int)count[i];

@@ -56,7 +56,7 @@ typedef struct {
 
 typedef struct Batch Batch;  // contacts waiting for the law (one per thread; contact.h)
 
-// each share's next wall block and whether its pairs are done (threads)
+// each share's first block whose walls nobody has taken, and its blocks with their pairs done (threads)
 struct Sync {
   atomic_int next_block[MAX_THREADS], pairs_done[MAX_THREADS];
 };
@@ -190,7 +190,7 @@ static inline int spheres_only(const Dem* s) { return s->nmem == 1 && s->offset_
 // a particle's weight in its thread's share, in twentieths of a contact (so that the sums are
 // exact in any order): its contacts of the last step (its history count: the pairs it computes,
 // j > i, and its walls) and half a contact more (its list and its integration; a parked one
-// 0.05). With the walls shared in blocks (shared_walls), the two threads' pairs and walls of
+// 0.05). With the walls shared in blocks (share_blocks, threads.c), the two threads' pairs and walls of
 // the hopping bed at N = 20 000 took 0.420 and 0.411 s over 1080 steps, and waited 2 ms.
 static inline double share_weight(const double* flag, const double* count_old, int i) {
   return flag[i] == 0 ? 1 : 10 + 20 * count_old[i];

@@ -67,6 +67,7 @@ static inline __attribute__((always_inline)) void sphere_pairs(const Pass* c, in
   const double *restrict packed = s->packed, *restrict flag = c->flag;
   const int *restrict start = s->nbr_start, *restrict nbr = s->nbr;
   for (int i = i0; i < i1; i++) {
+    if (i + HISTORY_AHEAD < i1) prefetch_history(c, i + HISTORY_AHEAD);
     if (flag[i] == 0) continue;
     const double* xi = packed + 4 * (size_t)i;
     const double xi0 = xi[0], xi1 = xi[1], xi2 = xi[2], si = xi[3];

@@ -41,41 +41,71 @@ static inline void relax(void) {
 #endif
 }
 
-// With threads, the wall contacts of every share in blocks of WALL_BLOCK particles: a thread
-// takes its own share's blocks, then those of the other shares once their pairs are done (the
-// walls come after a particle's own pairs), so that a faster core, or a share with fewer wall
-// contacts, takes more of them. A block's contacts go through the law in its particles' order
-// and its sums on the walls into its own tally, added in block order after the step: the
-// results do not depend on which thread took which block.
-static void shared_walls(Dem* s, const Pass* pass, double* contacts, const int* split, int t, int threads) {
-  Batch* batch = s->batch + t;
+// With threads, a share's pairs and walls go block by block (WALL_BLOCK particles), a block's
+// walls right after its pairs while its histories are in the cache; the walls of a block whose
+// pairs are done may be taken by any thread (pairs_done counts a share's blocks with their
+// pairs done, next_block its first block whose walls nobody has taken), so that a faster core,
+// or a share with fewer wall contacts, takes more of them. A thread takes a block only once
+// its pairs are done, so nobody waits holding one. A block's contacts go through the law in
+// its particles' order and its sums on the walls into its own tally, added in block order
+// after the step: the results do not depend on which thread took which block.
+static void block_walls(Dem* s, const Pass* pass, double* contacts, const int* split, int u, int b, Batch* batch) {
+  int i0 = split[u] + b * WALL_BLOCK, i1 = i0 + WALL_BLOCK < split[u + 1] ? i0 + WALL_BLOCK : split[u + 1];
+  Tally* block = s->block_tally + s->block0[u] + b;
+  memset(block, 0, sizeof(*block));
+  block->wall_normal = s->block_wall + (size_t)s->nwall * (s->block0[u] + b);
+  memset(block->wall_normal, 0, sizeof(double) * s->nwall);
+  block->batch = batch;
+  wall_pass(pass, i0, i1, s->force, s->torque, contacts, block);
+  flush(pass, s->force, s->torque, contacts, block);
+}
+
+// share u's blocks whose pairs are done and whose walls nobody has taken, taken one at a time;
+// 1 when all of the share's blocks are taken
+static int take_walls(Dem* s, const Pass* pass, double* contacts, const int* split, int u, Batch* batch) {
+  int nb = s->block0[u + 1] - s->block0[u];
+  for (;;) {
+    int b = atomic_load_explicit(&s->sync->next_block[u], memory_order_relaxed);
+    if (b >= nb) return 1;
+    if (b >= atomic_load_explicit(&s->sync->pairs_done[u], memory_order_acquire)) return 0;
+    if (!atomic_compare_exchange_weak_explicit(&s->sync->next_block[u], &b, b + 1, memory_order_relaxed,
+                                               memory_order_relaxed)) {
+      continue;
+    }
+    block_walls(s, pass, contacts, split, u, b, batch);
+  }
+}
+
+// thread t's share: each block's pairs, then the walls of the blocks that are ready; then the
+// other shares' walls as their pairs get done
+static void share_blocks(Dem* s, const Pass* pass, double* contacts, const int* split, int t, int threads,
+                         Tally* tally) {
+  Batch* batch = tally->batch;
+  int nb = s->block0[t + 1] - s->block0[t];
+  for (int b = 0; b < nb; b++) {
+    int i0 = split[t] + b * WALL_BLOCK, i1 = i0 + WALL_BLOCK < split[t + 1] ? i0 + WALL_BLOCK : split[t + 1];
+    batch->law = &pass->pp;
+    pair_pass(pass, i0, i1, s->force, s->torque, contacts, tally);
+    flush(pass, s->force, s->torque, contacts, tally);
+    atomic_store_explicit(&s->sync->pairs_done[t], b + 1, memory_order_release);
+    batch->law = &pass->pw;
+    take_walls(s, pass, contacts, split, t, batch);
+  }
   batch->law = &pass->pw;
-  atomic_store_explicit(&s->sync->pairs_done[t], 1, memory_order_release);
   for (int k = 0; k < threads; k++) {
-    int u = (t + k) % threads, nb = s->block0[u + 1] - s->block0[u];
-    for (int spin = 1; !atomic_load_explicit(&s->sync->pairs_done[u], memory_order_acquire); spin++) {
-      if (atomic_load_explicit(&s->sync->next_block[u], memory_order_relaxed) >= nb) break;
+    int u = (t + k) % threads;
+    for (int spin = 1; !take_walls(s, pass, contacts, split, u, batch); spin++) {
       if (spin % 1024 == 0) {
         sched_yield();  // more threads than cores: let the share's own thread run
       } else {
         relax();
       }
     }
-    for (int b; (b = atomic_fetch_add_explicit(&s->sync->next_block[u], 1, memory_order_relaxed)) < nb;) {
-      int i0 = split[u] + b * WALL_BLOCK, i1 = i0 + WALL_BLOCK < split[u + 1] ? i0 + WALL_BLOCK : split[u + 1];
-      Tally* block = s->block_tally + s->block0[u] + b;
-      memset(block, 0, sizeof(*block));
-      block->wall_normal = s->block_wall + (size_t)s->nwall * (s->block0[u] + b);
-      memset(block->wall_normal, 0, sizeof(double) * s->nwall);
-      block->batch = batch;
-      wall_pass(pass, i0, i1, s->force, s->torque, contacts, block);
-      flush(pass, s->force, s->torque, contacts, block);
-    }
   }
 }
 
 // one thread's share of a step (its particles i0..i1): their pair contacts, the wall contacts
-// (with threads, shared_walls), then the earlier threads' sums on them (one wait). Each
+// (with threads, share_blocks), then the earlier threads' sums on them (one wait). Each
 // particle's sum runs in the same order whatever the timing: its own thread's pairs, its
 // walls, the earlier threads' pairs in thread order.
 static void step_share(Dem* s, const Pass* pass, double* contacts, double* count_new, Tally* tally, const int* split,
@@ -93,16 +123,19 @@ static void step_share(Dem* s, const Pass* pass, double* contacts, double* count
   tally[t].ntouched = 0;
   Batch* batch = tally[t].batch = s->batch + t;
   batch->count = 0;
-  batch->law = &pass->pp;
-  pair_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
-  flush(pass, s->force, s->torque, contacts, &tally[t]);
-  if (threads == 1) {
-    batch->law = &pass->pw;
-    wall_pass(pass, i0, i1, s->force, s->torque, contacts, &tally[t]);
-    flush(pass, s->force, s->torque, contacts, &tally[t]);
+  if (threads == 1) {  // a block's pairs, then its walls, while its histories are in the cache
+    for (int b0 = i0; b0 < i1; b0 += WALL_BLOCK) {
+      int b1 = b0 + WALL_BLOCK < i1 ? b0 + WALL_BLOCK : i1;
+      batch->law = &pass->pp;
+      pair_pass(pass, b0, b1, s->force, s->torque, contacts, &tally[t]);
+      flush(pass, s->force, s->torque, contacts, &tally[t]);
+      batch->law = &pass->pw;
+      wall_pass(pass, b0, b1, s->force, s->torque, contacts, &tally[t]);
+      flush(pass, s->force, s->torque, contacts, &tally[t]);
+    }
     return;
   }
-  shared_walls(s, pass, contacts, split, t, threads);
+  share_blocks(s, pass, contacts, split, t, threads, &tally[t]);
 #ifdef _OPENMP
 #pragma omp barrier  // the walls and the earlier threads' sums are complete
 #endif

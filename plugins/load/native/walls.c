@@ -121,6 +121,7 @@ static inline __attribute__((always_inline)) void wall_members(
   const Dem* s = c->s;
   const double* flag = c->flag;
   for (int i = i0; i < i1; i++) {
+    if (i + HISTORY_AHEAD < i1) prefetch_history(c, i + HISTORY_AHEAD);
     if (flag[i] == 0) continue;
     if (c->use_masks) {
       for (uint32_t bits = s->wall_mask[i]; bits; bits &= bits - 1) {

@@ -123,3 +123,28 @@ def test_free_decay_after_switch_off_gives_the_damping():
     assert decay["damping_ratio"] == pytest.approx(zeta, rel=0.02)
     assert decay["frequency_hz"] == pytest.approx(design.natural_frequency_hz(), rel=0.005)
     assert decay["psi"] == pytest.approx(2 * decay["logarithmic_decrement"])
+
+
+@pytest.mark.parametrize("supply", ["halfwave", "fullwave", "ac"])
+def test_linear_step_agrees_with_the_general_circuit(feeder_path, supply):
+    # Reference: the general step (nonlinear iron's Newton on the flux, III.15-III.17), which with
+    # linear iron and no bias winding solves the same trapezoidal coil equation (III.2) by another
+    # route; the per-step linear step must give the same record to rounding over 0.1 s of the
+    # 50 Hz feeder: the magnet's signals (energies included) to 1e-9 of their range, the bodies'
+    # poses to 1e-12 (m, quaternion), the impacts equal.
+    from vibro.core.scene import load
+    from vibro.core.simulation import Simulation
+
+    records = []
+    for general in (False, True):
+        sim = Simulation(load(feeder_path, [f"magnet.supply={supply}"]))
+        magnet = sim.scene.force("magnet")
+        if general:
+            magnet._simple = False   # the general path on the same linear circuit
+            magnet._path = lambda gap: 0.0
+        records.append((sim.run(0.1), magnet.impacts))
+    (linear, impacts), (general, impacts_general) = records
+    assert impacts == impacts_general
+    for name in linear.channels:
+        tolerance = 1e-9 * float(np.ptp(general[name])) if name.startswith("magnet.") else 1e-12
+        assert np.max(np.abs(linear[name] - general[name])) <= tolerance, name

@@ -194,6 +194,7 @@ class Electromagnet(ForceModel):
         self._turns = float(p["turns"])
         self._iron = reluctance(0.0, p["poles"], p["pole_area_m2"], p["iron_path_m"], p["iron_permeability"])
         self._gap_coeff = reluctance(1.0, p["poles"], p["pole_area_m2"], 0.0, 1.0)
+        self._rearm_gap = 0.05 * p["gap_m"]  # count_impact's
         self._bind_core()
 
     def _bind_core(self) -> None:
@@ -301,48 +302,78 @@ class Electromagnet(ForceModel):
         self._armed = True  # an impact counts once per closing of the gap
         self._gap_prev = None
         self.gap = self.p["gap_m"]
+        self._row = (self.gap, self.flux, 0.0, 0.0, self.voltage, 0.0, 0.0, 0.0, 0.0)  # sample() before a step
 
     # -- one step ---------------------------------------------------------------------
     def apply(self, data: mujoco.MjData) -> None:
-        dt, turns, aid = self.dt, self._turns, self.aid
-        gap = float(self._length[aid])
+        if self._simple:
+            self._apply_linear(data)
+            return
+        gap = self._length.item(self.aid)
         if self._gap_prev is not None:
             self.energy_mechanical += self.force * (self._gap_prev - gap)  # work on the masses [J]
         self._gap_prev = gap
         self.gap = gap
         self._count_impact(gap)
-        if not self._simple:
-            self._apply_general(data, gap)
-            return
+        self._apply_general(data, gap)
+        g, flux, current, voltage, e_in, e_r, e_mech, e_mag = self._sampled
+        self._row = (g, flux, current, self.force, voltage, e_in, e_r, e_mech, e_mag)
 
-        gap_mid = gap + 0.5 * dt * float(self._velocity[aid])
-        r_now = self._gap_coeff * (gap if gap > 0.0 else 0.0) + self._iron
-        r_mid = self._gap_coeff * (gap_mid if gap_mid > 0.0 else 0.0) + self._iron
+    def _apply_linear(self, data: mujoco.MjData) -> None:
+        """The step with linear iron and no bias winding: the trapezoidal rule on the coil
+        equation (III.2) at the gap predicted for mid-step, the pull of the mid-step flux (III.8).
+        Every step of a run: its values are locals, each attribute read once."""
+        dt, turns, aid = self.dt, self._turns, self.aid
+        gap = self._length.item(aid)
+        gap_prev, force = self._gap_prev, self.force
+        energy_mechanical = self.energy_mechanical
+        if gap_prev is not None:
+            energy_mechanical += force * (gap_prev - gap)  # work on the masses [J]
+            self.energy_mechanical = energy_mechanical
+        self._gap_prev = self.gap = gap
+        if gap <= 0.0 and self._armed:  # count_impact
+            self.impacts += 1
+            self._armed = False
+        elif gap > self._rearm_gap:
+            self._armed = True
+        gap_mid = gap + 0.5 * dt * self._velocity.item(aid)
+        gap_coeff, iron = self._gap_coeff, self._iron
+        r_now = gap_coeff * (gap if gap > 0.0 else 0.0) + iron
+        r_mid = gap_coeff * (gap_mid if gap_mid > 0.0 else 0.0) + iron
         t = data.time
-        u_mid = self.supply_voltage(t + 0.5 * dt)
-        flux = self.flux
-        self.current = r_now * flux / turns
-        self.voltage = self.supply_voltage(t)
-        self.magnetic_energy = 0.5 * r_now * flux * flux
-        self._sampled = (gap, flux, self.current, self.voltage, self.energy_in, self.energy_resistive,
-                         self.energy_mechanical, self.magnetic_energy)
+        amplitude = self.amplitude
+        if self._dc:  # supply_voltage
+            u_mid = voltage = amplitude
+        else:
+            omega, phase = self.omega, self.phase
+            u_mid = amplitude * math.sin(omega * (t + 0.5 * dt) + phase)
+            voltage = amplitude * math.sin(omega * t + phase)
+            if self._fullwave:
+                u_mid, voltage = abs(u_mid), abs(voltage)
+        flux = flux_start = self.flux
+        current = r_now * flux / turns
+        magnetic_energy = 0.5 * r_now * flux * flux
+        energy_in, energy_resistive, r_total = self.energy_in, self.energy_resistive, self.r_total
+        self.current, self.voltage, self.magnetic_energy = current, voltage, magnetic_energy
 
         # Trapezoidal step of W dPhi/dt = U - r R(g) Phi / W (eq. III.2).
-        a = 0.5 * dt * self.r_total * r_mid / (turns * turns)
+        a = 0.5 * dt * r_total * r_mid / (turns * turns)
         flux_next = (flux * (1.0 - a) + dt * u_mid / turns) / (1.0 + a)
         if self.diode and flux_next < 0.0:
             flux_next = 0.0  # the diode blocks: no reverse current (eq. II.97)
-        if data.time >= self._off:
+        if t >= self._off:
             flux = flux_next = 0.0  # coil disconnected
         flux_mid = 0.5 * (flux + flux_next)
         i_mid = r_mid * flux_mid / turns
-        self.energy_in += u_mid * i_mid * dt
-        self.energy_resistive += self.r_total * i_mid * i_mid * dt
+        self.energy_in = energy_in + u_mid * i_mid * dt
+        self.energy_resistive = energy_resistive + r_total * i_mid * i_mid * dt
 
         # Force held over the step: the pull of the mid-step flux (consistent with the energy terms).
-        self.force = self.force_per_flux2 * flux_mid * flux_mid
-        self._ctrl[aid] = -self.force  # attraction shortens the armature-stator distance
+        self.force = force = self.force_per_flux2 * flux_mid * flux_mid
+        self._ctrl[aid] = -force  # attraction shortens the armature-stator distance
         self.flux = flux_next
+        self._row = (gap, flux_start, current, force, voltage, energy_in, energy_resistive, energy_mechanical,
+                     magnetic_energy)
 
     def _apply_general(self, data: mujoco.MjData, gap: float) -> None:
         """The step with nonlinear iron and/or a bias winding: i W = NI(Phi, g) - I2 W2 (III.17)."""
@@ -420,8 +451,7 @@ class Electromagnet(ForceModel):
 
     def sample(self) -> tuple[float, ...]:
         """Values at the start of the step (time ``data.time``); force = the one applied over it."""
-        g, flux, current, voltage, e_in, e_r, e_mech, e_mag = self._sampled
-        return (g, flux, current, self.force, voltage, e_in, e_r, e_mech, e_mag)
+        return self._row
 
     def summary(self) -> dict:
         out = {"impacts": self.impacts, "inductance_at_gap_h": self.l0_h}

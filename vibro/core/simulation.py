@@ -162,44 +162,54 @@ class Simulation:
         sample = _sampler(forces)
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         clear = any(f.ADDS_APPLIED_FORCES for f in forces)
-        observers = [f for f in forces if f.OBSERVES]
+        applies = [f.apply for f in forces]
+        observes = [f.observe for f in forces if f.OBSERVES]
         watch_every, watcher = watch if watch is not None else (0, None)
         frame, done, i = 0, n, 0
         try:
-            for i in range(n):
+            while i < n:
+                # a block of steps up to the next divergence check or checkpoint (a ring's wrap
+                # falls on a check: keep is a whole number of CHECK_EVERY blocks when keep < n)
+                end = min(n, (i // CHECK_EVERY + 1) * CHECK_EVERY)
+                if checkpoint is not None:
+                    end = min(end, (i // checkpoint_steps + 1) * checkpoint_steps)
                 r = i % keep
-                step1(m, d)
-                if clear:
-                    d.qfrc_applied[:] = 0.0
-                    d.xfrc_applied[:] = 0.0
-                for force in forces:
-                    force.apply(d)
-                signals[r] = sample()
-                positions[r] = recorded_pos
-                orientations[r] = recorded_quat
-                times[r] = d.time
-                if every and i % every == 0:
-                    f = frame % nframes
-                    body_pos[f] = xpos[:nbody]
-                    body_quat[f] = xquat[:nbody]
-                    wrap_pos[f] = wrap
-                    frame_times[f] = d.time
-                    frame += 1
-                if watch_every and i % watch_every == 0:
-                    watcher(d)
-                step2(m, d)
-                for force in observers:
-                    force.observe(d)
-                if i % CHECK_EVERY == CHECK_EVERY - 1:
+                for i in range(i, end):
+                    step1(m, d)
+                    if clear:
+                        d.qfrc_applied[:] = 0.0
+                        d.xfrc_applied[:] = 0.0
+                    for apply in applies:
+                        apply(d)
+                    signals[r] = sample()
+                    positions[r] = recorded_pos
+                    orientations[r] = recorded_quat
+                    times[r] = d.time
+                    if every and i % every == 0:
+                        f = frame % nframes
+                        body_pos[f] = xpos[:nbody]
+                        body_quat[f] = xquat[:nbody]
+                        wrap_pos[f] = wrap
+                        frame_times[f] = d.time
+                        frame += 1
+                    if watch_every and i % watch_every == 0:
+                        watcher(d)
+                    step2(m, d)
+                    for observe in observes:
+                        observe(d)
+                    r += 1
+                r -= 1   # the block's last row
+                if end % CHECK_EVERY == 0:
                     block = signals[r - CHECK_EVERY + 1: r + 1]
                     np.minimum(lowest, block.min(axis=0), out=lowest)
                     np.maximum(highest, block.max(axis=0), out=highest)
                     self._check(times[r - CHECK_EVERY + 1: r + 1], signals[r])
                     if bar is not None:
                         bar.update(CHECK_EVERY)
-                if checkpoint is not None and (i + 1) % checkpoint_steps == 0 and i + 1 < n:
-                    part = buffers.record(i + 1, wallclock.perf_counter() - start)
+                if checkpoint is not None and end % checkpoint_steps == 0 and end < n:
+                    part = buffers.record(end, wallclock.perf_counter() - start)
                     checkpoint(buffers.joined(history, part))
+                i = end
         except KeyboardInterrupt:  # keep what was simulated
             done = i
         return done

@@ -165,16 +165,16 @@ class Simulation:
         applies = [f.apply for f in forces]
         observes = [f.observe for f in forces if f.OBSERVES]
         watch_every, watcher = watch if watch is not None else (0, None)
-        frame, done, i = 0, n, 0
+        frame, done, i, begin = 0, n, 0, 0
         try:
-            while i < n:
+            while begin < n:
                 # a block of steps up to the next divergence check or checkpoint (a ring's wrap
                 # falls on a check: keep is a whole number of CHECK_EVERY blocks when keep < n)
-                end = min(n, (i // CHECK_EVERY + 1) * CHECK_EVERY)
+                end = min(n, (begin // CHECK_EVERY + 1) * CHECK_EVERY)
                 if checkpoint is not None:
-                    end = min(end, (i // checkpoint_steps + 1) * checkpoint_steps)
-                r = i % keep
-                for i in range(i, end):
+                    end = min(end, (begin // checkpoint_steps + 1) * checkpoint_steps)
+                r, i = begin % keep, begin
+                for i in range(begin, end):
                     step1(m, d)
                     if clear:
                         d.qfrc_applied[:] = 0.0
@@ -209,7 +209,7 @@ class Simulation:
                 if checkpoint is not None and end % checkpoint_steps == 0 and end < n:
                     part = buffers.record(end, wallclock.perf_counter() - start)
                     checkpoint(buffers.joined(history, part))
-                i = end
+                begin = end
         except KeyboardInterrupt:  # keep what was simulated
             done = i
         return done

@@ -11,6 +11,8 @@ states of ``inertial_conveyor_loaded`` and ``trough_dem_clump`` changed in histo
 contact uses (the engine's old lattice overlapped there, and its contacts' histories stayed in
 the state beyond each particle's count); their records and summaries, the third hash, did not.
 The plain-MuJoCo hashes of trough_dem.xml and trough_dem_mesh.xml changed with that start.
+When the engine came to keep its contact histories slot by slot (native/contact.h), the hashes
+stayed: they are taken with the histories put back in particle order (``state_hash``).
 Regenerate with ``python tests/test_bed_hashes.py``.
 """
 
@@ -70,9 +72,21 @@ EXPECTED = {
 
 
 def state_hash(model: mujoco.MjModel, data: mujoco.MjData) -> str:
+    """MuJoCo's integration state, the engine's contact histories in particle order: the layout
+    these hashes were taken in (the engine keeps them slot by slot since, native/contact.h), so
+    that a change of layout alone leaves them as they are."""
+    from vibro.plugins.load import dem
+
     kind = mujoco.mjtState.mjSTATE_INTEGRATION
     state = np.empty(mujoco.mj_stateSize(model, kind))
     mujoco.mj_getState(model, data, state, kind)
+    plugin = state[len(state) - model.npluginstate:]     # the plugin state comes last (mjSTATE_PLUGIN)
+    assert np.array_equal(plugin, data.plugin_state)
+    for instance in dem.instances(model):
+        engine = dem.engine(model, data, instance)
+        for start, stop in engine.history_banks:
+            slots = plugin[start:stop].reshape(-1, engine.n, 4)       # (slot, particle, key and spring)
+            plugin[start:stop] = slots.transpose(1, 0, 2).ravel()
     return hashlib.sha256(state.tobytes()).hexdigest()[:16]
 
 

@@ -207,3 +207,25 @@ def test_a_checkpoint_interval_longer_than_the_run_is_said(tmp_path):
 def test_a_checkpoint_interval_without_a_checkpoint_file_is_refused(tmp_path):
     code, out, err = cli("run", scene_copy(tmp_path), "--checkpoint-every", "0.1")
     assert code == 2 and "--checkpoint-every 0.1: give --checkpoint PATH too" in err and out == ""
+
+
+def test_a_checkpoint_of_another_engine_state_layout_is_refused():
+    # The native engine's state (MuJoCo's plugin state) is read in this build's layout, whose
+    # digest the bulk load's checkpoint state carries: one of another layout would be read wrong,
+    # so it is refused with both layouts named.
+    from vibro.core.scene import load
+    from vibro.core.simulation import Simulation
+    from vibro.errors import SceneError
+    from vibro.plugins.load import dem
+
+    sim = Simulation(load(ROOT / "scenes" / "trough_dem.xml", ["load.count=60", "load.settle_s=0.01"]))
+    bulk = sim.scene.force("load")
+    state = bulk.get_state()
+    assert state["engine_schema"] == dem.built_schema_digest()
+    bulk.set_state(state)   # its own layout: taken
+    state["engine_schema"] = "0123456789abcdef"
+    with pytest.raises(SceneError, match="layout 0123456789abcdef, this build reads layout"):
+        bulk.set_state(state)
+    del state["engine_schema"]   # a checkpoint written before the layout was recorded
+    with pytest.raises(SceneError, match="none given"):
+        bulk.set_state(state)

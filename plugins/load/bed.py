@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 SETTLED_SPEED = 0.01      # [m/s] settling ends when no particle moves faster
-SETTLE_VERSION = 4        # part of the settled-bed cache key: raise it when the settling changes
+SETTLE_VERSION = 5        # part of the settled-bed cache key: raise it when the settling or the engine's state layout changes
 TOUCH_STEPS = 10          # a flight: a gap in contact longer than this many steps ...
 FLIGHT_RISE = 0.01        # ... in which the particle rose more than this many radii (a soft contact chatters)
 FELL_OFF = 0.05           # [m] below the bottom (or outside the walls): out of the trough

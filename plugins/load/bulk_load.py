@@ -256,12 +256,25 @@ class BulkLoad(ForceModel):
                          for i in range(first, end)]).reshape(end - first, 3)
 
     # -- run ---------------------------------------------------------------------------------
+    def set_state(self, state: dict) -> None:
+        """A checkpoint's state, refused when its engine state is in another layout than this
+        build's (MuJoCo's plugin state would be read wrong)."""
+        written = state.get("engine_schema", "")
+        if self.engine == "dem" and written != self.engine_schema:
+            raise SceneError(f"{self.source}: bulk load {self.name!r}: the checkpoint holds the native engine's "
+                             f"state in layout {written or '(none given: a build before 2026-12-25)'}, this "
+                             f"build reads layout {self.engine_schema}; resume it with the vibro that wrote it, "
+                             "or run again from the start")
+        super().set_state(state)
+
     def bind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         p = self.p
         self.model, self.data = model, data
         self.bottom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, p["bottom"])
         self.bottom_half = model.geom_size[self.bottom].copy()
         self.bed.bind(model, data)
+        # the layout of the engine's state this build reads (a checkpoint holds it: set_state)
+        self.engine_schema = dem.built_schema_digest() if self.engine == "dem" else ""
         self.positions, self.velocities = self.bed.positions, self.bed.velocities
         self.mass = self.bed.mass
         self.first_body = self.bed.first_body

@@ -268,9 +268,9 @@ STATE = (
 # then HISTORY_BANKS banks of contact history, each these blocks (named count0, slots0, count1, ...)
 HISTORY = (
     Block("count", "particle", 1, "history slots in use"),
-    Block("slots", "slot", 4, "max_contacts slots a particle: the partner's key (>= 0: particle j > i, "
-          "(j nm + a) nm + b for spheres a, b of clumps of nm; <= -2: face f of the walls, -2 - (f nm + a)), then "
-          "the tangential spring (3) [m]"),
+    Block("slots", "slot", 4, "max_contacts slots a particle, slot by slot (slot q of particle i at 4 (q n + i)): "
+          "the partner's key (>= 0: particle j > i, (j nm + a) nm + b for spheres a, b of clumps of nm; <= -2: "
+          "face f of the walls, -2 - (f nm + a)), then the tangential spring (3) [m]"),
 )
 
 # -- formulas --------------------------------------------------------------------------------------

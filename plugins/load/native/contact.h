@@ -56,32 +56,29 @@ Batch* allocate_batches(int threads);
 void derive_law(Dem* s);
 void flush(const Pass* c, double* restrict force, double* restrict torque, double* restrict touching, Tally* tally);
 
+// A bank's slots lie slot by slot: slot q of every particle in a row, particle i's at
+// 4 (q n + i) (the partner's key, then the spring), so that a pass over the particles in order
+// reads and writes each row of slots in order (most particles use their first one or two).
+static inline const double* history_slot(const double* slots, int n, int i, int q) {
+  return slots + 4 * ((size_t)q * n + i);
+}
+
 // the history of a contact in the current bank: the tangential spring of partner p among
 // particle i's slots, NULL for a new contact
-static inline const double* find_slot(const double* count, const double* slots, int k, int i, double p) {
-  const double* mine = slots + 4 * (size_t)k * i;
+static inline const double* find_slot(const double* count, const double* slots, int n, int i, double p) {
   int used = (int)count[i];
   for (int q = 0; q < used; q++) {
-    if (mine[4 * q] == p) return mine + 4 * q + 1;
+    const double* slot = history_slot(slots, n, i, q);
+    if (slot[0] == p) return slot + 1;
   }
   return NULL;
 }
 
-// particle i's histories (the first line of its slots in both banks) on their way to the cache
-// a few particles ahead of the pass that reads and writes them: a particle's slots lie
-// 4 k doubles apart, a stride the hardware's prefetch does not follow across pages
-#define HISTORY_AHEAD 8
-static inline void prefetch_history(const Pass* c, int i) {
-  size_t at = 4 * (size_t)c->s->k * i;
-  __builtin_prefetch(c->slots_old + at, 0, 3);
-  __builtin_prefetch(c->slots_new + at, 1, 3);
-}
-
 // store a contact's new history in the next bank; 0: stored, 1: no free slot
-static inline int keep_history(int k, double* count, double* slots, int i, double p, const double* shear) {
+static inline int keep_history(int n, int k, double* count, double* slots, int i, double p, const double* shear) {
   int used = (int)count[i];
   if (used >= k) return 1;
-  double* slot = slots + 4 * ((size_t)k * i + used);
+  double* slot = slots + 4 * ((size_t)used * n + i);
   count[i] = used + 1;
   slot[0] = p;
   slot[1] = shear[0];

@@ -145,7 +145,7 @@ void flush(const Pass* c, double* restrict force, double* restrict torque, doubl
   for (int k = 0; k < b->count; k++) {
     int i = b->i[k], j = b->partner[k];
     double shear[3] = {b->shear[0][k], b->shear[1][k], b->shear[2][k]};
-    tally->overflow += keep_history(s->k, c->count_new, c->slots_new, i, b->key[k], shear);
+    tally->overflow += keep_history(s->n, s->k, c->count_new, c->slots_new, i, b->key[k], shear);
     for (int e = 0; e < 3; e++) {
       force[3 * i + e] += b->f[e][k];
       torque[3 * i + e] += b->ti[e][k];

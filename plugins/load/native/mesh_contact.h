@@ -80,13 +80,13 @@ static __attribute__((unused)) const double* mesh_history(const Pass* c, int i, 
   const Mesh* me = s->mesh[w];
   int base = s->face_base[w];
   double own = wall_key(s, w, now, a, nm);
-  const double* mine = c->slots_old + 4 * (size_t)s->k * i;
   int used = (int)c->count_old[i];
   const double* best = NULL;
   double closest = 0.8660254037844386;  // cos 30 deg
   for (int q = 0; q < used; q++) {
-    double key = mine[4 * q];
-    if (key == own) return mine + 4 * q + 1;
+    const double* slot = history_slot(c->slots_old, s->n, i, q);
+    double key = slot[0];
+    if (key == own) return slot + 1;
     if (key > -2.0) continue;     // a particle partner
     double index = -2.0 - key;
     int member = (int)fmod(index, nm), global = (int)((index - member) / nm), f = global - base;
@@ -97,7 +97,7 @@ static __attribute__((unused)) const double* mesh_history(const Pass* c, int i, 
     double along = dot3(me->normal + 3 * (size_t)f, me->normal + 3 * (size_t)now);
     if (fabs(along) > closest) {
       closest = fabs(along);
-      best = mine + 4 * q + 1;
+      best = slot + 1;
     }
   }
   return best;

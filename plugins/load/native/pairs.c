@@ -37,7 +37,7 @@ static inline __attribute__((always_inline)) void pair_touch_body(
   double reff = ra * rb / reach;
   double mi = mass_of(s, radius[i]), mj = mass_of(s, radius[j]), meff = mi * mj / (mi + mj);
   double key = ((double)j * nm + a) * nm + b;
-  const double* old = (flag[i] == 3 || flag[j] == 3) ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, key);
+  const double* old = (flag[i] == 3 || flag[j] == 3) ? NULL : find_slot(c->count_old, c->slots_old, s->n, i, key);
   enqueue(c, i, j, key, dn / (ra < rb ? ra : rb), nrm, dn, vrel, wrel, reff, meff, old, arm_i, arm_j, force, torque,
           touching, tally);
 }
@@ -67,7 +67,6 @@ static inline __attribute__((always_inline)) void sphere_pairs(const Pass* c, in
   const double *restrict packed = s->packed, *restrict flag = c->flag;
   const int *restrict start = s->nbr_start, *restrict nbr = s->nbr;
   for (int i = i0; i < i1; i++) {
-    if (i + HISTORY_AHEAD < i1) prefetch_history(c, i + HISTORY_AHEAD);
     if (flag[i] == 0) continue;
     const double* xi = packed + 4 * (size_t)i;
     const double xi0 = xi[0], xi1 = xi[1], xi2 = xi[2], si = xi[3];

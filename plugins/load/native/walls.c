@@ -108,7 +108,7 @@ static inline __attribute__((always_inline)) void wall_touch(
     double ra = spheres ? si : si * s->mem[a][3];
     double nrm[3], distance;
     if (!wall_distance(c->m, c->d, s->wall[w], ca, ra, nrm, &distance)) continue;
-    const double* old = c->flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->k, i, wall_key(s, w, 0, a, nm));
+    const double* old = c->flag[i] == 3 ? NULL : find_slot(c->count_old, c->slots_old, s->n, i, wall_key(s, w, 0, a, nm));
     wall_contact(c, i, w, 0, a, ca, ra, nrm, distance, old, force, torque, touching, tally, nm, spheres);
   }
 }
@@ -121,7 +121,6 @@ static inline __attribute__((always_inline)) void wall_members(
   const Dem* s = c->s;
   const double* flag = c->flag;
   for (int i = i0; i < i1; i++) {
-    if (i + HISTORY_AHEAD < i1) prefetch_history(c, i + HISTORY_AHEAD);
     if (flag[i] == 0) continue;
     if (c->use_masks) {
       for (uint32_t bits = s->wall_mask[i]; bits; bits &= bits - 1) {

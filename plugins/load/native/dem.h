@@ -214,6 +214,7 @@ void setting_warning(const mjModel* m, int instance, const char* format, ...);
 Dem* configure(const mjModel* m, int instance);
 int allocate(Dem* s);
 void release(Dem* s);
+void huge_pages(const void* start, size_t bytes);  // 2 MiB pages where the kernel gives them
 int state_size(const mjModel* m, int instance);
 int read_count(const mjModel* m, int instance, int* n, int* k);
 int attached_body(const mjModel* m, int instance);

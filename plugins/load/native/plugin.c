@@ -15,6 +15,7 @@ static int init(const mjModel* m, mjData* d, int instance) {
   Dem* s = configure(m, instance);
   if (!s) return -1;
   d->plugin_data[instance] = (uintptr_t)s;
+  huge_pages(d->plugin_state + m->plugin_stateadr[instance], sizeof(mjtNum) * m->plugin_statenum[instance]);
   return 0;
 }
 

@@ -1,6 +1,31 @@
 // vibro.dem: the plugin data's memory, the scratch a step rebuilds from the state (forces, the
 // neighbour list, cells, the threads' buffers, the batches of contacts).
+#define _DEFAULT_SOURCE  // madvise's MADV_HUGEPAGE
 #include "contact.h"
+
+#ifdef __linux__
+#include <sys/mman.h>
+#ifndef MADV_COLLAPSE
+#define MADV_COLLAPSE 25
+#endif
+#endif
+
+// Ask the kernel for 2 MiB pages under [start, start + bytes) (the whole pages within it):
+// a step walks a dozen arrays of the particles, and at 20 000 and more their 4 kB pages overflow
+// the translation cache. Only a hint: where the kernel says no, nothing changes, least of all
+// the results.
+void huge_pages(const void* start, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  const uintptr_t page = (uintptr_t)2 << 20;
+  uintptr_t lo = ((uintptr_t)start + page - 1) & ~(page - 1), hi = ((uintptr_t)start + bytes) & ~(page - 1);
+  if (hi <= lo) return;
+  madvise((void*)lo, hi - lo, MADV_HUGEPAGE);
+  madvise((void*)lo, hi - lo, MADV_COLLAPSE);  // pages already in use, now (Linux 6.1 on)
+#else
+  (void)start;
+  (void)bytes;
+#endif
+}
 
 void release(Dem* s) {
   if (!s) return;
@@ -65,6 +90,11 @@ int allocate(Dem* s) {
   s->batch = allocate_batches(s->threads);
   s->face_start = zalloc((size_t)n + 1, sizeof(int));
   (void)k;
+  huge_pages(s->force, 3 * (size_t)n * sizeof(double));
+  huge_pages(s->torque, 3 * (size_t)n * sizeof(double));
+  huge_pages(s->nbr, (size_t)s->nbr_cap * sizeof(int));
+  huge_pages(s->built_pos, 3 * (size_t)n * sizeof(double));
+  huge_pages(s->packed, 4 * (size_t)n * sizeof(double));
   return (s->force && s->torque && s->nbr_start && s->nbr &&
           s->built_pos && s->packed && s->built_quat && s->mpos && s->coord && s->cell_pack && s->cell_of && s->cell_items && s->wall_mask && s->thread_force && s->thread_touched &&
           s->thread_wall && s->block_tally && s->block_wall && s->block_weight && s->sync && s->p_along && s->p_height && s->batch &&

@@ -3,7 +3,9 @@ recording, video and checkpoints."""
 
 from __future__ import annotations
 
+import importlib
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -61,11 +63,22 @@ def cmd_run(args) -> int:
     scene = load(args.scene, args.assignments)
     stages.lap("scene")
     duration = _duration(args, scene, payload)
+    _import_the_summarys_quantiles(scene)
     record, axis, history, changes = _simulate(args, scene, payload, duration, size, stages)
     summary, problem = _summary(args, scene, record, axis, history, changes)
     stages.lap("summary")
     summary["stages_s"] = stages.times
     return _report(args, scene, record, axis, summary, problem)
+
+
+def _import_the_summarys_quantiles(scene: Scene) -> None:
+    """A loaded scene's summary tests its transport for drift with scipy.special's quantiles
+    (vibro.analysis.transport), an import of about 0.2 s: made on another thread while the run
+    simulates (MuJoCo's step leaves the interpreter to it)."""
+    from vibro.core.machine import bulk_load
+
+    if bulk_load(scene) is not None:
+        threading.Thread(target=importlib.import_module, args=("scipy.special",), name="import scipy.special").start()
 
 
 class Stages:

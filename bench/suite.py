@@ -44,8 +44,9 @@ RECORDS = {
                                   "the split was checked against)",
     "validate_split_comparison.json": "vibro validate --json after that split, row by row against "
                                       "validate_before_split.json",
-    "dem_speed_million.json": "one dem_speed try at a million particles (python -m bench run dem_speed --one "
-                              "1000000 --seconds 0.02: its JSON line), written with the machine block by hand",
+    "dem_speed_million.json": "one dem_speed try at a million particles over the 0.2 s window of every N (python "
+                              "-m bench run dem_speed --counts 1000000 --no-peer --threads 1): its printed line, "
+                              "written with the machine block by hand",
     "run_million.json": "one `vibro run` of a million spheres, 0.02 s from a cold bed cache, under /usr/bin/time -v "
                         "(its command inside), its summary's stages and load figures, written with the machine block "
                         "by hand",

@@ -5,8 +5,9 @@ scene, microseconds per step of
   - vibro: Simulation.run (mj_step1, electromagnet, recording, mj_step2),
   - bare_python: mujoco.mj_step called once per step from Python, constant ctrl,
   - bare_c: mujoco.mj_step(model, data, nstep) -- the loop in C, constant ctrl,
-and their ratios (same process, same model), plus the wall time of `vibro run` on
-2 s of the 50 Hz scene with a rerun recording.
+and their ratios (same process, same model); the 50 Hz scene's loop part by part (Python loops
+that add vibro's parts one at a time: the two halves of the step, the force models, the record);
+and the wall time of `vibro run` on 2 s of the 50 Hz scene with a rerun recording.
 
     python -m bench run step_cost [--steps 20000] [--repeat 5]
 """
@@ -27,7 +28,7 @@ import mujoco
 from bench import suite
 from bench.suite import ROOT, write_results
 from vibro.core.scene import load
-from vibro.core.simulation import Simulation
+from vibro.core.simulation import Simulation, _sampler
 
 SCENES = ["scenes/em_feeder_50hz.xml", "scenes/em_feeder_25_50.xml", "scenes/inertial_conveyor.xml"]
 
@@ -41,35 +42,105 @@ def best_of(repeat: int, fn) -> float:
     return min(times)
 
 
+def best_in_turn(repeat: int, loops: dict, reset) -> dict:
+    """The best time of each loop over ``repeat`` rounds that run every loop in turn, ``reset()``
+    before each (a slow spell of the machine then hits all of them) [s]."""
+    best = dict.fromkeys(loops, float("inf"))
+    for _ in range(repeat):
+        for name, loop in loops.items():
+            reset()
+            start = time.perf_counter()
+            loop()
+            best[name] = min(best[name], time.perf_counter() - start)
+    return best
+
+
 def measure(path: str, steps: int, repeat: int) -> dict:
     scene = load(ROOT / path)
     sim = Simulation(scene)
     duration = steps * sim.dt
 
-    def vibro_run():
-        sim.reset()
-        sim.run(duration)
-
     model, data = scene.model, mujoco.MjData(scene.model)
-    data.ctrl[:] = -100.0  # a constant ctrl (attraction [N] on a magnet; the cost is what is measured)
+
+    def reset():
+        sim.reset()
+        mujoco.mj_resetData(model, data)
+        data.ctrl[:] = -100.0  # a constant ctrl (attraction [N] on a magnet; the cost is what is measured)
 
     def bare_python():
-        mujoco.mj_resetData(model, data)
         for _ in range(steps):
             mujoco.mj_step(model, data)
 
-    def bare_c():
-        mujoco.mj_resetData(model, data)
-        mujoco.mj_step(model, data, steps)
-
-    us = {name: best_of(repeat, fn) / steps * 1e6
-          for name, fn in (("vibro", vibro_run), ("bare_python", bare_python), ("bare_c", bare_c))}
+    loops = {"vibro": lambda: sim.run(duration), "bare_python": bare_python,
+             "bare_c": lambda: mujoco.mj_step(model, data, steps)}
+    us = {name: t / steps * 1e6 for name, t in best_in_turn(repeat, loops, reset).items()}
     return {
         "scene": path, "steps": steps, "timestep_s": sim.dt, "nv": model.nv,
         "us_per_step": us,
         "ratio_vs_bare_python": us["vibro"] / us["bare_python"],
         "ratio_vs_bare_c": us["vibro"] / us["bare_c"],
     }
+
+
+def loop_parts(path: str, steps: int, repeat: int) -> dict:
+    """Microseconds a step of Python step loops that add the parts of vibro's loop one at a time,
+    on one scene (its Simulation's model and data), the loops run in turn ``repeat`` times and the
+    best of each kept: where the loop's time goes beside MuJoCo's step."""
+    import numpy as np
+
+    sim = Simulation(load(ROOT / path))
+    m, d, forces = sim.model, sim.data, sim.scene.forces
+    step, step1, step2 = mujoco.mj_step, mujoco.mj_step1, mujoco.mj_step2
+    applies, sample = [f.apply for f in forces], _sampler(forces)   # as the loop samples
+    signals = np.empty((steps, sum(len(f.SIGNALS) for f in forces)))
+    ids = [m.body(b).id for b in sim.bodies]
+    lo, hi = min(ids), max(ids) + 1
+    pos, quat, times = np.empty((steps, hi - lo, 3)), np.empty((steps, hi - lo, 4)), np.empty(steps)
+    body_pos, body_quat = d.xpos[lo:hi], d.xquat[lo:hi]
+
+    def mj_step_alone():
+        for _ in range(steps):
+            step(m, d)
+
+    def two_halves():
+        for _ in range(steps):
+            step1(m, d)
+            step2(m, d)
+
+    def with_forces():
+        for _ in range(steps):
+            step1(m, d)
+            for apply in applies:
+                apply(d)
+            step2(m, d)
+
+    def with_signals():
+        for r in range(steps):
+            step1(m, d)
+            for apply in applies:
+                apply(d)
+            signals[r] = sample()
+            step2(m, d)
+
+    def with_poses():
+        for r in range(steps):
+            step1(m, d)
+            for apply in applies:
+                apply(d)
+            signals[r] = sample()
+            pos[r] = body_pos
+            quat[r] = body_quat
+            times[r] = d.time
+            step2(m, d)
+
+    def simulation_run():
+        sim.run(steps * sim.dt)
+
+    loops = {"mj_step": mj_step_alone, "mj_step1 + mj_step2": two_halves, "+ the force models' apply": with_forces,
+             "+ the record's signals": with_signals, "+ the recorded bodies' poses and the time": with_poses,
+             "Simulation.run (the whole loop)": simulation_run}
+    best = best_in_turn(repeat, loops, sim.reset)
+    return {"scene": path, "steps": steps, "us_per_step": {name: t / steps * 1e6 for name, t in best.items()}}
 
 
 def cli_wall_time(repeat: int) -> dict:
@@ -94,12 +165,16 @@ def main(argv: list[str] | None = None) -> int:
     result = {
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
         "scenes": [measure(path, args.steps, args.repeat) for path in SCENES],
+        "loop_parts": loop_parts(SCENES[0], args.steps, args.repeat),
         "cli_run_2s": cli_wall_time(max(1, args.repeat // 2)),
     }
     for s in result["scenes"]:
         us = s["us_per_step"]
         print(f"{s['scene']}: vibro {us['vibro']:.2f} us/step, bare mj_step {us['bare_python']:.2f} (Python loop) / "
               f"{us['bare_c']:.2f} (C loop); ratio {s['ratio_vs_bare_python']:.2f} / {s['ratio_vs_bare_c']:.2f}")
+    parts = result["loop_parts"]
+    print(f"{parts['scene']}, the loop part by part [us/step]: " +
+          ", ".join(f"{name} {us:.2f}" for name, us in parts["us_per_step"].items()))
     run = result["cli_run_2s"]
     print(f"vibro run 2 s with --save: {run['wall_time_s']:.2f} s wall ({run['simulation_wall_time_s']:.2f} s simulating), "
           f".rrd {run['rrd_bytes'] / 1e6:.2f} MB")

@@ -281,3 +281,30 @@ def test_a_bad_sweep_parameter_is_one_line_before_any_run(tmp_path, capsys, para
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and said in err and f"--param {param.split('=')[0]}" in err, err
     assert not out.exists()
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")   # the dropped one, on purpose
+def test_a_ctrl_c_that_python_drops_is_still_noted():
+    # Python drops an exception raised inside a gc callback ("Exception ignored in ..."), and
+    # distributed has one: a Ctrl-C landing there must still stop the study (the event the
+    # runner asks after each finished run), where before the study ran on to its end.
+    import gc
+
+    from vibro.experiments.study.engine import _ctrl_c_noted
+
+    def callback(phase, info):
+        if phase == "start":
+            signal.raise_signal(signal.SIGINT)   # its handler runs here, in the callback
+            sum(range(100))
+
+    escaped = False
+    with _ctrl_c_noted() as pressed:
+        gc.callbacks.append(callback)
+        try:
+            gc.collect()
+        except KeyboardInterrupt:
+            escaped = True
+        finally:
+            gc.callbacks.remove(callback)
+    assert pressed.is_set() and not escaped
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # Python's own handler back

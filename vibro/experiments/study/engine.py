@@ -109,13 +109,40 @@ def run(connection, calls: list[tuple[str, object, tuple]], on_done) -> None:
     batch = uuid.uuid4().hex[:8]   # task keys are the scheduler's, shared by every client of it
     futures = {connection.submit(fn, *args, key=f"vibro-{batch}-{key}", pure=False): key for key, fn, args in calls}
     try:
-        for future in as_completed(futures):
-            key = futures[future]
-            try:
-                result, error = future.result(), None
-            except Exception as exc:   # the task raised, or its worker died (KilledWorker)
-                result, error = None, exc
-            on_done(key, result, error)
+        with _ctrl_c_noted() as pressed:
+            for future in as_completed(futures):
+                key = futures[future]
+                try:
+                    result, error = future.result(), None
+                except Exception as exc:   # the task raised, or its worker died (KilledWorker)
+                    result, error = None, exc
+                on_done(key, result, error)
+                if pressed.is_set():   # a Ctrl-C whose KeyboardInterrupt Python dropped
+                    raise KeyboardInterrupt
     except KeyboardInterrupt:
         connection.cancel(list(futures))
         raise
+
+
+@contextmanager
+def _ctrl_c_noted():
+    """Ctrl-C noted in an event as well as raised: Python drops an exception raised inside a gc
+    callback or a finalizer ("Exception ignored in ..."), and distributed has a gc callback, so a
+    Ctrl-C that lands there would otherwise go unseen. Only where Python's own handler is on."""
+    import signal
+    import threading
+
+    pressed = threading.Event()
+    ours = (threading.current_thread() is threading.main_thread()
+            and signal.getsignal(signal.SIGINT) is signal.default_int_handler)
+
+    def note(signum, frame):
+        pressed.set()
+        raise KeyboardInterrupt
+
+    before = signal.signal(signal.SIGINT, note) if ours else None
+    try:
+        yield pressed
+    finally:
+        if ours:
+            signal.signal(signal.SIGINT, before)

@@ -283,11 +283,11 @@ def test_a_bad_sweep_parameter_is_one_line_before_any_run(tmp_path, capsys, para
     assert not out.exists()
 
 
-@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")   # the dropped one, on purpose
 def test_a_ctrl_c_that_python_drops_is_still_noted():
     # Python drops an exception raised inside a gc callback ("Exception ignored in ..."), and
     # distributed has one: a Ctrl-C landing there must still stop the study (the event the
-    # runner asks after each finished run), where before the study ran on to its end.
+    # runner asks after each finished run), where before the study ran on to its end, and its
+    # dropped KeyboardInterrupt is not reported as an error (no traceback on the terminal).
     import gc
 
     from vibro.experiments.study.engine import _ctrl_c_noted
@@ -297,7 +297,9 @@ def test_a_ctrl_c_that_python_drops_is_still_noted():
             signal.raise_signal(signal.SIGINT)   # its handler runs here, in the callback
             sum(range(100))
 
-    escaped = False
+    escaped, reported = False, []
+    before = sys.unraisablehook
+    sys.unraisablehook = reported.append   # what Python would print
     with _ctrl_c_noted() as pressed:
         gc.callbacks.append(callback)
         try:
@@ -306,5 +308,6 @@ def test_a_ctrl_c_that_python_drops_is_still_noted():
             escaped = True
         finally:
             gc.callbacks.remove(callback)
-    assert pressed.is_set() and not escaped
+    sys.unraisablehook = before
+    assert pressed.is_set() and not escaped and not reported
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # Python's own handler back

@@ -102,42 +102,28 @@ def loop_parts(path: str, steps: int, repeat: int) -> dict:
         for _ in range(steps):
             step(m, d)
 
-    def two_halves():
-        for _ in range(steps):
-            step1(m, d)
-            step2(m, d)
-
-    def with_forces():
-        for _ in range(steps):
-            step1(m, d)
-            for apply in applies:
-                apply(d)
-            step2(m, d)
-
-    def with_signals():
-        for r in range(steps):
-            step1(m, d)
-            for apply in applies:
-                apply(d)
-            signals[r] = sample()
-            step2(m, d)
-
-    def with_poses():
-        for r in range(steps):
-            step1(m, d)
-            for apply in applies:
-                apply(d)
-            signals[r] = sample()
-            pos[r] = body_pos
-            quat[r] = body_quat
-            times[r] = d.time
-            step2(m, d)
+    def parts(forces_too: bool, signals_too: bool, poses_too: bool):
+        def loop():
+            for r in range(steps):
+                step1(m, d)
+                if forces_too:
+                    for apply in applies:
+                        apply(d)
+                if signals_too:
+                    signals[r] = sample()
+                if poses_too:
+                    pos[r] = body_pos
+                    quat[r] = body_quat
+                    times[r] = d.time
+                step2(m, d)
+        return loop
 
     def simulation_run():
         sim.run(steps * sim.dt)
 
-    loops = {"mj_step": mj_step_alone, "mj_step1 + mj_step2": two_halves, "+ the force models' apply": with_forces,
-             "+ the record's signals": with_signals, "+ the recorded bodies' poses and the time": with_poses,
+    loops = {"mj_step": mj_step_alone, "mj_step1 + mj_step2": parts(False, False, False),
+             "+ the force models' apply": parts(True, False, False), "+ the record's signals": parts(True, True, False),
+             "+ the recorded bodies' poses and the time": parts(True, True, True),
              "Simulation.run (the whole loop)": simulation_run}
     best = best_in_turn(repeat, loops, sim.reset)
     return {"scene": path, "steps": steps, "us_per_step": {name: t / steps * 1e6 for name, t in best.items()}}

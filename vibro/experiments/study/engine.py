@@ -127,9 +127,11 @@ def run(connection, calls: list[tuple[str, object, tuple]], on_done) -> None:
 @contextmanager
 def _ctrl_c_noted():
     """Ctrl-C noted in an event as well as raised: Python drops an exception raised inside a gc
-    callback or a finalizer ("Exception ignored in ..."), and distributed has a gc callback, so a
-    Ctrl-C that lands there would otherwise go unseen. Only where Python's own handler is on."""
+    callback or a finalizer, and distributed has a gc callback, so a Ctrl-C that lands there
+    would otherwise go unseen (and print "Exception ignored in ..." with its traceback; that
+    report of a noted Ctrl-C is left out). Only where Python's own handler is on."""
     import signal
+    import sys
     import threading
 
     pressed = threading.Event()
@@ -140,9 +142,17 @@ def _ctrl_c_noted():
         pressed.set()
         raise KeyboardInterrupt
 
+    report = sys.unraisablehook
+
+    def dropped(unraisable):
+        if not (pressed.is_set() and issubclass(unraisable.exc_type, KeyboardInterrupt)):
+            report(unraisable)
+
     before = signal.signal(signal.SIGINT, note) if ours else None
+    sys.unraisablehook = dropped
     try:
         yield pressed
     finally:
+        sys.unraisablehook = report
         if ours:
             signal.signal(signal.SIGINT, before)

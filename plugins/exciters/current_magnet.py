@@ -24,7 +24,7 @@ import math
 import mujoco
 
 from vibro.core.force_model import ForceModel
-from vibro.plugins.exciters.electromagnet import MU0, inductance_force
+from vibro.plugins.exciters.electromagnet import MU0, count_impact, inductance_force
 from vibro.errors import SceneError
 from vibro.core.params import Param
 
@@ -75,10 +75,7 @@ class CurrentMagnet(ForceModel):
     def apply(self, data: mujoco.MjData) -> None:
         p = self.p
         self.gap = p["gap_m"] - (self.length0 - float(self._length[self.aid]))
-        if self.gap <= 0.0 and self._armed:
-            self.impacts, self._armed = self.impacts + 1, False
-        elif self.gap > 0.05 * p["gap_m"]:
-            self._armed = True
+        count_impact(self, self.gap)
         self.current = self.current_at(data.time + 0.5 * self.dt)
         closing = min(p["gap_m"] - self.gap, p["gap_m"] - 1e-6)
         self.force = min(inductance_force(self.current, p["inductance_h"], p["gap_m"], closing),   # III.23

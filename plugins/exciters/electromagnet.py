@@ -84,13 +84,16 @@ def inductance_force(current_a: float, l0_h: float, gap0_m: float, x_m: float) -
     return 0.5 * l0_h * gap0_m * current_a**2 / (gap0_m - x_m) ** 2
 
 
+REARM_SHARE = 0.05   # an impact is counted again once the gap has opened to this share of gap_m
+
+
 def count_impact(magnet, gap: float) -> None:
-    """One impact each time ``gap`` closes, counted again once it has opened to 5 % of the
-    magnet's ``gap_m`` (``magnet.impacts``, ``magnet._armed``)."""
+    """One impact each time ``gap`` closes, counted again once it has opened to REARM_SHARE of
+    the magnet's ``gap_m`` (``magnet.impacts``, ``magnet._armed``)."""
     if gap <= 0.0 and magnet._armed:
         magnet.impacts += 1
         magnet._armed = False
-    elif gap > 0.05 * magnet.p["gap_m"]:
+    elif gap > REARM_SHARE * magnet.p["gap_m"]:
         magnet._armed = True
 
 
@@ -194,7 +197,7 @@ class Electromagnet(ForceModel):
         self._turns = float(p["turns"])
         self._iron = reluctance(0.0, p["poles"], p["pole_area_m2"], p["iron_path_m"], p["iron_permeability"])
         self._gap_coeff = reluctance(1.0, p["poles"], p["pole_area_m2"], 0.0, 1.0)
-        self._rearm_gap = 0.05 * p["gap_m"]  # count_impact's
+        self._rearm_gap = REARM_SHARE * p["gap_m"]  # count_impact's, for the linear step
         self._bind_core()
 
     def _bind_core(self) -> None:
@@ -316,8 +319,6 @@ class Electromagnet(ForceModel):
         self.gap = gap
         self._count_impact(gap)
         self._apply_general(data, gap)
-        g, flux, current, voltage, e_in, e_r, e_mech, e_mag = self._sampled
-        self._row = (g, flux, current, self.force, voltage, e_in, e_r, e_mech, e_mag)
 
     def _apply_linear(self, data: mujoco.MjData) -> None:
         """The step with linear iron and no bias winding: the trapezoidal rule on the coil
@@ -390,8 +391,8 @@ class Electromagnet(ForceModel):
             self.current = 0.0  # blocked: the flux is that of the bias alone at the mid-step gap
         self.voltage = self.supply_voltage(t)
         self.magnetic_energy = 0.5 * r_now * flux * flux + l_now * self._skeleton_energy(flux)
-        self._sampled = (gap, flux, self.current, self.voltage, self.energy_in, self.energy_resistive,
-                         self.energy_mechanical, self.magnetic_energy)
+        start = (gap, flux, self.current, self.voltage, self.energy_in, self.energy_resistive,
+                 self.energy_mechanical, self.magnetic_energy)   # the values at the step's start
 
         # Trapezoidal step of W dPhi/dt = U - r i, i = (R Phi + l H(Phi) - I2 W2) / W (III.15, III.17):
         # W (Phi1 - Phi0) + k (NI(Phi0) + NI(Phi1) - 2 I2 W2) - dt U = 0, k = dt r / (2 W), on one branch.
@@ -428,6 +429,8 @@ class Electromagnet(ForceModel):
         self.force = self.force_per_flux2 * flux_mid * flux_mid
         self._ctrl[aid] = -self.force
         self.flux, self.branch = flux_next, branch
+        g, flux0, current, voltage, e_in, e_r, e_mech, e_mag = start
+        self._row = (g, flux0, current, self.force, voltage, e_in, e_r, e_mech, e_mag)
 
     def _u_over_r(self, u: float) -> float:
         """Coil current while the flux holds: U = r i (III.15 with dPhi/dt = 0)."""

@@ -57,18 +57,16 @@ void derive_law(Dem* s);
 void flush(const Pass* c, double* restrict force, double* restrict torque, double* restrict touching, Tally* tally);
 
 // A bank's slots lie slot by slot: slot q of every particle in a row, particle i's at
-// 4 (q n + i) (the partner's key, then the spring), so that a pass over the particles in order
+// 4 (q n + i) from the bank's start (the partner's key, then the spring), so that a pass over the particles in order
 // reads and writes each row of slots in order (most particles use their first one or two).
-static inline const double* history_slot(const double* slots, int n, int i, int q) {
-  return slots + 4 * ((size_t)q * n + i);
-}
+static inline size_t history_slot(int n, int i, int q) { return 4 * ((size_t)q * n + i); }
 
 // the history of a contact in the current bank: the tangential spring of partner p among
 // particle i's slots, NULL for a new contact
 static inline const double* find_slot(const double* count, const double* slots, int n, int i, double p) {
   int used = (int)count[i];
   for (int q = 0; q < used; q++) {
-    const double* slot = history_slot(slots, n, i, q);
+    const double* slot = slots + history_slot(n, i, q);
     if (slot[0] == p) return slot + 1;
   }
   return NULL;
@@ -78,7 +76,7 @@ static inline const double* find_slot(const double* count, const double* slots, 
 static inline int keep_history(int n, int k, double* count, double* slots, int i, double p, const double* shear) {
   int used = (int)count[i];
   if (used >= k) return 1;
-  double* slot = slots + 4 * ((size_t)used * n + i);
+  double* slot = slots + history_slot(n, i, used);
   count[i] = used + 1;
   slot[0] = p;
   slot[1] = shear[0];

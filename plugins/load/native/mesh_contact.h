@@ -84,7 +84,7 @@ static __attribute__((unused)) const double* mesh_history(const Pass* c, int i, 
   const double* best = NULL;
   double closest = 0.8660254037844386;  // cos 30 deg
   for (int q = 0; q < used; q++) {
-    const double* slot = history_slot(c->slots_old, s->n, i, q);
+    const double* slot = c->slots_old + history_slot(s->n, i, q);
     double key = slot[0];
     if (key == own) return slot + 1;
     if (key > -2.0) continue;     // a particle partner

@@ -13,6 +13,11 @@ the state beyond each particle's count); their records and summaries, the third 
 The plain-MuJoCo hashes of trough_dem.xml and trough_dem_mesh.xml changed with that start.
 When the engine came to keep its contact histories slot by slot (native/contact.h), the hashes
 stayed: they are taken with the histories put back in particle order (``state_hash``).
+When the kinematic drive came to run up from rest (``drive.ramp_s``, 0.1 s by default), every
+case on a kinematic trough changed, its settled state too (the run-up's length is in the engine's
+header); the machines' cases and the scenes in plain MuJoCo did not. ``trough_dem_periodic`` moved
+to trough_kinematic.xml without its back wall: the engine's periodic seam now refuses a wall across
+the trough's end (it had wrapped grains into the back wall of trough_dem.xml).
 Regenerate with ``python tests/test_bed_hashes.py``.
 """
 
@@ -42,7 +47,8 @@ CASES = {
     "trough_dem": ("trough_dem.xml", SMALL, 0.04),
     "trough_dem_recirculate": ("trough_dem.xml", SMALL + AT_END, 0.1),
     "trough_dem_threads": ("trough_dem.xml", SMALL + ["load.threads=2"], 0.04),
-    "trough_dem_periodic": ("trough_dem.xml", SMALL + AT_END + ["load.feed=periodic"], 0.1),
+    "trough_dem_periodic": ("trough_kinematic.xml", SMALL + AT_END + ["load.engine=dem", "load.feed=periodic",
+                                                                     "trough.back_wall=0"], 0.1),
     "trough_dem_batch": ("trough_dem.xml", SMALL + AT_END + ["load.feed=batch"], 0.1),
     "trough_dem_clump": ("trough_dem.xml", SMALL + ["load.shape=clump", "sim.timestep_s=5e-05"], 0.04),
     "trough_dem_inflow": ("trough_dem.xml", SMALL + ["load.inflow_count=40", "load.inflow_per_s=2000"], 0.04),
@@ -57,17 +63,17 @@ CASES = {
 EXPECTED = {
     "em_feeder_50hz_loaded": ("d95b673c18e5f0d9", "30557bc64e6980e2", "5ca411d87b7ca65f"),
     "inertial_conveyor_loaded": ("2077c52e757f34ac", "1ce1c2a60e89cdc1", "11e7b6de471c31a1"),
-    "trough_dem": ("85c855b3bd081925", "ea8c3fce6a6cae51", "b2b4ae965879acb3"),
-    "trough_dem_batch": ("04281ab552bc3c12", "957cb9e7646039cc", "fdc373150354a0f4"),
-    "trough_dem_clump": ("b4109f89e2eb7d66", "ab9922f858711455", "59af1bb20f1fa2de"),
-    "trough_dem_inflow": ("96053dc5aa7bb586", "f0a8b87b9484a0bb", "c57067225e659c49"),
-    "trough_dem_mesh": ("7b0bf8b547f76736", "db2ef7a90915bb80", "714ac3e7108fd264"),
-    "trough_dem_periodic": ("04281ab552bc3c12", "3a927601cc445ed8", "0553f24cf9f92635"),
-    "trough_dem_recirculate": ("04281ab552bc3c12", "1b21b13c2a273850", "61fbb77ed8997330"),
-    "trough_dem_threads": ("fe4ab2ffe925a73d", "ea8c3fce6a6cae51", "9b18fc39101b720e"),
-    "trough_kinematic_box": ("b8f9df6c01919b46", "cd7d46ec5621aada", "0f81b0954b595e15"),
-    "trough_kinematic_mujoco": ("880aa5deeb7a44c2", "07216cd8cc418454", "2d00043886b21110"),
-    "trough_kinematic_periodic": ("4cccfa644560d3e0", "b73ab5fce95dc4a5", "bca62a8a12be2837"),
+    "trough_dem": ("d101617f62e1a9cf", "39a0916c353d008c", "9aee477d5fd594c5"),
+    "trough_dem_batch": ("405b61750563316a", "6ab56bb7e9cc6d1b", "c749056a521cb215"),
+    "trough_dem_clump": ("564a640c9ca042b8", "034abd526069d195", "703a551503b2615e"),
+    "trough_dem_inflow": ("cf5f598d9251f9db", "30ad119f404eb0fe", "589c95997c237cc6"),
+    "trough_dem_mesh": ("49f30ed90d12951f", "ef4731babe6258ca", "1d488bcbb6c1a00c"),
+    "trough_dem_periodic": ("fadbd443b19888fb", "0f702b5eb3d13b42", "9208381036107ea4"),
+    "trough_dem_recirculate": ("405b61750563316a", "6ab56bb7e9cc6d1b", "b278b032791aa22f"),
+    "trough_dem_threads": ("54f03e45dfd0be78", "83827f0ec0f2ad36", "8fdfa5c169e9e921"),
+    "trough_kinematic_box": ("b8f9df6c01919b46", "b308c7f341ba4f05", "08277f1dc8ff72b1"),
+    "trough_kinematic_mujoco": ("880aa5deeb7a44c2", "4c1717242cc01133", "998b16d20b8bdcfa"),
+    "trough_kinematic_periodic": ("4cccfa644560d3e0", "748efe7009f5fa65", "b9a8453a2edc8171"),
 }
 
 

@@ -31,20 +31,25 @@ def test_other_shapes_have_the_mass_asked_and_move_forward(shape):
 
 
 def test_batch_feed_removes_what_leaves_the_discharge_end():
+    # 1 s: the drive's run-up (0.1 s) starts the thin bed slowly; the first grains leave at about 0.7 s
     scene = load(KINEMATIC, SMALL + ["load.feed=batch", "trough.length_m=0.05", "load.fill_length_m=0.04"])
-    summary, record = simulate(scene, 0.6)
+    sim = Simulation(scene)
+    record = sim.run(1.0)
     load_model = scene.force("load")
     parked = int(load_model.parked.sum())
     assert parked > 0
-    # what left passed the mass-flow section: mass balance within one particle
-    assert record["load.passed_mass_kg"][-1] == pytest.approx(load_model.mass[load_model.parked].sum(),
+    # what passed the mass-flow section has left, or lies between it and the discharge end:
+    # mass balance within one particle (one may be on the section)
+    x, _, _ = load_model.relative(sim.data)
+    beyond = ~load_model.parked & (x[:, 0] > load_model.section)
+    assert record["load.passed_mass_kg"][-1] == pytest.approx(load_model.mass[load_model.parked | beyond].sum(),
                                                               abs=float(load_model.mass.max()))
 
 
 def test_recirculated_particles_land_on_the_bed_not_in_it():
     scene = load(KINEMATIC, SMALL + ["trough.length_m=0.06", "load.hopper_length_m=0.02"])
     sim = Simulation(scene)
-    sim.run(0.5)
+    sim.run(1.2)          # the first grains come round at about 0.9 s
     load_model = scene.force("load")
     assert load_model.reentered > 0
     x, _, _ = load_model.relative(sim.data)

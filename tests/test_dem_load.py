@@ -39,6 +39,14 @@ def test_hopping_bed_moves_forward_and_presses_with_its_weight():
     assert figures["airborne_fraction"] > 0.1
 
 
+@pytest.mark.parametrize("scene_file, extra", [("trough_kinematic.xml", DEM), ("trough_dem.xml", ["load.count=50"])])
+def test_a_periodic_trough_with_a_back_wall_is_refused_naming_the_wall(scene_file, extra):
+    # the engine's period wraps a grain from the discharge end to x = 0, the back wall's face: it
+    # would start inside the wall (open_trough's back wall is a plane, trough_dem.xml's a box)
+    with pytest.raises(SceneError, match=r"trough_back_wall.*trough.back_wall=0"):
+        load(ROOT / "scenes" / scene_file, extra + ["load.feed=periodic"])
+
+
 def test_periodic_trough_wraps_and_keeps_the_travel():
     scene = load(KINEMATIC, DEM + ["load.feed=periodic", "trough.back_wall=0", "load.fill_length_m=0"])
     model = scene.force("load")

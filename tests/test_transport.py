@@ -59,15 +59,20 @@ def test_a_free_sphere_is_not_a_material_point():
 def bed():
     scene = load(KINEMATIC, [*KINEMATIC_MUJOCO, "load.count=150", "load.fill_length_m=0.05", "trough.length_m=0.12",
                              "load.hopper_length_m=0.03"])
-    summary, record = simulate(scene, 0.8)
+    summary, record = simulate(scene, 1.6)     # the run-up, then the bed spreading round the loop
     return scene, summary["load"], record
 
 
 def test_bed_moves_forward_in_the_hopping_regime(bed):
     _, figures, _ = bed
-    # Reference: the point theory's hopping velocity at Gamma = 2 (83.9 mm/s) and the LIGGGHTS
-    # bed (82 mm/s, bench/peers/README.md): a thin bed moves forward at that order; 40 % band.
-    assert figures["transport_velocity_mm_s"] == pytest.approx(84.0, rel=0.4)
+    # Reference: at Gamma 2 a sphere that rolls freely moves at 2/7 v_point(7 mu / 2) = 28 mm/s
+    # (point_theory.rolling_sphere_velocity, e = 0.1; docs/validation/point_theory.md) and a grain
+    # that cannot roll at the point's 83.9 mm/s: a thin bed of spheres, whose neighbours hinder
+    # their rolling, lies between the two.
+    amplitude = point_theory.amplitude_for_throw_number(2.0, 50.0, BETA)
+    rolling = point_theory.rolling_sphere_velocity(amplitude, 50.0, BETA, MU, e=0.1) * 1e3
+    point = point_theory.simulate_point(amplitude, 50.0, BETA, 0.0, MU).mean_velocity * 1e3
+    assert rolling < figures["transport_velocity_mm_s"] < point
     # the scene's drive: A = 0.4 mm, 50 Hz, beta = 30 deg: Gamma = A w^2 sin(beta) / g = 2.012
     assert figures["throw_number"] == pytest.approx(0.0004 * (2 * math.pi * 50) ** 2 * 0.5 / 9.81, rel=1e-3)
     # a bed flies less than the point (flight share 0.74 at Gamma 2, point_theory) but flies

@@ -317,6 +317,25 @@ def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seco
     return summary["load"]
 
 
+def single_sphere(gamma: float, seconds: float = 3.0, ramp_s: float | None = None,
+                  extra: list[str] | None = None) -> dict:
+    """Load figures of one free sphere (e = 0.1, no rolling resistance) on the native engine on
+    the kinematic trough at throw number gamma (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz),
+    the drive's run-up ``ramp_s`` (None: its default). E = 1e8 Pa at 20 us steps: the
+    rolling-sphere identity's impacts are Coulomb impulses, and the scene's softer 1e7 Pa leaves the
+    sphere 7 % under it at Gamma 3 (1 % at 1e8)."""
+    from vibro.references import point_theory
+
+    amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA)
+    scene = load(SCENES / "trough_kinematic.xml", [
+        "load.engine=dem", "load.count=1", "load.shape=sphere", "load.radius_spread=0", "load.rolling_friction=0",
+        "load.restitution=0.1", "load.wall_restitution=0.1", "load.youngs_modulus_pa=1e8", "sim.timestep_s=2e-5",
+        "load.fill_start_m=0.02", "load.fill_length_m=0.02", "load.feed=periodic", "trough.back_wall=0",
+        "load.settle_s=0.1", f"drive.amplitude_m={amplitude}"] + ([f"drive.ramp_s={ramp_s}"] if ramp_s is not None else []) + (extra or []))
+    summary, _ = run(scene, seconds)
+    return summary["load"]
+
+
 def material_point() -> list[dict]:
     """A cube on the kinematically vibrating trough against the material-point theory."""
     from vibro.references import point_theory

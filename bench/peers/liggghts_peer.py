@@ -32,6 +32,7 @@ import numpy as np
 
 from bench import suite
 from bench.suite import write_results
+from vibro.plugins.drives.kinematic_drive import RAMP_S
 
 HERE = Path(__file__).resolve().parent
 DECK = HERE / "liggghts" / "bed.in"
@@ -174,12 +175,14 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
              friction: float = 0.5, rolling_friction: str | None = None,
              rolling_coefficient: float = 0.0, settle_s: float = 0.3,
              rayleigh_fraction: float = 0.12, nevery: int = 10, block_periods: int = 5,
-             timeout_s: float = 3600.0, keep_files: bool = False, amplitude_m: float | None = None) -> dict:
+             timeout_s: float = 3600.0, keep_files: bool = False, amplitude_m: float | None = None,
+             ramp_s: float = RAMP_S) -> dict:
     """Run one bed case in LIGGGHTS and return its transport velocity and cost.
 
     case: "sliding" (Gamma 0.8) or "hopping" (Gamma 2.0); `gamma` overrides it, and
     `amplitude_m` (the drive's amplitude A itself, for any beta, 0 included) overrides both.
-    The bed vibrates `duration_s` (rounded to whole periods); the mean x velocity
+    The bed vibrates `duration_s` (rounded to whole periods), its amplitude rising from 0 over
+    `ramp_s` as vibro's kinematic drive does (its default run-up); the mean x velocity
     (trough frame) is averaged over the last `average_s` (whole periods), and its
     spread is the std of the means of `block_periods`-period blocks in that window.
     timestep_s=None: about `rayleigh_fraction` of the Rayleigh time of the smallest
@@ -202,6 +205,8 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
     dt, steps_per_period = _timestep(timestep_s, r_min, youngs_modulus, frequency_hz, poisson, density,
                                      rayleigh_fraction, nevery)
     n_periods = max(1, round(duration_s * frequency_hz))
+    if not 0.0 <= ramp_s <= n_periods * period:
+        raise ValueError(f"ramp_s={ramp_s} must lie between 0 and the drive's {n_periods * period} s")
     n_avg = min(n_periods, max(1, round(average_s * frequency_hz)))
     seeds = prime_seeds(seed)
 
@@ -210,7 +215,7 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
         "rho": density, "E": youngs_modulus, "nu": poisson, "e": restitution, "mu": friction,
         "rf": rf, "murf": rolling_coefficient, "alpha": alpha_deg, "beta": beta_deg,
         "f": frequency_hz, "A": amplitude, "dt": dt, "settle": settle_s,
-        "vib": n_periods * period, "nevery": nevery, "out": "vx.dat",
+        "vib": n_periods * period, "ramp": ramp_s, "nevery": nevery, "out": "vx.dat",
         "thermoN": steps_per_period * 5,
     }
     variables.update({f"s{i + 1}": s for i, s in enumerate(seeds)})
@@ -255,7 +260,7 @@ def run_case(n: int = 1000, case: str = "hopping", gamma: float | None = None,
             "density": density, "youngs_modulus": youngs_modulus, "poisson": poisson,
             "restitution": restitution, "friction": friction,
             "rolling_friction": rf, "rolling_coefficient": rolling_coefficient,
-            "seed": seed, "liggghts_seeds": seeds, "duration_s": n_periods * period,
+            "seed": seed, "liggghts_seeds": seeds, "duration_s": n_periods * period, "ramp_s": ramp_s,
             "nevery": nevery,
         },
     }
@@ -296,7 +301,7 @@ def _read_run(log: str, wd: Path, n: int, n_periods: int, per: int, n_avg: int, 
     """The run's markers, loop timings and its velocity figures from the log and vx.dat (``per``
     samples a period)."""
     loops = [m.groups() for m in LOOP_RE.finditer(log)]
-    settle_loop, vib_loop = loops[0], loops[-1]
+    settle_loop, vib_loops = loops[0], loops[1:]   # the drive: its run-up's run, then the rest
     settled, drive, done = (marker(log, tag) for tag in ("PEER_SETTLED", "PEER_DRIVE_START", "PEER_DONE"))
     if int(settled["atoms"]) != n:
         raise RuntimeError(f"only {int(settled['atoms'])} of {n} spheres were inserted")
@@ -321,7 +326,8 @@ def _read_run(log: str, wd: Path, n: int, n_periods: int, per: int, n_avg: int, 
         "mean_vz_window_mm_s": 1e3 * float(period_vz[-n_avg:].mean()),
         "mean_height_window_mm": 1e3 * float(period_z[-n_avg:].mean()),
     }
-    return {"settled": settled, "done": done, "steps": int(vib_loop[2]), "wall": float(vib_loop[0]),
+    return {"settled": settled, "done": done, "steps": sum(int(loop[2]) for loop in vib_loops),
+            "wall": sum(float(loop[0]) for loop in vib_loops),
             "settle_wall": float(settle_loop[0]), "velocities": velocities}
 
 

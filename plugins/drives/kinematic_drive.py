@@ -1,9 +1,14 @@
 """A prescribed harmonic trough motion: amplitude A, frequency f, vibration angle beta, tilt alpha.
 
-The trough is a rigid body moving in translation, s(t) = A sin(w t) along the direction at
-beta to its bottom (in its x-z plane). The scene keeps the trough fixed and the load is
+The trough is a rigid body moving in translation, s(t) = A E(t / T) sin(w t) along the direction at
+beta to its bottom (in its x-z plane), E the run-up of length T = ``ramp_s`` (the engine schema's
+formula ``run_up``, a quintic smoothstep from 0 to 1: displacement, velocity and acceleration
+continuous, the trough at rest at t = 0; E = 1 from T on). Without it (ramp_s = 0) the trough
+would start at its full velocity A w while the load rests on it: a load that nothing slows keeps
+that start for ever (a free-rolling sphere's K = x' + 2/5 r w_y drifts at 5/7 A w cos beta). The scene keeps the trough fixed and the load is
 simulated in the trough's frame: each free body gets the inertial force -m a(t), with
-a(t) = -A w^2 sin(w t) (cos beta, 0, sin beta) in trough axes (the particles of the native
+a(t) = -A w^2 W(t) (cos beta, 0, sin beta) in trough axes, W = sin(w t) once the run-up is over
+(the formula ``ramped_wave`` during it) (the particles of the native
 engine vibro.dem get it as the engine's frame acceleration, inside its step). For a translating rigid trough
 this is exact (the frame is uniformly accelerated), velocities are relative to the trough,
 and contacts with the fixed trough cost less than with a moving body. Parts of the trough that
@@ -23,6 +28,15 @@ import numpy as np
 from vibro.core.force_model import ForceModel
 from vibro.errors import SceneError
 from vibro.core.params import Param
+from vibro.plugins.load import engine_schema
+
+#: The default run-up [s]: 5 periods at 50 Hz. Any run-up from rest takes away the start's velocity
+#: A w (what a load that nothing slows would keep); 0.1 s keeps the run-up's extra acceleration
+#: (at most 3.75 / (w T) of A w^2: 12 % at 50 Hz, 24 % at 25 Hz) small, and is short beside the
+#: 1 s and longer runs, whose transport figures come from the steady window after it.
+RAMP_S = 0.1
+_run_up = engine_schema.formula("run_up")
+_ramped_wave = engine_schema.formula("ramped_wave")
 
 
 class KinematicDrive(ForceModel):
@@ -31,6 +45,8 @@ class KinematicDrive(ForceModel):
         Param("frequency_hz", "Hz", "vibration frequency f", 50.0, minimum=0.0, exclusive=True),
         Param("angle_deg", "deg", "vibration angle beta between the motion and the trough bottom", 30.0),
         Param("tilt_deg", "deg", "trough tilt alpha; > 0: the discharge end lower", 0.0),
+        Param("ramp_s", "s", "run-up: the amplitude rises smoothly from 0 to A over this time from t = 0 (the "
+              "trough starts from rest; 0: at its full velocity A w)", RAMP_S, minimum=0.0),
         Param("trough", "-", "the static body of the trough", "trough", text=True),
     )
     ADDS_APPLIED_FORCES = True
@@ -70,6 +86,7 @@ class KinematicDrive(ForceModel):
         self.cos_beta, self.sin_beta = math.cos(beta), math.sin(beta)
         self.trough_id = tid
         self._qfrc = data.qfrc_applied
+        self.ramp_s = float(self.p["ramp_s"])
         self.s = 0.0
 
     def reset(self, data: mujoco.MjData) -> None:
@@ -82,14 +99,26 @@ class KinematicDrive(ForceModel):
         for instance in dem.instances(self.model):
             engine = dem.engine(self.model, data, instance)
             engine.frame_acceleration(amplitude=self.p["amplitude_m"] * self.omega**2 * self.direction,
-                                      omega=self.omega)
+                                      omega=self.omega, ramp_s=self.ramp_s)
+
+    def wave(self, t: float) -> float:
+        """W(t): the trough's acceleration along the motion direction is -A w^2 W(t)."""
+        sine = math.sin(self.omega * t)
+        if t >= self.ramp_s:
+            return sine
+        return _ramped_wave(sine, math.cos(self.omega * t), max(t, 0.0) / self.ramp_s, self.omega * self.ramp_s)
 
     def acceleration(self, t: float) -> float:
         """Trough acceleration along the motion direction at time t [m/s^2]."""
-        return -self.p["amplitude_m"] * self.omega**2 * math.sin(self.omega * t)
+        return -self.p["amplitude_m"] * self.omega**2 * self.wave(t)
+
+    def displacement(self, t: float) -> float:
+        """Trough displacement along the motion direction at time t [m]: A E(t / T) sin(w t)."""
+        sine = self.p["amplitude_m"] * math.sin(self.omega * t)
+        return sine if t >= self.ramp_s else sine * _run_up(max(t, 0.0) / self.ramp_s)
 
     def apply(self, data: mujoco.MjData) -> None:
-        self.s = self.p["amplitude_m"] * math.sin(self.omega * data.time)
+        self.s = self.displacement(data.time)
         if not self.pushes:
             return
         inertial = -self.acceleration(data.time) * self.direction           # -a(t) per unit mass
@@ -110,7 +139,7 @@ class KinematicDrive(ForceModel):
 
     def summary(self) -> dict:
         return {"drive_amplitude_mm": self.p["amplitude_m"] * 1e3, "drive_frequency_hz": self.p["frequency_hz"],
-                "vibration_angle_deg": self.p["angle_deg"], "tilt_deg": self.p["tilt_deg"]}
+                "vibration_angle_deg": self.p["angle_deg"], "tilt_deg": self.p["tilt_deg"], "drive_ramp_s": self.ramp_s}
 
 
 def _descends_from(model: mujoco.MjModel, body: int, ancestor: int) -> bool:

@@ -200,13 +200,17 @@ class Engine:
         return self.mass_factor * self.radius**3 * self.density
 
     def frame_acceleration(self, constant=(0.0, 0.0, 0.0), amplitude=(0.0, 0.0, 0.0), omega: float = 0.0,
-                           phase: float = 0.0) -> None:
+                           phase: float = 0.0, ramp_from: float = 0.0, ramp_s: float = 0.0) -> None:
         """Extra acceleration of every particle, a0 + a1 sin(omega t + phase) [m/s^2], world frame:
-        the inertial field of a trough frame in translation (a kinematic drive), beside gravity."""
+        the inertial field of a trough frame in translation (a kinematic drive), beside gravity.
+        ``ramp_s`` > 0: a run-up from ``ramp_from`` on, the field of a displacement whose amplitude
+        rises from 0 (formula ``run_up``; the sine becomes ``ramped_wave`` until it ends)."""
         self.header[HEADER_FIELDS["a0"]] = constant
         self.header[HEADER_FIELDS["a1"]] = amplitude
         self.header[HEADER_FIELDS["omega"]] = omega
         self.header[HEADER_FIELDS["phase"]] = phase
+        self.header[HEADER_FIELDS["ramp_from"]] = ramp_from
+        self.header[HEADER_FIELDS["ramp_s"]] = ramp_s
 
     def value(self, field: str):
         return self.header[HEADER_FIELDS[field]]

@@ -14,7 +14,8 @@ from vibro.errors import SceneError
 from vibro.plugins.load import dem, grain_shapes
 from vibro.plugins.load.engine_schema import SETTINGS
 from vibro.plugins.load.bed import FELL_OFF, FLIGHT_RISE, SETTLE_VERSION, SETTLED_SPEED, TOUCH_STEPS, settle_bar
-from vibro.plugins.load.trough_frame import bottom_in_body, bottom_frame, cache_dir, is_static, moving_wall_geoms, trough_body_of
+from vibro.plugins.load.trough_frame import (bottom_frame, bottom_in_body, cache_dir, is_static, moving_wall_geoms,
+                                             trough_body_of, walls_across_the_ends)
 
 PROBES = ("probe_velocity", "probe_outside", "probe_passed", "probe_flight", "probe_wraps")
 
@@ -52,6 +53,12 @@ class DemBed:
         # the periodic feed on a trough that does not move: the engine's own periodic boundary
         # along the trough (contacts across the seam, as LIGGGHTS's), no re-feeding in Python
         self.periodic = p["feed"] == "periodic" and body.name != "world" and is_static(spec, body)
+        ends = walls_across_the_ends(spec, bottom, body) if self.periodic else []
+        if ends:
+            raise SceneError(f"{where}: feed=periodic on engine dem wraps particles from the discharge end to the "
+                             f"inlet, and wall {ends[0]!r} stands across the trough there (a particle re-entering "
+                             "would start inside it): take it out (trough.back_wall=0 for the open trough) or "
+                             "use feed=recirculate")
         instance = self._instance(spec, body)
         instance.config = {**instance.config, **self._config(bottom.name, shape), "fill": self._fill_box(bottom)}
         self.threads = dem.threads_for(int(p["threads"]), load.n)   # as the engine resolves 0

@@ -7,8 +7,9 @@ here as plain data, and every other view is derived from it:
   and the bulk load's SI ``--set`` name of each (``param``; None for the engine's own keys).
 - ``HEADER``, ``STATE`` and ``HISTORY``: the plugin state's header fields and blocks, in order,
   with their widths.
-- ``CONSTANTS`` and ``FORMULAS``: the numbers and the two expressions both sides use (the
-  largest step over the Rayleigh time, the damping factor of a restitution).
+- ``CONSTANTS`` and ``FORMULAS``: the numbers and the expressions both sides use (the
+  largest step over the Rayleigh time, the damping factor of a restitution, the Rayleigh time,
+  a kinematic drive's run-up and the frame acceleration under it).
 
 ``setup.py`` writes the C header the engine compiles against from it (:func:`c_header`, as
 ``engine_schema.h`` in the build's include folder; never committed):
@@ -231,7 +232,8 @@ BY_PARAM = {s.param: s for s in SETTINGS if s.param}
 HEADER_SIZE = 32
 HEADER = (
     Field("a0", 3, "constant frame acceleration [m/s^2]"),
-    Field("a1", 3, "harmonic frame acceleration amplitude [m/s^2]: a0 + a1 sin(omega t + phase)"),
+    Field("a1", 3, "harmonic frame acceleration amplitude [m/s^2]: a0 + a1 sin(omega t + phase), the sine under "
+          "its run-up (ramp_from, ramp_s) until that ends"),
     Field("omega", 1, "its angular frequency [rad/s]"),
     Field("phase", 1, "its phase [rad]"),
     Field("steps", 1, "steps advanced"),
@@ -248,6 +250,9 @@ HEADER = (
     Field("probe_passed", 1, "mass through the section, net downstream (whole run) [kg]"),
     Field("probe_flight", 1, "particle-steps in flight, counted on landing (whole run)"),
     Field("probe_wraps", 1, "passes through the periodic boundary (whole run)"),
+    # the drive's run-up (formula ramped_wave): a1's wave rises from 0 over ramp_s from ramp_from
+    Field("ramp_from", 1, "when the harmonic frame acceleration's run-up starts [s]"),
+    Field("ramp_s", 1, "its length [s] (0: none, the full wave from the start)"),
 )
 STATE = (
     Block("header", "instance", HEADER_SIZE, "the header fields (HEADER), the rest free"),
@@ -274,10 +279,20 @@ HISTORY = (
 )
 
 # -- formulas --------------------------------------------------------------------------------------
+_RUN_UP = "u * u * u * (10 - 15 * u + 6 * u * u)"   # E(u) of formula run_up, also the first step of ramped_wave
 FORMULAS = (
     Formula("damping_beta", ("e",), "LIGGGHTS's damping factor of a restitution e, beta = ln e / sqrt(ln^2 e + "
             "pi^2) (the Hertz dashpot gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*)); -1 at e = 0",
             guard=("e <= 0", "-1.0"), steps=(("l", "log(e)"),), result="l / sqrt(l * l + pi * pi)"),
+    Formula("run_up", ("u",), "the envelope of a drive's displacement over its run-up, E(u) = u^3 (10 - 15 u + "
+            "6 u^2) at u = (t - start) / length (a quintic smoothstep: E = E' = E'' = 0 at u = 0, E = 1 and "
+            "E' = E'' = 0 at u = 1); 1 from u = 1 on", guard=("u >= 1", "1.0"), result=_RUN_UP),
+    Formula("ramped_wave", ("sn", "cs", "u", "wl"), "the wave of the frame acceleration under the run-up, "
+            "-s''/(A w^2) for a displacement s = A E(u) sin(theta) (run_up): E sin - 2 E'/wl cos - E''/wl^2 sin, with "
+            "sn = sin(theta), cs = cos(theta), wl = omega times the run-up's length, E' and E'' taken in u; sn "
+            "from u = 1 on", guard=("u >= 1", "sn"),
+            steps=(("e", _RUN_UP), ("de", "30 * u * u * (1 - u) * (1 - u)"), ("dde", "60 * u * (1 - u) * (1 - 2 * u)")),
+            result="e * sn - 2 * de / wl * cs - dde / (wl * wl) * sn"),
     Formula("rayleigh_time", ("r", "rho", "E", "nu"), "Rayleigh time of a sphere, t_R = pi r sqrt(rho / G) / "
             "(0.1631 nu + 0.8766), G = E / (2 (1 + nu)) (LIGGGHTS's check/timestep/gran) [s]",
             steps=(("shear", "E / (2 * (1 + nu))"),), result="pi * r * sqrt(rho / shear) / (0.1631 * nu + 0.8766)"),

@@ -55,6 +55,36 @@ def bottom_frame(spec: mujoco.MjSpec, bottom) -> tuple[np.ndarray, np.ndarray, f
     return origin, axes, 2.0 * float(sx), 2.0 * float(sy)
 
 
+def walls_across_the_ends(spec: mujoco.MjSpec, bottom, body) -> list[str]:
+    """The colliding planes and boxes of ``body`` that stand across the trough at its inlet or
+    discharge end (a back wall): where a periodic boundary along the trough has its seam, so that
+    a particle re-entering there would start inside them. A plane not parallel to the trough's
+    axis counts wherever it is; a box where it reaches the end's cross-section above the bottom,
+    between the side walls. Meshes are not looked at."""
+    model, data, gid = initial_pose(spec, bottom)
+    origin, axes, length, width = bottom_frame(spec, bottom)
+    bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body.name) if body.name else 0
+    corners = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], dtype=float)
+    tiny = 1e-9 * max(length, width)
+    found = []
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != bid or g == gid or not (model.geom_contype[g] or model.geom_conaffinity[g]):
+            continue
+        frame = data.geom_xmat[g].reshape(3, 3)
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE:
+            across = abs(float(axes[:, 0] @ frame[:, 2])) > 1e-9
+        elif model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
+            points = (data.geom_xpos[g] + (corners * model.geom_size[g]) @ frame.T - origin) @ axes
+            low, high = points.min(axis=0), points.max(axis=0)
+            at_end = any(low[0] <= end + tiny and high[0] >= end - tiny for end in (0.0, length))
+            across = at_end and low[1] < width / 2 - tiny and high[1] > -width / 2 + tiny and high[2] > tiny
+        else:
+            continue
+        if across:
+            found.append(model.geom(g).name or f"geom {g}")
+    return found
+
+
 def bottom_in_body(bottom) -> tuple[np.ndarray, bool]:
     """The trough frame's origin (inlet end of the bottom's top face) in the frame of the body
     that holds the bottom, and whether the bottom's axes are that body's (the scene's values)."""

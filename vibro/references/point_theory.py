@@ -478,3 +478,19 @@ def simulate_point(A: float, f: float, beta: float, alpha: float, mu: float, e: 
         throw_number=throw_number(A, f, beta, alpha, g),
         vibration_ratio=vibration_ratio(A, f, g),
     )
+
+
+def rolling_sphere_velocity(A: float, f: float, beta: float, mu: float, e: float = 0.0,
+                            start_velocity: float = 0.0, **options) -> float:
+    """Mean velocity of a solid sphere that rolls, slides and flies on the untilted plate [m/s]:
+    v = 2/7 v_point(7 mu / 2) + 5/7 K.
+
+    Every force on the sphere acts at its contact point (no rolling resistance), so with its
+    slip u = x' - r w_y and K = x' + 2/5 r w_y (x' relative to the plate, I = 2/5 m r^2):
+    u' = g_x + 7/2 F / m (a material point with friction 7 mu / 2, impulses included) and
+    K' = g_x, the plate's inertial field along x, so K's mean stays what it was at the start,
+    where the sphere lay at rest on the plate moving at ``start_velocity`` along x: A w cos beta
+    for a plate switched on at s = A sin(w t), 0 for one that ran up from rest. x' = 2/7 u + 5/7 K.
+    ``options``: more of :func:`simulate_point`'s (periods, settle_periods, ...)."""
+    point = simulate_point(A, f, beta, 0.0, 3.5 * mu, e=e, **options)
+    return 2.0 / 7.0 * point.mean_velocity + 5.0 / 7.0 * start_velocity

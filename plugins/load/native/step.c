@@ -6,9 +6,14 @@
 // forces. Calling `compute` twice (an extra mj_forward) changes nothing.
 #include "contact.h"
 
-// MuJoCo's gravity and the frame's acceleration a0 + a1 sin(omega t + phase) (the header's)
+// MuJoCo's gravity and the frame's acceleration a0 + a1 sin(omega t + phase) (the header's), the
+// sine under the run-up of length ramp_s from ramp_from (formula ramped_wave) until that ends
 static void frame_gravity(Dem* s, const mjModel* m, const mjData* d, const mjtNum* state) {
-  double wave = sin(state[H_OMEGA] * d->time + state[H_PHASE]);
+  double theta = state[H_OMEGA] * d->time + state[H_PHASE], wave = sin(theta), length = state[H_RAMP_S];
+  if (length > 0 && state[H_OMEGA] > 0) {
+    double u = (d->time - state[H_RAMP_FROM]) / length;
+    wave = ramped_wave(wave, cos(theta), u > 0 ? u : 0, state[H_OMEGA] * length);
+  }
   for (int a = 0; a < 3; a++) s->gravity[a] = m->opt.gravity[a] + state[H_A0 + a] + state[H_A1 + a] * wave;
 }
 

@@ -38,8 +38,10 @@ KINDS = {
 }
 #: results files that no case writes: records made by hand, with where they come from
 RECORDS = {
-    "liggghts_spread01.json": "LIGGGHTS runs of the peer's bed with radii +-10 % (python -m bench run liggghts_peer "
-                              "--cases sliding hopping --radius-spread 0.1), their figures copied by hand",
+    "liggghts_spread01.json": "LIGGGHTS runs of the peer's bed with radii +-10 % at 12 % of the Rayleigh time, with "
+                              "the kinematic drive's run-up (liggghts_peer.run_case as python -m bench run "
+                              "liggghts_peer --cases sliding hopping --radius-spread 0.1 runs it; sliding_3s: 3 s, "
+                              "the last 2.5 s), their figures copied by hand",
     "validate_before_split.json": "vibro validate --json before the bulk load and the engine were split (the rows "
                                   "the split was checked against)",
     "validate_split_comparison.json": "vibro validate --json after that split, row by row against "

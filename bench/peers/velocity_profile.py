@@ -41,6 +41,7 @@ from vibro.analysis.summary import summarize_load
 from vibro.core.machine import bulk_load
 from vibro.core.scene import load
 from vibro.core.simulation import Simulation
+from vibro.plugins.drives.kinematic_drive import RAMP_S
 from vibro.references import point_theory
 
 DUMPS_PER_PERIOD = 10
@@ -86,7 +87,7 @@ def run_liggghts(case: str, seconds: float, layers: int, dt: float) -> dict:
                  "e": 0.5, "mu": 0.5, "beta": 30.0, "f": 50.0,
                  "A": liggghts_peer.amplitude_from_gamma(gamma, 50.0, 30.0), "dt": dt, "settle": 0.3,
                  "vib": round(seconds * 50) / 50.0, "nevery": 10, "out": "vx.dat",
-                 "thermoN": steps_per_period * 5, "dumpN": every}
+                 "thermoN": steps_per_period * 5, "dumpN": every, "ramp": RAMP_S}   # vibro's run-up
     variables.update({f"s{i + 1}": s for i, s in enumerate(liggghts_peer.prime_seeds(1))})
     with tempfile.TemporaryDirectory(prefix="liggghts_profile_") as wd:
         log, wall = liggghts_peer.run_deck(variables, Path(wd), timeout_s=1800)

@@ -165,14 +165,14 @@ def _loop_record(velocity, passed, dt):
                   np.empty((0, 1, 3)), np.empty((0, 1, 4)), np.empty((0, 0, 3)))
 
 
-def _figures(velocity_of_t, flow_of_t, seconds=4.0, dt=1e-3, noise_m_s=0.002):
+def _figures(velocity_of_t, flow_of_t, seconds=4.0, dt=1e-3, noise_m_s=0.002, run_up_s=0.0):
     """summarize_transport on a made-up record: the velocity and the mass flow through the section
     as functions of time (50 Hz, 20 steps a period), the velocity with a seeded white noise."""
     from vibro.analysis.transport import summarize_transport
     t = np.arange(int(round(seconds / dt))) * dt
     velocity = velocity_of_t(t) + np.random.default_rng(3).normal(0.0, noise_m_s, len(t))
     passed = np.cumsum(flow_of_t(t)) * dt
-    return summarize_transport(_LoopLoad(), _loop_record(velocity, passed, dt), dt, 50.0, 0.0, None)
+    return summarize_transport(_LoopLoad(), _loop_record(velocity, passed, dt), dt, 50.0, 0.0, None, run_up_s)
 
 
 def _continuity(v_m_s):
@@ -192,6 +192,15 @@ def test_a_steady_record_reports_steady():
     assert figures["mass_flow_continuity_kg_h"] == pytest.approx(figures["mass_flow_kg_h"], rel=2e-3)
     assert figures["section_reached_s"] == 0.0
     assert figures["transport_periods"] >= 100
+
+
+@pytest.mark.parametrize("run_up_s, start_s", [(0.0, 0.0), (0.1, 0.1), (0.15, 0.2)])
+def test_the_window_starts_after_the_drives_run_up(run_up_s, start_s):
+    # Reference: the steady record above, whose window starts at its first block of 5 periods
+    # (0.1 s at 50 Hz); a run-up moves it to the first block that begins after the run-up ends.
+    figures = _figures(lambda t: np.full_like(t, 0.07), lambda t: np.full_like(t, _continuity(0.07)),
+                       run_up_s=run_up_s)
+    assert figures["transport_window_s"][0] == pytest.approx(start_s, abs=1e-9)
 
 
 def test_a_drifting_record_reports_drift():

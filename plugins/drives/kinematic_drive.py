@@ -1,15 +1,16 @@
 """A prescribed harmonic trough motion: amplitude A, frequency f, vibration angle beta, tilt alpha.
 
-The trough is a rigid body moving in translation, s(t) = A E(t / T) sin(w t) along the direction at
-beta to its bottom (in its x-z plane), E the run-up of length T = ``ramp_s`` (the engine schema's
-formula ``run_up``, a quintic smoothstep from 0 to 1: displacement, velocity and acceleration
-continuous, the trough at rest at t = 0; E = 1 from T on). Without it (ramp_s = 0) the trough
-would start at its full velocity A w while the load rests on it: a load that nothing slows keeps
-that start for ever (a free-rolling sphere's K = x' + 2/5 r w_y drifts at 5/7 A w cos beta). The scene keeps the trough fixed and the load is
-simulated in the trough's frame: each free body gets the inertial force -m a(t), with
-a(t) = -A w^2 W(t) (cos beta, 0, sin beta) in trough axes, W = sin(w t) once the run-up is over
-(the formula ``ramped_wave`` during it) (the particles of the native
-engine vibro.dem get it as the engine's frame acceleration, inside its step). For a translating rigid trough
+The trough is a rigid body moving in translation, s(t) = A E(t / T) sin(w t) along the
+direction at beta to its bottom (in its x-z plane), E the run-up of length T = ``ramp_s`` (the
+engine schema's formula ``run_up``, a quintic smoothstep from 0 to 1: displacement, velocity and
+acceleration continuous, the trough at rest at t = 0; E = 1 from T on). Without it (ramp_s = 0)
+the trough would start at its full velocity A w while the load rests on it: a load that nothing
+slows keeps that start for ever (a free-rolling sphere's K = x' + 2/5 r w_y drifts at
+5/7 A w cos beta). The scene keeps the trough fixed and the load is simulated in the trough's
+frame: each free body gets the inertial force -m a(t), with a(t) = -A w^2 W(t) (cos beta, 0,
+sin beta) in trough axes, W = sin(w t) once the run-up is over (the formula ``ramped_wave``
+during it; the particles of the native engine vibro.dem get it as the engine's frame
+acceleration, inside its step). For a translating rigid trough
 this is exact (the frame is uniformly accelerated), velocities are relative to the trough,
 and contacts with the fixed trough cost less than with a moving body. Parts of the trough that
 move relative to it on their own joints (the tiles of an elastic bottom, a hinged plate) get the

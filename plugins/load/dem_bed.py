@@ -18,6 +18,9 @@ from vibro.plugins.load.trough_frame import (bottom_frame, bottom_in_body, cache
                                              trough_body_of, walls_across_the_ends)
 
 PROBES = ("probe_velocity", "probe_outside", "probe_passed", "probe_flight", "probe_wraps")
+#: the header's frame acceleration a0 + a1 sin(omega t + phase): the settling runs without it (its
+#: run-up, ramp_from and ramp_s, does nothing while a1 is 0)
+FRAME = slice(dem.HEADER_FIELDS["a0"].start, dem.HEADER_FIELDS["phase"] + 1)
 
 
 class DemBed:
@@ -157,7 +160,7 @@ class DemBed:
         MuJoCo bed); the run then starts from the settled bed at rest."""
         model, bed, load = self.model, self.dem, self.load
         path = cache_dir() / f"settled-dem-{load.cache_key}-{model.opt.timestep:.3e}-{load.p['settle_s']:g}.npz"
-        drive = bed.header[0:8].copy()                # the frame acceleration another model set
+        drive = bed.header[FRAME].copy()              # the frame acceleration another model set
         keep = self._state_before(data)
         saved = None
         if path.is_file():
@@ -177,7 +180,7 @@ class DemBed:
         bed.pos[:], bed.quat[:] = saved["pos"], saved["quat"]
         bed.vel[:] = bed.omega[:] = 0.0
         bed.flag[:] = self._start_flags()             # active, no contact history; the inflow parked
-        bed.header[0:8] = drive
+        bed.header[FRAME] = drive
         mujoco.mj_forward(model, data)
 
     def _state_before(self, data: mujoco.MjData) -> tuple:
@@ -211,7 +214,7 @@ class DemBed:
         bed.quat[:] = getattr(self, "initial_quats", [1.0, 0.0, 0.0, 0.0])
         bed.vel[:] = bed.omega[:] = 0.0
         bed.flag[:] = self._start_flags()
-        bed.header[0:8] = 0.0
+        bed.header[FRAME] = 0.0
         machine = data.qpos.copy()
         data.qvel[:] = 0.0
         steps = int(self.load.p["settle_s"] / model.opt.timestep)

@@ -48,7 +48,11 @@ def initial_pose(spec: mujoco.MjSpec, bottom) -> tuple[mujoco.MjModel, mujoco.Mj
 def bottom_frame(spec: mujoco.MjSpec, bottom) -> tuple[np.ndarray, np.ndarray, float, float]:
     """World origin (inlet end of the top face) and axes of the trough frame at the initial pose,
     and the bottom's length and width, from a compiled copy of the scene."""
-    model, data, gid = initial_pose(spec, bottom)
+    return _frame(*initial_pose(spec, bottom))
+
+
+def _frame(model: mujoco.MjModel, data: mujoco.MjData, gid: int) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """bottom_frame of bottom geom ``gid`` in a compiled scene at its initial pose."""
     axes = data.geom_xmat[gid].reshape(3, 3).copy()
     sx, sy, sz = model.geom_size[gid]
     origin = data.geom_xpos[gid] + axes @ np.array([-sx, 0.0, sz])
@@ -62,7 +66,7 @@ def walls_across_the_ends(spec: mujoco.MjSpec, bottom, body) -> list[str]:
     axis counts wherever it is; a box where it reaches the end's cross-section above the bottom,
     between the side walls. Meshes are not looked at."""
     model, data, gid = initial_pose(spec, bottom)
-    origin, axes, length, width = bottom_frame(spec, bottom)
+    origin, axes, length, width = _frame(model, data, gid)
     bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body.name) if body.name else 0
     corners = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], dtype=float)
     tiny = 1e-9 * max(length, width)

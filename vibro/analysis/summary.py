@@ -86,7 +86,7 @@ def summarize_load(scene: Scene, load, rec: Record, frequency_hz: float | None =
         middle = float(np.nanmedian(load.snap_local[0])) if load.snap_local else 0.0
         local = bottom_point_motion(scene, rec, origin, axes, middle)
         normal = local[:, 2] if local is not None else None
-    out = transport.summarize_transport(load, rec, dt, frequency, tilt, normal)
+    out = transport.summarize_transport(load, rec, dt, frequency, tilt, normal, float(exciter.p.get("ramp_s", 0.0)))
     out["trough_tilt_deg"] = math.degrees(tilt)
     out["load_threads"] = load.bed.threads
     out.update(transport.throw_height(out.get("throw_number"), frequency, load.wall_height_m))

@@ -193,11 +193,12 @@ def steadiness(means: np.ndarray, flows: np.ndarray, reached: int | None, flow_k
 
 
 def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_rad: float,
-                        trough_normal: np.ndarray | None) -> dict:
+                        trough_normal: np.ndarray | None, run_up_s: float = 0.0) -> dict:
     """The load's transport figures over the steady part of ``rec``.
 
     load: the bound bulk-load model (its snapshots and geometry); trough_normal: the trough's
-    displacement normal to its bottom per step [m] (from the drive or the machine's trough body).
+    displacement normal to its bottom per step [m] (from the drive or the machine's trough body);
+    run_up_s: the drive's run-up, which no window starts inside (the block it ends in left out).
     """
     name = load.name
     velocity = rec[f"{name}.velocity_m_s"]
@@ -205,6 +206,8 @@ def summarize_transport(load, rec: Record, dt: float, frequency_hz: float, tilt_
     per_period = max(1, round(period / dt))
     per_block = per_period * BLOCK_PERIODS
     first, means = steady_blocks(velocity, per_block)
+    after_run_up = math.ceil(round(run_up_s / (per_block * dt), 9))   # the first block wholly after it
+    first = max(first, min(after_run_up, len(means) - 1))
     passed_all = rec[f"{name}.passed_mass_kg"]
     flows = block_flows(passed_all, per_block, dt)
     first, reached = steady_window(means, flows, first) if len(flows) else (first, None)

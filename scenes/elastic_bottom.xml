@@ -44,7 +44,7 @@
     <numeric name="vibro.load.fill_length_m" data="0.3"/>
     <text name="vibro.load.feed" data="recirculate"/>
     <text name="vibro.machine.exciter" data="drive"/>
-    <numeric name="vibro.sim.duration_s" data="1"/>
+    <numeric name="vibro.sim.duration_s" data="4"/>
   </custom>
   <worldbody>
     <light pos="0.5 -1 1" dir="0 0.7 -1"/>

@@ -7,10 +7,10 @@ frame), in resonance, or below it (out of phase). For each: the first mode, the 
 deflection amplitude and its phase against the frame's normal displacement, the transport
 velocity, the airborne share and the bed height.
 
-    python -m bench run elastic_bottom [--seconds 1] [--thickness 0.01 0.0025 0.002 0.0017 0.0014 0.0012]
+    python -m bench run elastic_bottom [--seconds 4] [--thickness 0.01 0.0025 0.002 0.0017 0.0014 0.0012]
     python -m bench run elastic_bottom --study     # the book's 25 / 50 / 100 Hz frames, mode at f + 2, f, f - 2 Hz
 
-Writes bench/results/elastic_bottom.json (about 15 s per case; --study: 12 cases, about 4 min,
+Writes bench/results/elastic_bottom.json (about 60 s per case; --study: 12 cases, about 12 min,
 to bench/results/elastic_bottom_study.json).
 """
 
@@ -52,6 +52,9 @@ def run(thickness: float, seconds: float, frequency_hz: float = 50.0) -> dict:
             "frame_normal_amplitude_mm": abs(frame) * 1e3, "middle_deflection_amplitude_mm": abs(plate) * 1e3,
             "deflection_phase_deg": math.degrees(np.angle(plate / frame)) if abs(frame) > 0 else None,
             "transport_velocity_mm_s": load_figures["transport_velocity_mm_s"],
+            "transport_window_s": load_figures["transport_window_s"],
+            "transport_velocity_steady": load_figures["transport_velocity_steady"],
+            "transport_velocity_drift_mm_s": load_figures["transport_velocity_drift_mm_s"],
             "airborne_fraction": load_figures["airborne_fraction"], "bed_height_mm": load_figures["bed_height_mm"],
             "wall_time_s": summary["wall_time_s"]}
 
@@ -59,7 +62,8 @@ def run(thickness: float, seconds: float, frequency_hz: float = 50.0) -> dict:
 @suite.case(results=("elastic_bottom.json", "elastic_bottom_study.json"))
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=1.0)
+    parser.add_argument("--seconds", type=float, default=4.0,
+                        help="simulated time (1 s leaves the beds the bottom throws still speeding up)")
     parser.add_argument("--thickness", type=float, nargs="+", default=[0.01, 0.0025, 0.002, 0.0017, 0.0014, 0.0012])
     parser.add_argument("--study", action="store_true", help="the 25 / 50 / 100 Hz study")
     parser.add_argument("--out", help="the results file (default bench/results/elastic_bottom.json, with --study "
@@ -76,7 +80,10 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(r)
         print(f"f {frequency:5.1f} Hz, t {t * 1e3:5.2f} mm: first mode {r['first_mode_hz']:6.1f} Hz, middle deflection "
               f"{r['middle_deflection_amplitude_mm']:.3f} mm at {r['deflection_phase_deg']:+.0f} deg to the frame "
-              f"({r['frame_normal_amplitude_mm']:.3f} mm), transport {r['transport_velocity_mm_s']:.1f} mm/s, "
+              f"({r['frame_normal_amplitude_mm']:.3f} mm), transport {r['transport_velocity_mm_s']:.1f} mm/s "
+              f"({'steady' if r['transport_velocity_steady'] else 'NOT steady'}, drift "
+              f"{r['transport_velocity_drift_mm_s']:+.1f} mm/s over {r['transport_window_s'][0]:.1f}-"
+              f"{r['transport_window_s'][1]:.1f} s), "
               f"airborne {r['airborne_fraction']:.2f}, bed {r['bed_height_mm']:.1f} mm", flush=True)
     write_results("elastic_bottom_study" if args.study else "elastic_bottom", {"seconds": args.seconds, "runs": rows},
                   args.out)

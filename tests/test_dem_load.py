@@ -47,6 +47,19 @@ def test_a_periodic_trough_with_a_back_wall_is_refused_naming_the_wall(scene_fil
         load(ROOT / "scenes" / scene_file, extra + ["load.feed=periodic"])
 
 
+def test_a_periodic_trough_with_a_lid_along_it_is_taken(tmp_path):
+    # a box over the whole length (a lid) touches both ends of the period but stands across
+    # neither: trough_dem.xml without its back wall (its open_trough's back_wall=0), with a lid
+    text = (ROOT / "scenes" / "trough_dem.xml").read_text().replace("../mjcf/", f"{ROOT}/mjcf/")
+    back = '<geom name="trough_back_wall" class="surface" type="box" size="0.0025 0.025 0.025" pos="-0.0025 0 0.025"/>'
+    assert back in text
+    lid = '<geom name="lid" class="surface" type="box" size="0.15 0.03 0.002" pos="0.15 0 0.06"/>'
+    (tmp_path / "lidded.xml").write_text(text.replace(back, lid))
+    scene = load(tmp_path / "lidded.xml", ["load.count=50", "load.feed=periodic", "trough.back_wall=0"])
+    assert "lid" in [scene.model.geom(g).name for g in range(scene.model.ngeom)]
+    assert scene.force("load").bed.periodic
+
+
 def test_periodic_trough_wraps_and_keeps_the_travel():
     scene = load(KINEMATIC, DEM + ["load.feed=periodic", "trough.back_wall=0", "load.fill_length_m=0"])
     model = scene.force("load")

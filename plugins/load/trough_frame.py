@@ -63,8 +63,9 @@ def walls_across_the_ends(spec: mujoco.MjSpec, bottom, body) -> list[str]:
     """The colliding planes and boxes of ``body`` that stand across the trough at its inlet or
     discharge end (a back wall): where a periodic boundary along the trough has its seam, so that
     a particle re-entering there would start inside them. A plane not parallel to the trough's
-    axis counts wherever it is; a box where it reaches the end's cross-section above the bottom,
-    between the side walls. Meshes are not looked at."""
+    axis counts wherever it is; a box that ends at an end from outside the trough's length or
+    runs through one, across the bottom between the side walls and above it (a lid or a side wall
+    along the whole length does not count). Meshes are not looked at."""
     model, data, gid = initial_pose(spec, bottom)
     origin, axes, length, width = _frame(model, data, gid)
     bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body.name) if body.name else 0
@@ -80,7 +81,9 @@ def walls_across_the_ends(spec: mujoco.MjSpec, bottom, body) -> list[str]:
         elif model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
             points = (data.geom_xpos[g] + (corners * model.geom_size[g]) @ frame.T - origin) @ axes
             low, high = points.min(axis=0), points.max(axis=0)
-            at_end = any(low[0] <= end + tiny and high[0] >= end - tiny for end in (0.0, length))
+            # outside the period and touching its end (a back wall), or through an end
+            at_end = abs(high[0]) <= tiny or abs(low[0] - length) <= tiny or any(
+                low[0] < end - tiny and high[0] > end + tiny for end in (0.0, length))
             across = at_end and low[1] < width / 2 - tiny and high[1] > -width / 2 + tiny and high[2] > tiny
         else:
             continue

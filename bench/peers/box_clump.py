@@ -1,20 +1,20 @@
-"""A cube as a clump of 8 spheres on the kinematic trough: how the spheres fill it decides whether
+"""A cube as a clump of spheres on the kinematic trough: how the spheres fill it decides whether
 it transports as the grain that cannot roll of the material-point theory; vibro.dem against
 LIGGGHTS 3.8 (fix multisphere, bench/peers/liggghts/grain.in) on the same clump.
 
 The cube of the volume of a sphere of radius r = 5 mm (half side h = (pi/6)^(1/3) r), 2500
 kg/m^3, E = 1e9 Pa, nu = 0.3, mu = 0.5, e = 0.1 at each sphere's contact, on a plane at 50 Hz,
 beta = 30 deg, 3 us steps, free to turn; settled 0.3 s, 10 periods of run-in, 30 timed (as
-bench/peers/flat_grain_peer.py). Fills, each 8 spheres: ``lattice``, the 2 x 2 x 2 lattice of
-spheres of radius h/2 that touch one another and the cube's faces; ``corners F``, one sphere of
-radius F h in each corner, touching the three faces there. Mass and inertia: the union of the
+bench/peers/flat_grain_peer.py). Fills: ``lattice N``, the N x N x N lattice of spheres of radius
+h/N that touch one another and the cube's faces (8 and 27 spheres); ``corners F``, one sphere of
+radius F h in each corner, touching the three faces there (8). Mass and inertia: the union of the
 spheres in both codes (LIGGGHTS's Monte Carlo; vibro.dem.clump_config on a grid). Reference:
 vibro.references.point_theory.simulate_point (e = 0.1, Coulomb impulse at landing), and with
 e = 0, the flat landing of four spheres at e = 0.1 (dem.flat_landing_restitution).
 
     python -m bench run box_clump [--no-peer]
 
-Writes bench/results/box_clump.json (about 8 min with the peer).
+Writes bench/results/box_clump.json (about 15 min with the peer).
 """
 
 from __future__ import annotations
@@ -34,11 +34,17 @@ E = 0.1
 
 
 def fill(name: str) -> list[list[float]]:
-    """The 8 spheres (x, y, z, r per r) of the fill ``name``: ``lattice`` or ``corners F``."""
+    """The spheres (x, y, z, r per r) of the fill ``name``: ``lattice N`` (N^3 touching spheres of
+    radius h/N, the cube's lattice) or ``corners F`` (8 spheres of radius F h in the corners)."""
     from vibro.plugins.load.grain_shapes import BOX_HALF
 
     h = BOX_HALF
-    radius = 0.5 * h if name == "lattice" else float(name.split()[1]) * h
+    kind, value = name.split()
+    if kind == "lattice":
+        radius = h / int(value)
+        centres = [-h + radius * (2 * k + 1) for k in range(int(value))]
+        return [[x, y, z, radius] for x in centres for y in centres for z in centres]
+    radius = float(value) * h
     inset = h - radius
     return [[sx * inset, sy * inset, sz * inset, radius] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
 
@@ -50,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-peer", action="store_true", help="vibro and the theory only")
-    parser.add_argument("--fills", nargs="+", default=["lattice", "corners 0.35", "corners 0.25"])
+    parser.add_argument("--fills", nargs="+", default=["lattice 2", "lattice 3", "corners 0.35", "corners 0.25"])
     args = parser.parse_args(argv)
     with_peer = not args.no_peer and liggghts_peer.available() and DECK.exists()
     pool = ThreadPoolExecutor(max_workers=1)   # each peer run beside our own of the same case

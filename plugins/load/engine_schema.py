@@ -135,7 +135,7 @@ CONSTANTS = (
     Constant("MAX_THREADS", 64, "most threads of a step (config threads)"),
     Constant("THREAD_PARTICLES", 500, "fewest particles a thread takes when config threads is 0 (at N = 1000, 2 "
              "threads gave 1.3-1.5 times one on the 2-core VM; smaller shares not measured)"),
-    Constant("MAX_MEMBERS", 8, "most spheres of a clump (config clump)"),
+    Constant("MAX_MEMBERS", 27, "most spheres of a clump (config clump; 27: a cube as 3 x 3 x 3)"),
     Constant("MAX_CONTACTS", 64, "most history slots per particle (config max_contacts)"),
     Constant("HISTORY_BANKS", 2, "banks of contact history: compute reads the current one and writes the other"),
     Constant("POUR_PITCH", 2.2, "the pour's lattice pitch / the largest bounding radius (native/pour.c)"),

@@ -107,7 +107,6 @@ def test_a_free_sphere_changes_k_only_by_the_frames_impulse():
     direction = np.array([math.cos(POINT_BETA), 0.0, math.sin(POINT_BETA)])
     bed.frame_acceleration(amplitude=amplitude * OMEGA**2 * direction, omega=OMEGA, phase=-OMEGA * start,
                            ramp_from=start, ramp_s=0.05)
-    wave = engine_schema.formula("ramped_wave")
 
     def k():
         return bed.vel[0, 0] + 0.4 * r * bed.omega[0, 1]
@@ -116,8 +115,8 @@ def test_a_free_sphere_changes_k_only_by_the_frames_impulse():
     for _ in range(10000):                                   # 0.2 s: run-up, then 7.5 periods
         t = data.time
         theta = OMEGA * t - OMEGA * start
-        impulse += amplitude * OMEGA**2 * direction[0] * wave(math.sin(theta), math.cos(theta),
-                                                             max(t - start, 0.0) / 0.05, OMEGA * 0.05) * dt
+        impulse += amplitude * OMEGA**2 * direction[0] * ramped_wave(math.sin(theta), math.cos(theta),
+                                                                    max(t - start, 0.0) / 0.05, OMEGA * 0.05) * dt
         mujoco.mj_step(model, data)
         flights += bed.value("contacts") == 0
     assert flights > 1000                                      # it hops, and lands again

@@ -299,41 +299,41 @@ def table2_sync_torque() -> list[dict]:
 KINEMATIC_MUJOCO = ("load.engine=mujoco", "sim.timestep_s=0.00025")
 
 
-def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seconds: float = 1.0,
-                    extra: list[str] | None = None) -> dict:
-    """Load figures of one particle (e = 0.1) on the kinematic trough at throw number gamma
-    (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz), with 2 ms collisions in 10 implicitfast
-    steps: so plastic an impact needs the finer resolution (at the scene's 4 Euler steps of
-    0.25 ms a cube with e = 0.1 chatters where it should slide)."""
-    from vibro.references import point_theory
-
-    amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA)
-    scene = load(SCENES / "trough_kinematic.xml", [*KINEMATIC_MUJOCO,
-        "load.count=1", f"load.shape={shape}", "load.radius_spread=0", f"load.rolling_friction={rolling}",
-        "load.restitution=0.1", "load.wall_restitution=0.1", "load.fill_start_m=0.02", "load.fill_length_m=0.02",
-        "load.feed=periodic", "load.settle_s=0.1", f"drive.amplitude_m={amplitude}",
-        "sim.timestep_s=0.0002", "load.contact_time_s=0.002", "sim.integrator=implicitfast"] + (extra or []))
-    summary, _ = run(scene, seconds)
-    return summary["load"]
-
-
-def single_sphere(gamma: float, seconds: float = 3.0, ramp_s: float | None = None,
-                  extra: list[str] | None = None) -> dict:
-    """Load figures of one free sphere (e = 0.1, no rolling resistance) on the native engine on
-    the kinematic trough at throw number gamma (mu = 0.5, beta = 30 deg, alpha = 0, f = 50 Hz),
-    the drive's run-up ``ramp_s`` (None: its default). E = 1e8 Pa at 20 us steps: the
-    rolling-sphere identity's impacts are Coulomb impulses, and the scene's softer 1e7 Pa leaves the
-    sphere 7 % under it at Gamma 3 (1 % at 1e8)."""
+def one_on_the_trough(gamma: float, seconds: float, assignments: list[str]) -> dict:
+    """Load figures of one particle of radius 2 mm (e = 0.1 on it and on the walls) on
+    scenes/trough_kinematic.xml at throw number gamma (mu = 0.5, beta = 30 deg, alpha = 0,
+    f = 50 Hz), fed periodically, with the ``assignments`` of its engine and shape."""
     from vibro.references import point_theory
 
     amplitude = point_theory.amplitude_for_throw_number(gamma, 50.0, POINT_BETA)
     scene = load(SCENES / "trough_kinematic.xml", [
-        "load.engine=dem", "load.count=1", "load.shape=sphere", "load.radius_spread=0", "load.rolling_friction=0",
-        "load.restitution=0.1", "load.wall_restitution=0.1", "load.youngs_modulus_pa=1e8", "sim.timestep_s=2e-5",
-        "load.fill_start_m=0.02", "load.fill_length_m=0.02", "load.feed=periodic", "trough.back_wall=0",
-        "load.settle_s=0.1", f"drive.amplitude_m={amplitude}"] + ([f"drive.ramp_s={ramp_s}"] if ramp_s is not None else []) + (extra or []))
+        "load.count=1", "load.radius_spread=0", "load.restitution=0.1", "load.wall_restitution=0.1",
+        "load.fill_start_m=0.02", "load.fill_length_m=0.02", "load.feed=periodic", "load.settle_s=0.1",
+        f"drive.amplitude_m={amplitude}", *assignments])   # the assignments last: they may override these
     summary, _ = run(scene, seconds)
     return summary["load"]
+
+
+def single_particle(gamma: float, shape: str = "box", rolling: float = 0.0, seconds: float = 1.0,
+                    extra: list[str] | None = None) -> dict:
+    """One particle on MuJoCo's contacts (:func:`one_on_the_trough`), with 2 ms collisions in 10
+    implicitfast steps: so plastic an impact needs the finer resolution (at the scene's 4 Euler
+    steps of 0.25 ms a cube with e = 0.1 chatters where it should slide)."""
+    return one_on_the_trough(gamma, seconds, [
+        *KINEMATIC_MUJOCO, f"load.shape={shape}", f"load.rolling_friction={rolling}", "sim.timestep_s=0.0002",
+        "load.contact_time_s=0.002", "sim.integrator=implicitfast", *(extra or [])])
+
+
+def single_sphere(gamma: float, seconds: float = 3.0, ramp_s: float | None = None,
+                  extra: list[str] | None = None) -> dict:
+    """One free sphere (no rolling resistance) on the native engine (:func:`one_on_the_trough`),
+    the drive's run-up ``ramp_s`` (None: its default), the trough open at its inlet (the periodic
+    seam). E = 1e8 Pa at 20 us steps: the rolling-sphere identity's impacts are Coulomb impulses,
+    and the scene's softer 1e7 Pa leaves the sphere 7 % under it at Gamma 3 (1 % at 1e8)."""
+    return one_on_the_trough(gamma, seconds, [
+        "load.engine=dem", "load.shape=sphere", "load.rolling_friction=0", "load.youngs_modulus_pa=1e8",
+        "sim.timestep_s=2e-5", "trough.back_wall=0",
+        *([f"drive.ramp_s={ramp_s}"] if ramp_s is not None else []), *(extra or [])])
 
 
 def material_point() -> list[dict]:

@@ -105,9 +105,9 @@ class KinematicDrive(ForceModel):
     def wave(self, t: float) -> float:
         """W(t): the trough's acceleration along the motion direction is -A w^2 W(t)."""
         sine = math.sin(self.omega * t)
-        if t >= self.ramp_s:
+        if t >= self.ramp_s:           # past the run-up (the formula's guard, without its cost)
             return sine
-        return _ramped_wave(sine, math.cos(self.omega * t), max(t, 0.0) / self.ramp_s, self.omega * self.ramp_s)
+        return _ramped_wave(sine, math.cos(self.omega * t), self._run_up_share(t), self.omega * self.ramp_s)
 
     def acceleration(self, t: float) -> float:
         """Trough acceleration along the motion direction at time t [m/s^2]."""
@@ -116,7 +116,11 @@ class KinematicDrive(ForceModel):
     def displacement(self, t: float) -> float:
         """Trough displacement along the motion direction at time t [m]: A E(t / T) sin(w t)."""
         sine = self.p["amplitude_m"] * math.sin(self.omega * t)
-        return sine if t >= self.ramp_s else sine * _run_up(max(t, 0.0) / self.ramp_s)
+        return sine if t >= self.ramp_s else sine * _run_up(self._run_up_share(t))
+
+    def _run_up_share(self, t: float) -> float:
+        """u = t / T of the run-up, from 0 (before it) (used only while t < T)."""
+        return max(t, 0.0) / self.ramp_s
 
     def apply(self, data: mujoco.MjData) -> None:
         self.s = self.displacement(data.time)
